@@ -1,0 +1,34 @@
+# SPDX-License-Identifier: BSD-3-Clause
+cmake_minimum_required(VERSION 3.22)
+project(dexplan VERSION 0.1.0 LANGUAGES C CXX)
+
+option(DEXPLAN_WERROR "Treat compiler warnings as errors (CI turns this on)." OFF)
+option(DEXPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer." OFF)
+option(DEXPLAN_BUILD_TESTS "Build the GoogleTest suite." ON)
+option(DEXPLAN_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks." ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/DexplanOptions.cmake)
+include(cmake/DexplanDependencies.cmake)
+
+configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
+
+add_subdirectory(core)
+add_subdirectory(solvers)
+add_subdirectory(grasp)
+add_subdirectory(planning)
+add_subdirectory(bench)
+add_subdirectory(apps)
+
+if(DEXPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# The dexplan command-line tool. The CLI logic is a library so tests can run it in-process.
+dexplan_add_library(cli
+  SOURCES
+    cli.cc
+    inspect_command.cc
+  PUBLIC_DEPS dexplan::bench
+  PRIVATE_DEPS CLI11::CLI11 fmt::fmt)
+
+add_executable(dexplan main.cc)
+target_link_libraries(dexplan PRIVATE dexplan::cli dexplan_compile_options)
+set_target_properties(dexplan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

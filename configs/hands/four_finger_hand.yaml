@@ -1,0 +1,52 @@
+# dexplan four-finger hand: four identical 3-joint fingers (abduction + two flexions) standing
+# on a square palm, one finger on each side, all bending towards the palm centre so that the
+# fingertip workspaces overlap in the region 6-10 cm above the palm centre where objects are
+# held. Human scale: proximal link 5 cm, distal link 4 cm, link radii 8-9 mm
+# (an adult index finger: proximal phalanx ~4.5 cm, middle + distal ~4.5 cm, ~17 mm thick).
+#
+# Frames. H (palm frame) = world frame: z up, the palm's top face is the plane z = 0.
+# Each finger base frame B sits on the palm top, 5 cm from the centre, with x_B pointing
+# horizontally to the palm centre and z_B up. Joint frames follow the URDF convention: a
+# joint's `origin` is its frame in the previous link's frame, its child link frame is the
+# joint frame rotated by q about `axis`. Every link of a finger is built along its own +z.
+# Units: metres; limits in degrees (limits_deg) or radians (limits).
+name: dexplan_four_finger
+palm:
+  pose: {xyz: [0, 0, 0]}                  # palm frame H in the world
+  box:
+    center: [0, 0, -0.01]                 # 2 cm thick slab, top face at z = 0
+    size: [0.14, 0.14, 0.02]              # 14 cm x 14 cm palm
+fingers:
+  - name: east                            # base at +x, bends towards -x
+    base: {xyz: [0.05, 0, 0], rpy_deg: [0, 0, 180]}
+    joints: &finger_joints
+      - name: abduction                   # sideways swing about the inward (x_B) axis
+        axis: [1, 0, 0]
+        limits_deg: [-30, 30]
+        capsule: {from: [0, 0, 0], to: [0, 0, 0.015], radius: 0.009}   # 1.5 cm knuckle
+      - name: proximal                    # flexion towards the palm centre (+x_B)
+        origin: {xyz: [0, 0, 0.015]}      # on top of the knuckle
+        axis: [0, 1, 0]
+        limits_deg: [-30, 90]
+        capsule: {from: [0, 0, 0], to: [0, 0, 0.05], radius: 0.009}    # 5 cm proximal link
+      - name: distal
+        origin: {xyz: [0, 0, 0.05]}       # at the end of the proximal link
+        axis: [0, 1, 0]
+        limits_deg: [0, 110]
+        # 4 cm distal link; the capsule's round end reaches exactly the fingertip point
+        capsule: {from: [0, 0, 0], to: [0, 0, 0.032], radius: 0.008}
+    tip:
+      point: [0, 0, 0.04]                 # sharp fingertip at the end of the distal link
+      length: 0.015                       # last 1.5 cm of the distal link may touch the object
+  - name: north                           # base at +y, bends towards -y
+    base: {xyz: [0, 0.05, 0], rpy_deg: [0, 0, -90]}
+    joints: *finger_joints
+    tip: {point: [0, 0, 0.04], length: 0.015}
+  - name: west                            # base at -x, bends towards +x
+    base: {xyz: [-0.05, 0, 0], rpy_deg: [0, 0, 0]}
+    joints: *finger_joints
+    tip: {point: [0, 0, 0.04], length: 0.015}
+  - name: south                           # base at -y, bends towards +y
+    base: {xyz: [0, -0.05, 0], rpy_deg: [0, 0, 90]}
+    joints: *finger_joints
+    tip: {point: [0, 0, 0.04], length: 0.015}

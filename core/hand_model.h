@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace dexplan {
+
+class ConfigNode;
+
+/// Largest number of joints one finger may have; fixes the size of allocation-free buffers.
+inline constexpr int kMaxFingerJoints = 8;
+
+/// Joint vector of one finger (size = the finger's joint count, no heap allocation).
+using FingerJointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFingerJoints, 1>;
+/// Fingertip position Jacobian of one finger, 3 x (joint count), no heap allocation.
+using FingerJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxFingerJoints>;
+
+/// One revolute joint of a finger chain, in the URDF convention: the joint frame J sits at
+/// `X_PJ` in the frame P of the previous link (the finger base for the first joint); the
+/// child link frame L is J rotated by q about `axis_J`.
+struct JointModel {
+  std::string name;
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  ///< unit axis in J
+  double lower = 0.0;  ///< rad
+  double upper = 0.0;  ///< rad, >= lower
+};
+
+/// A capsule of collision geometry attached to link frame `link` (the child link of joint
+/// `link` of its finger): the segment from p_La to p_Lb, inflated by `radius` (m).
+struct Capsule {
+  int link = 0;
+  Eigen::Vector3d p_La = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_Lb = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+/// A serial chain of revolute joints ending in a sharp fingertip point.
+struct FingerModel {
+  std::string name;
+  /// Finger base frame B in the palm frame H.
+  Eigen::Isometry3d X_HB = Eigen::Isometry3d::Identity();
+  std::vector<JointModel> joints;  ///< 1..kMaxFingerJoints, base to tip
+  std::vector<Capsule> capsules;   ///< collision geometry of the links
+  /// Fingertip point in the last link's frame.
+  Eigen::Vector3d p_LT = Eigen::Vector3d::Zero();
+  /// Length (m) of the distal stretch ending at the tip that may touch the object when the
+  /// finger grasps; collision checks exclude only this stretch of the distal link.
+  double tip_length = 0.0;
+
+  int num_joints() const { return static_cast<int>(joints.size()); }
+};
+
+/// The palm: a box, motionless, in the palm frame H.
+struct PalmModel {
+  Eigen::Isometry3d X_HBox = Eigen::Isometry3d::Identity();  ///< box centre and axes in H
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();            ///< full edge lengths (m)
+};
+
+/// An immutable multi-fingered hand: a motionless palm and serial finger chains.
+///
+/// Kinematics are evaluated with HandData / FingerData workspaces (see
+/// UpdateFingerKinematics), never by allocating in the model. Units: metres, radians.
+class HandModel {
+ public:
+  HandModel() = default;
+  /// Builds and validates a hand; throws InputError naming `source` if a finger has no joints
+  /// or more than kMaxFingerJoints, a limit is reversed or non-finite, an axis is zero, or
+  /// two fingers share a name.
+  HandModel(std::string name, Eigen::Isometry3d X_WH, PalmModel palm,
+            std::vector<FingerModel> fingers, const std::string& source = "hand");
+
+  const std::string& name() const { return name_; }
+  /// Palm frame H in the world frame W.
+  const Eigen::Isometry3d& X_WH() const { return X_WH_; }
+  const PalmModel& palm() const { return palm_; }
+  int num_fingers() const { return static_cast<int>(fingers_.size()); }
+  const FingerModel& finger(int i) const { return fingers_.at(i); }
+  const std::vector<FingerModel>& fingers() const { return fingers_; }
+  int num_joints(int finger) const { return fingers_.at(finger).num_joints(); }
+  /// Sum of the joint counts of all fingers.
+  int total_joints() const;
+  /// Index of the finger called `name`, or -1.
+  int FindFinger(std::string_view name) const;
+  /// Lower and upper joint limits of a finger.
+  FingerJointVector LowerLimits(int finger) const;
+  FingerJointVector UpperLimits(int finger) const;
+  /// Mid-range joint configuration of a finger.
+  FingerJointVector MidConfiguration(int finger) const;
+  /// True if every q[k] lies in [lower_k - tol, upper_k + tol].
+  bool WithinLimits(int finger, const Eigen::Ref<const Eigen::VectorXd>& q,
+                    double tol = 0.0) const;
+
+ private:
+  std::string name_;
+  Eigen::Isometry3d X_WH_ = Eigen::Isometry3d::Identity();
+  PalmModel palm_;
+  std::vector<FingerModel> fingers_;
+};
+
+/// Workspace of one finger's kinematics: all world-frame quantities of the last
+/// UpdateFingerKinematics() call.
+struct FingerData {
+  int num_joints = 0;
+  std::array<Eigen::Isometry3d, kMaxFingerJoints> X_WL;  ///< link frames in W
+  std::array<Eigen::Vector3d, kMaxFingerJoints> axis_W;  ///< joint axes in W
+  std::array<Eigen::Vector3d, kMaxFingerJoints> p_WJ;    ///< joint origins in W
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();        ///< fingertip in W
+};
+
+/// Preallocated kinematics workspace of a whole hand, one FingerData per finger.
+struct HandData {
+  explicit HandData(const HandModel& model) : fingers(model.num_fingers()) {}
+  std::vector<FingerData> fingers;
+};
+
+/// Forward kinematics of one finger at joint configuration `q` (size = its joint count):
+/// fills link frames, joint axes and origins and the fingertip, all in W. Allocation-free.
+void UpdateFingerKinematics(const HandModel& model, int finger,
+                            const Eigen::Ref<const Eigen::VectorXd>& q, FingerData* data);
+
+/// Fingertip position in W at configuration `q`. Allocation-free.
+Eigen::Vector3d FingertipPosition(const HandModel& model, int finger,
+                                  const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// Fingertip position Jacobian d p_WT / d q (3 x joint count) from kinematics already
+/// computed in `data`: column k = axis_W[k] x (p_WT - p_WJ[k]). Allocation-free.
+void FingertipJacobian(const FingerData& data, FingerJacobian* J_WT);
+
+/// World endpoints of a capsule of a finger from computed kinematics.
+void CapsuleSegmentInWorld(const FingerData& data, const Capsule& capsule,
+                           Eigen::Vector3d* p_Wa, Eigen::Vector3d* p_Wb);
+
+/// Loads a hand from a YAML file: either the native format (docs/hand-format.md), or a URDF
+/// reference (`urdf:` key) with a YAML list naming each finger's tip link and tip offset.
+/// Throws InputError naming file, line and key on bad input.
+HandModel LoadHandFile(const std::filesystem::path& file);
+
+/// Loads a hand from a YAML node (native or URDF-reference format, as LoadHandFile()).
+HandModel LoadHand(const ConfigNode& node);
+
+/// Loads a hand from a URDF file. `fingers` gives, per finger, its name, the URDF link that
+/// carries the fingertip and the tip offset in that link's frame; the chain of each finger
+/// runs from `root_link` (empty: the URDF root) to its tip link. Revolute joints become
+/// finger joints, fixed joints are folded into the next joint origin, cylinders and spheres
+/// become capsules; the root link's box collision (if any) becomes the palm.
+struct UrdfFingerSpec {
+  std::string name;
+  std::string tip_link;
+  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();
+  double tip_length = 0.0;
+};
+HandModel LoadHandFromUrdf(const std::filesystem::path& urdf_file, const std::string& root_link,
+                           const std::vector<UrdfFingerSpec>& fingers,
+                           const Eigen::Isometry3d& X_WH = Eigen::Isometry3d::Identity());
+
+}  // namespace dexplan

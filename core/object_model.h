@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/random.h"
+
+namespace dexplan {
+
+class ConfigNode;
+
+/// A triangle mesh: vertices (m) and triangles as vertex index triples.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+};
+
+/// A point on the object surface, in the object frame O.
+struct SurfacePoint {
+  Eigen::Vector3d p_OS = Eigen::Vector3d::Zero();  ///< the point (m)
+  Eigen::Vector3d n_O = Eigen::Vector3d::UnitZ();  ///< outward unit normal of its face
+  int face = -1;                                    ///< triangle index
+};
+
+/// Result of a closest-point query.
+struct ClosestPoint {
+  SurfacePoint point;
+  double distance = 0.0;  ///< |query - point| (m), >= 0
+};
+
+/// An immutable rigid object: a closed, consistently oriented triangle mesh with outward
+/// face normals, expressed in the object frame O.
+///
+/// The constructor checks the mesh and derives everything a query needs: face normals and
+/// areas, the area table for sampling, the reference point `c` (the volume centroid unless
+/// given), the torque scale `rho` (largest vertex distance from `c`, GraspIt!'s convention,
+/// unless given) and whether the mesh is star-shaped about `c`.
+class ObjectModel {
+ public:
+  ObjectModel() = default;
+  /// Throws InputError naming `source` if the mesh is empty, has out-of-range or repeated
+  /// indices, degenerate (zero-area) triangles, non-finite vertices, is open or non-manifold
+  /// (every edge must be shared by exactly two triangles), inconsistently oriented, or if
+  /// `rho` is given and not positive. A mesh wound inward (negative volume) is flipped.
+  ObjectModel(std::string name, TriangleMesh mesh, const std::string& source = "object",
+              std::optional<Eigen::Vector3d> reference_point = std::nullopt,
+              std::optional<double> rho = std::nullopt);
+
+  const std::string& name() const { return name_; }
+  const TriangleMesh& mesh() const { return mesh_; }
+  int num_vertices() const { return static_cast<int>(mesh_.vertices.size()); }
+  int num_triangles() const { return static_cast<int>(mesh_.triangles.size()); }
+  const Eigen::Vector3d& face_normal(int face) const { return normals_[face]; }
+  double face_area(int face) const { return areas_[face]; }
+  double surface_area() const { return total_area_; }
+  /// Enclosed volume (m^3), > 0.
+  double volume() const { return volume_; }
+  /// Reference point c in O: torques and radial parameterisation are about it.
+  const Eigen::Vector3d& reference_point() const { return reference_point_; }
+  /// Torque scale rho (m).
+  double rho() const { return rho_; }
+  /// Axis-aligned bounding box in O.
+  const Eigen::Vector3d& bbox_min() const { return bbox_min_; }
+  const Eigen::Vector3d& bbox_max() const { return bbox_max_; }
+  /// True if every face plane has c strictly on its inner side (margin > 1e-9 relative to
+  /// the object's size): then every ray from c meets the surface exactly once.
+  bool is_star_shaped() const { return star_shaped_; }
+  /// Smallest distance from c to a face plane (m); positive iff star-shaped.
+  double star_margin() const { return star_margin_; }
+
+  /// Area-weighted uniform sample of the surface.
+  SurfacePoint SampleSurface(RandomGenerator* rng) const;
+  /// Closest point of the surface to p_OQ (exact, over all triangles).
+  ClosestPoint FindClosestPoint(const Eigen::Vector3d& p_OQ) const;
+  /// The surface point where the ray from c in direction `u_O` (any nonzero length) leaves
+  /// the mesh; nullopt if u is zero or no face is hit. For star-shaped objects it exists and
+  /// is unique.
+  std::optional<SurfacePoint> RadialRayCast(const Eigen::Vector3d& u_O) const;
+
+ private:
+  std::string name_;
+  TriangleMesh mesh_;
+  std::vector<Eigen::Vector3d> normals_;
+  std::vector<double> areas_;
+  std::vector<double> cumulative_area_;
+  double total_area_ = 0.0;
+  double volume_ = 0.0;
+  Eigen::Vector3d reference_point_ = Eigen::Vector3d::Zero();
+  double rho_ = 0.0;
+  Eigen::Vector3d bbox_min_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bbox_max_ = Eigen::Vector3d::Zero();
+  bool star_shaped_ = false;
+  double star_margin_ = 0.0;
+};
+
+/// Icosphere of the given radius (m): an icosahedron subdivided `subdivisions` times
+/// (20 * 4^s triangles), vertices projected onto the sphere. Centred at the origin.
+TriangleMesh MakeIcosphere(double radius, int subdivisions);
+
+/// Axis-aligned box with full edge lengths `size` (m), centred at the origin, 12 triangles.
+TriangleMesh MakeBox(const Eigen::Vector3d& size);
+
+/// Pencil: a hexagonal prism along the object z axis, `length` (m) from end to end,
+/// `width` (m) across flats, centred at the origin. With `tip_length` > 0 the +z end is
+/// sharpened into a hexagonal pyramid of that height (included in `length`).
+TriangleMesh MakePencil(double length, double width, double tip_length);
+
+/// Reads a triangle mesh file (STL, OBJ, or any format assimp reads), joining identical
+/// vertices and scaling by `scale`. Throws InputError naming the file if it cannot be read
+/// or holds no triangles.
+TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale = 1.0);
+
+/// Builds an object from a YAML `object:` map (docs/problem-format.md): `shape` sphere, box,
+/// pencil or mesh with its size keys, optional `reference_point` and `rho`.
+ObjectModel LoadObject(const ConfigNode& node);
+
+}  // namespace dexplan

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Contact models, grasp wrench matrix, force closure, quality measures.
+dexplan_add_library(grasp
+  SOURCES
+    contact_model.cc
+  PUBLIC_DEPS dexplan::solvers
+  PRIVATE_DEPS fmt::fmt)

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Validity checks, local paths, the manipulation graph and the planners.
+dexplan_add_library(planning
+  SOURCES
+    planner_status.cc
+  PUBLIC_DEPS dexplan::grasp
+  PRIVATE_DEPS fcl dexplan_ompl nlohmann_json::nlohmann_json)

@@ -1,0 +1,49 @@
+# SPDX-License-Identifier: BSD-3-Clause
+include(GoogleTest)
+
+# One test executable per module; tests/<module>/<unit>_test.cc.
+function(dexplan_add_tests name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main
+                                        dexplan_compile_options)
+  target_compile_definitions(${name} PRIVATE
+    DEXPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DEXPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+dexplan_add_tests(dexplan_core_tests
+  SOURCES
+    core/config_node_test.cc
+    core/hand_loader_test.cc
+    core/hand_model_test.cc
+    core/object_model_test.cc
+    core/problem_test.cc
+    core/random_test.cc
+    core/se3_test.cc
+  DEPS dexplan::core fmt::fmt)
+
+dexplan_add_tests(dexplan_module_tests
+  SOURCES
+    bench/run_list_test.cc
+    grasp/contact_model_test.cc
+    planning/planner_status_test.cc
+    solvers/solver_status_test.cc
+  DEPS dexplan::bench)
+
+dexplan_add_tests(dexplan_cli_tests
+  SOURCES
+    apps/cli_test.cc
+  DEPS dexplan::cli)
+
+# The real executable, end to end.
+add_test(NAME dexplan_version COMMAND dexplan --version)
+set_tests_properties(dexplan_version PROPERTIES PASS_REGULAR_EXPRESSION "dexplan ${PROJECT_VERSION}")
+foreach(problem sphere_reorientation box_reorientation pencil_inverting)
+  add_test(NAME dexplan_inspect_${problem}
+           COMMAND dexplan inspect ${PROJECT_SOURCE_DIR}/configs/problems/${problem}.yaml)
+endforeach()
+add_test(NAME dexplan_bad_input_exit_code
+         COMMAND dexplan inspect ${PROJECT_SOURCE_DIR}/tests/data/problems/unknown_key.yaml)
+set_tests_properties(dexplan_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
