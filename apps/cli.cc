@@ -1,8 +1,52 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "apps/cli.h"
 
+#include <algorithm>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/commands.h"
+#include "core/errors.h"
+#include "core/version.h"
+
 namespace dexplan::cli {
 
-int Run(const std::vector<std::string>&, std::ostream&, std::ostream&) { return kExitFailure; }
+int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{"dexplan: dexterous manipulation planning with probabilistic roadmaps in "
+               "continuous grasp subspaces.",
+               "dexplan"};
+  app.set_version_flag("--version", std::string("dexplan ") + kVersion);
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 success, 1 failure (e.g. no plan found), 2 bad input, "
+             "3 internal error.");
+  AddInspectCommand(&app, out);
+
+  try {
+    // CLI11 takes the arguments in reverse order.
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    app.parse(reversed);
+    return kExitSuccess;
+  } catch (const CLI::CallForHelp& e) {
+    app.exit(e, out, err);
+    return kExitSuccess;
+  } catch (const CLI::CallForAllHelp& e) {
+    app.exit(e, out, err);
+    return kExitSuccess;
+  } catch (const CLI::CallForVersion& e) {
+    app.exit(e, out, err);
+    return kExitSuccess;
+  } catch (const CLI::ParseError& e) {
+    err << "dexplan: error: " << e.what() << "\n"
+        << "Run 'dexplan --help' for usage.\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    err << "dexplan: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "dexplan: internal error: " << e.what() << "\n";
+    return kExitInternalError;
+  }
+}
 
 }  // namespace dexplan::cli

@@ -1,1 +1,116 @@
 // SPDX-License-Identifier: BSD-3-Clause
+// `dexplan inspect PROBLEM.yaml`: a summary of a problem that a user can check by eye.
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "core/problem.h"
+#include "core/se3.h"
+
+namespace dexplan::cli {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::string Vec(const Eigen::Vector3d& v) {
+  // +0.0 avoids printing "-0" for tiny negative values.
+  auto clean = [](double x) { return std::abs(x) < 5e-13 ? 0.0 : x; };
+  return fmt::format("[{:.4g}, {:.4g}, {:.4g}]", clean(v.x()), clean(v.y()), clean(v.z()));
+}
+
+std::string Pose(const Eigen::Isometry3d& X) {
+  return fmt::format("xyz {} m, rpy {} deg", Vec(X.translation()),
+                     Vec(RpyFromRotation(X.linear()) * kRadToDeg));
+}
+
+void PrintHand(const HandModel& hand, std::ostream& out) {
+  out << fmt::format("hand      {}: {} fingers, {} joints\n", hand.name(), hand.num_fingers(),
+                     hand.total_joints());
+  out << fmt::format("  palm frame    {}\n", Pose(hand.X_WH()));
+  const PalmModel& palm = hand.palm();
+  if (palm.size.minCoeff() > 0.0) {
+    out << fmt::format("  palm box      size {} m, centre {} m (palm frame)\n", Vec(palm.size),
+                       Vec(palm.X_HBox.translation()));
+  } else {
+    out << "  palm box      none\n";
+  }
+  for (const FingerModel& finger : hand.fingers()) {
+    out << fmt::format("  finger {}: {} joints, base {} (palm frame)\n", finger.name,
+                       finger.num_joints(), Pose(finger.X_HB));
+    out << fmt::format("    {:<3} {:<16} {:<22} {:<22} {}\n", "#", "joint", "axis",
+                       "limits (deg)", "link length (m)");
+    for (int k = 0; k < finger.num_joints(); ++k) {
+      const JointModel& joint = finger.joints[k];
+      const double link_length = k + 1 < finger.num_joints()
+                                     ? finger.joints[k + 1].X_PJ.translation().norm()
+                                     : finger.p_LT.norm();
+      out << fmt::format("    {:<3} {:<16} {:<22} {:<22} {:.4g}\n", k, joint.name,
+                         Vec(joint.axis_J),
+                         fmt::format("[{:.1f}, {:.1f}]", joint.lower * kRadToDeg,
+                                     joint.upper * kRadToDeg),
+                         link_length);
+    }
+    out << fmt::format("    fingertip {} in the last link frame, tip length {:.4g} m, "
+                       "{} collision capsules\n",
+                       Vec(finger.p_LT), finger.tip_length, finger.capsules.size());
+  }
+}
+
+void PrintObject(const ObjectModel& object, std::ostream& out) {
+  out << fmt::format("object    {}: {} triangles, {} vertices\n", object.name(),
+                     object.num_triangles(), object.num_vertices());
+  out << fmt::format("  extent        {} m (bounding box {} to {})\n",
+                     Vec(object.bbox_max() - object.bbox_min()), Vec(object.bbox_min()),
+                     Vec(object.bbox_max()));
+  out << fmt::format("  area, volume  {:.6g} m^2, {:.6g} m^3\n", object.surface_area(),
+                     object.volume());
+  out << fmt::format("  reference     {} m (torques and radial directions are about it)\n",
+                     Vec(object.reference_point()));
+  out << fmt::format("  star-shaped   {} (margin {:.4g} m)\n",
+                     object.is_star_shaped() ? "yes" : "no", object.star_margin());
+  out << fmt::format("  torque scale  rho = {:.6g} m\n", object.rho());
+}
+
+void PrintState(const char* label, const Problem& problem, const Eigen::Isometry3d& X_WO,
+                const Grasp& grasp, std::ostream& out) {
+  out << fmt::format("{:<9} object pose {}\n", label, Pose(X_WO));
+  out << fmt::format("  {:<8} {:<30} {:<10} {:<28} {}\n", "finger", "contact (object frame, m)",
+                     "off (m)", "normal (object frame)", "contact (world, m)");
+  for (const Contact& c : grasp.contacts) {
+    out << fmt::format("  {:<8} {:<30} {:<10.2g} {:<28} {}\n",
+                       problem.hand.finger(c.finger).name, Vec(c.point.p_OS),
+                       c.distance_to_surface, Vec(c.point.n_O), Vec(X_WO * c.point.p_OS));
+  }
+  if (static_cast<int>(grasp.contacts.size()) < problem.hand.num_fingers()) {
+    std::string free;
+    for (int f = 0; f < problem.hand.num_fingers(); ++f) {
+      if (grasp.Find(f) == nullptr) free += (free.empty() ? "" : ", ") + problem.hand.finger(f).name;
+    }
+    out << fmt::format("  free fingers: {}\n", free);
+  }
+}
+
+}  // namespace
+
+void AddInspectCommand(CLI::App* app, std::ostream& out) {
+  CLI::App* cmd = app->add_subcommand(
+      "inspect", "Load a problem and print a summary: hand, object, start and goal.");
+  auto path = std::make_shared<std::string>();
+  cmd->add_option("problem", *path, "Problem YAML file (docs/problem-format.md)")->required();
+  cmd->callback([path, &out] {
+    const Problem problem = LoadProblem(*path);
+    out << fmt::format("problem   {} ({})\n", problem.name, problem.source.string());
+    PrintHand(problem.hand, out);
+    PrintObject(problem.object, out);
+    out << fmt::format("contacts  tolerance {:g} m to the surface\n",
+                       problem.contact_tolerance);
+    PrintState("start", problem, problem.X_WO_start, problem.start_grasp, out);
+    PrintState("goal", problem, problem.X_WO_goal, problem.goal_grasp, out);
+  });
+}
+
+}  // namespace dexplan::cli
