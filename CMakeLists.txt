@@ -27,6 +27,7 @@ add_subdirectory(grasp)
 add_subdirectory(planning)
 add_subdirectory(bench)
 add_subdirectory(apps)
+add_subdirectory(examples)
 
 if(DEXPLAN_BUILD_TESTS)
   enable_testing()

@@ -87,7 +87,15 @@ int ConfigNode::line() const {
   return mark.line + 1;
 }
 
+std::string ConfigNode::WhereKey() const {
+  if (key_line_ <= 0) return Where();
+  const std::string key = key_path_.empty() ? std::string("(top level)") : key_path_;
+  return fmt::format("{}:{}: {}", *file_, key_line_, key);
+}
+
 std::string ConfigNode::Where() const {
+  // A block map or list starts on the line after its key: name the key's line.
+  if (key_line_ > 0 && !node_.IsScalar()) return WhereKey();
   const std::string key = key_path_.empty() ? std::string("(top level)") : key_path_;
   const int l = line();
   if (l > 0) return fmt::format("{}:{}: {}", *file_, l, key);
@@ -110,7 +118,16 @@ std::optional<ConfigNode> ConfigNode::Find(std::string_view key) const {
   if (!node_.IsMap()) Fail("a map");
   YAML::Node child = node_[std::string(key)];
   if (!child.IsDefined()) return std::nullopt;
-  return MakeChild(child, JoinKey(key_path_, key));
+  ConfigNode out = MakeChild(child, JoinKey(key_path_, key));
+  // The key's own line: yaml-cpp keeps marks on key nodes, found by iterating the map.
+  for (const auto& entry : node_) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) {
+      const YAML::Mark mark = entry.first.Mark();
+      if (!mark.is_null() && mark.line >= 0) out.key_line_ = mark.line + 1;
+      break;
+    }
+  }
+  return out;
 }
 
 ConfigNode ConfigNode::Child(std::string_view key) const {
@@ -143,9 +160,9 @@ std::vector<std::pair<std::string, ConfigNode>> ConfigNode::Entries() const {
     if (!entry.first.IsScalar()) key_node.Fail("a plain key");
     const std::string key = entry.first.Scalar();
     ConfigNode value = MakeChild(entry.second, JoinKey(key_path_, key));
+    value.key_line_ = key_node.line();
     if (!seen.insert(key).second) {
-      throw InputError(fmt::format("{}:{}: {}: duplicate key", *file_,
-                                   key_node.line(), JoinKey(key_path_, key)));
+      throw InputError(fmt::format("{}: duplicate key", value.WhereKey()));
     }
     out.emplace_back(key, value);
   }
@@ -157,7 +174,7 @@ void ConfigNode::ExpectKeys(std::initializer_list<std::string_view> allowed) con
     bool known = false;
     for (std::string_view a : allowed) known = known || a == key;
     if (!known) {
-      throw InputError(fmt::format("{}: unknown key '{}' (allowed here: {})", value.Where(),
+      throw InputError(fmt::format("{}: unknown key '{}' (allowed here: {})", value.WhereKey(),
                                    key, JoinAllowed(allowed)));
     }
   }
@@ -169,7 +186,7 @@ std::string ConfigNode::ExpectOneOf(std::initializer_list<std::string_view> keys
     if (!Has(key)) continue;
     if (!found.empty()) {
       throw InputError(fmt::format("{}: keys '{}' and '{}' exclude each other",
-                                   Child(key).Where(), found, key));
+                                   Child(key).WhereKey(), found, key));
     }
     found = key;
   }

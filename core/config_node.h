@@ -36,8 +36,12 @@ class ConfigNode {
   const std::string& key_path() const { return key_path_; }
   /// 1-based line of this node in its file; 0 when unknown.
   int line() const;
-  /// `FILE:LINE: KEY` for messages.
+  /// `FILE:LINE: KEY` for messages; LINE is the value's line for a scalar and the key's line
+  /// for a map or list.
   std::string Where() const;
+  /// As Where(), but with the line of the map key that introduced this node (where a value
+  /// starts on a later line than its key); for messages about the key itself.
+  std::string WhereKey() const;
 
   bool IsMap() const { return node_.IsMap(); }
   bool IsSequence() const { return node_.IsSequence(); }
@@ -96,6 +100,7 @@ class ConfigNode {
   std::shared_ptr<const std::string> file_;
   std::string key_path_;
   int fallback_line_ = 0;  // the parent's line, for nodes without a mark of their own
+  int key_line_ = 0;       // line of the map key that introduced this node, 0 if none
 };
 
 /// Reads a pose map: `xyz: [x, y, z]` (m, default zero) and at most one of `rpy: [r, p, y]`

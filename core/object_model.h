@@ -79,7 +79,9 @@ class ObjectModel {
   ClosestPoint FindClosestPoint(const Eigen::Vector3d& p_OQ) const;
   /// The surface point where the ray from c in direction `u_O` (any nonzero length) leaves
   /// the mesh; nullopt if u is zero or no face is hit. For star-shaped objects it exists and
-  /// is unique.
+  /// is unique. For other objects the ray may cross the surface several times; the result
+  /// is the farthest crossing, where the ray finally leaves the mesh. Rays through shared
+  /// edges and vertices hit (a small barycentric tolerance absorbs rounding).
   std::optional<SurfacePoint> RadialRayCast(const Eigen::Vector3d& u_O) const;
 
  private:
@@ -115,8 +117,9 @@ TriangleMesh MakePencil(double length, double width, double tip_length);
 /// or holds no triangles.
 TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale = 1.0);
 
-/// Builds an object from a YAML `object:` map (docs/problem-format.md): `shape` sphere, box,
-/// pencil or mesh with its size keys, optional `reference_point` and `rho`.
+/// Builds an object from a YAML `object:` map (docs/object-format.md): `shape` sphere, box,
+/// pencil or mesh with its size keys, optional `name`, `reference_point` and `rho`. Throws
+/// InputError naming the file, line and key of any bad or unknown entry.
 ObjectModel LoadObject(const ConfigNode& node);
 
 }  // namespace dexplan

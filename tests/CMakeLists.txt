@@ -47,3 +47,6 @@ endforeach()
 add_test(NAME dexplan_bad_input_exit_code
          COMMAND dexplan inspect ${PROJECT_SOURCE_DIR}/tests/data/problems/unknown_key.yaml)
 set_tests_properties(dexplan_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
+add_test(NAME kinematics_example
+         COMMAND kinematics_example ${PROJECT_SOURCE_DIR}/configs/problems/box_reorientation.yaml)
+set_tests_properties(kinematics_example PROPERTIES PASS_REGULAR_EXPRESSION "radial point along")

@@ -1,0 +1,34 @@
+# Seed task 1 (Table I): reorient a sphere by pi about a horizontal axis (the world x axis).
+#
+# How the grasps were chosen. The four fingertips touch the sphere 20 degrees below its
+# equator, one on each side, facing their finger bases. With the sphere's centre 8.5 cm
+# above the palm, each finger reaches its contact with the proximal joint at about -25 deg
+# and the distal joint at about 96 deg (inside the limits [-30, 90] and [0, 110]), and the
+# distal link pushes along the inward surface normal (about 1.5 deg off it), so every contact
+# force lies well inside its friction cone (mu = 0.8, half-angle 38.7 deg). Four contacts
+# spread around the sphere, below the centre, are force closure with mu = 0.8.
+# The goal pose is the start pose turned by pi about x, with the fingertips on the same world
+# points: in the object frame those are 20 degrees ABOVE the equator, on the other half of
+# the sphere, so the plan needs finger gaiting. Contacts are given as directions from the
+# centre (the radial parameterisation), which puts them exactly on the mesh.
+name: sphere_reorientation
+description: Rotate a 7 cm ball by pi about a horizontal axis (seed paper, Table I).
+hand: ../hands/four_finger_hand.yaml
+object:
+  shape: sphere
+  radius: 0.035          # 7 cm ball
+  subdivisions: 3        # 1280 triangles; largest chord error 0.1 mm
+start:
+  object_pose: {xyz: [0, 0, 0.085]}
+  grasp:
+    east:  {direction: [0.9397, 0, -0.3420]}     # cos, sin of -20 deg
+    north: {direction: [0, 0.9397, -0.3420]}
+    west:  {direction: [-0.9397, 0, -0.3420]}
+    south: {direction: [0, -0.9397, -0.3420]}
+goal:
+  object_pose: {xyz: [0, 0, 0.085], rpy_deg: [180, 0, 0]}
+  grasp:                 # the same world points as at the start
+    east:  {direction: [0.9397, 0, 0.3420]}
+    north: {direction: [0, -0.9397, 0.3420]}
+    west:  {direction: [-0.9397, 0, 0.3420]}
+    south: {direction: [0, 0.9397, 0.3420]}
