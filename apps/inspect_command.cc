@@ -83,7 +83,8 @@ void PrintState(const char* label, const Problem& problem, const Eigen::Isometry
   for (const Contact& c : grasp.contacts) {
     out << fmt::format("  {:<8} {:<30} {:<10.2g} {:<28} {}\n",
                        problem.hand.finger(c.finger).name, Vec(c.point.p_OS),
-                       c.distance_to_surface, Vec(c.point.n_O), Vec(X_WO * c.point.p_OS));
+                       c.distance_to_surface < 1e-12 ? 0.0 : c.distance_to_surface,
+                       Vec(c.point.n_O), Vec(X_WO * c.point.p_OS));
   }
   if (static_cast<int>(grasp.contacts.size()) < problem.hand.num_fingers()) {
     std::string free;

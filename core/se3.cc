@@ -64,6 +64,10 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
 
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
   const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
+  if (std::hypot(R(2, 1), R(2, 2)) < 1e-9) {
+    // Gimbal lock (pitch = +-pi/2): only yaw -+ roll is defined; report roll = 0.
+    return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
+  }
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
   return {roll, pitch, yaw};

@@ -35,7 +35,7 @@ Eigen::Matrix3d RandomRotation(RandomGenerator* rng);
 Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
 
 /// Roll-pitch-yaw angles (radians) of R, the inverse of RotationFromRpy (pitch in
-/// [-pi/2, pi/2]).
+/// [-pi/2, pi/2]). At pitch = +-pi/2 only yaw -+ roll is defined: roll is reported as 0.
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 
 /// Pose from a translation (m) and roll-pitch-yaw angles (rad).

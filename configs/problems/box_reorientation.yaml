@@ -5,8 +5,10 @@
 # finger base, 5 mm below the box centre; the centre is 8.5 cm above the palm. The distal
 # links then point inwards and about 24 deg upwards, i.e. within 24 deg of the inward face
 # normal, inside the friction cone (mu = 0.8, half-angle 38.7 deg); the joint angles are
-# about -13/79 deg (east, west) and -8/75 deg (north, south), inside the limits. Two pairs of
-# opposing contacts on four side faces are force closure with mu = 0.8.
+# about -13/79 deg (east, west) and -8/75 deg (north, south), inside the limits; the links
+# keep 5.7 mm from the box outside the fingertip stretch. Two pairs of opposing contacts on
+# four side faces are force closure with mu = 0.8: eps_L1 (8 cone edges, rho = half the
+# box diagonal) is 0.334 at the start and 0.278 at the goal, computed with qhull.
 # At the goal the east and west fingertips are at the same world points, and the north and
 # south ones 5 mm closer to the centre (the box is 3 cm thick along y after its turn); in
 # the object frame the north and south fingers touch the box's z faces instead of its y faces.

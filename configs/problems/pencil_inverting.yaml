@@ -8,8 +8,10 @@
 # How the grasps were chosen. The north and west fingers press the north-west flat, the east
 # and south fingers the south-east flat, each at the point of the pencil axis nearest to its
 # finger base (3.5 cm from the centre): two opposing pinches 7 cm apart, force closure with
-# mu = 0.8. Each finger reaches its contact with an abduction of about 17 deg and both
-# flexions inside their limits.
+# mu = 0.8 (eps_L1 = 0.054 with 8 cone edges and rho = 8.8 cm, computed with qhull: small,
+# because torques about the pencil axis have only the 6 mm half-width as lever). Each finger reaches its contact with an abduction of about 14 deg and flexions of
+# about -13 and 67 deg, inside the limits; the links keep 3 mm from the pencil outside the
+# fingertip stretch and 6.7 mm from each other.
 # Goal: the start pose turned by pi about the horizontal axis (-1, 1, 0)/sqrt(2) (the flats'
 # normal), which reverses the pencil; the fingertips are at the same world points, so in the
 # object frame each finger holds the spot its neighbour held at the start.

@@ -4,9 +4,11 @@
 # equator, one on each side, facing their finger bases. With the sphere's centre 8.5 cm
 # above the palm, each finger reaches its contact with the proximal joint at about -25 deg
 # and the distal joint at about 96 deg (inside the limits [-30, 90] and [0, 110]), and the
-# distal link pushes along the inward surface normal (about 1.5 deg off it), so every contact
-# force lies well inside its friction cone (mu = 0.8, half-angle 38.7 deg). Four contacts
-# spread around the sphere, below the centre, are force closure with mu = 0.8.
+# distal link points along the inward surface normal (about 3 deg off it), well inside the
+# friction cone (mu = 0.8, half-angle 38.7 deg). The links keep 7 mm from the sphere outside
+# the last 1.5 cm of the distal link, and 4 cm from each other. Four contacts spread around
+# the sphere, below the centre, are force closure with mu = 0.8: the Ferrari-Canny eps_L1
+# of both grasps (8 cone edges, rho = radius) is 0.222, computed with qhull.
 # The goal pose is the start pose turned by pi about x, with the fingertips on the same world
 # points: in the object frame those are 20 degrees ABOVE the equator, on the other half of
 # the sphere, so the plan needs finger gaiting. Contacts are given as directions from the

@@ -65,6 +65,14 @@ TEST(Se3Test, RpyRoundTripAndUrdfConvention) {
                               rng.Uniform(-kPi, kPi));
     EXPECT_TRUE(RpyFromRotation(RotationFromRpy(rpy)).isApprox(rpy, 1e-10));
   }
+  // Gimbal lock: roll is reported as 0 and the rotation is reproduced.
+  for (double pitch : {kPi / 2, -kPi / 2}) {
+    const Eigen::Matrix3d R_lock = RotationFromRpy({0.3, pitch, 0.8});
+    const Eigen::Vector3d rpy = RpyFromRotation(R_lock);
+    EXPECT_EQ(rpy.x(), 0.0);
+    EXPECT_NEAR(rpy.y(), pitch, 1e-9);
+    EXPECT_TRUE(RotationFromRpy(rpy).isApprox(R_lock, 1e-9));
+  }
   // Roll about x first, then pitch about y, then yaw about z (fixed axes).
   const Eigen::Matrix3d R = RotationFromRpy({kPi / 2, 0, kPi / 2});
   EXPECT_TRUE((R * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
