@@ -21,6 +21,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   app.footer("Exit codes: 0 success, 1 failure (e.g. no plan found), 2 bad input, "
              "3 internal error.");
   AddInspectCommand(&app, out);
+  AddQualityCommand(&app, out, err);
 
   try {
     // CLI11 takes the arguments in reverse order.

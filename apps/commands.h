@@ -10,4 +10,7 @@ namespace dexplan::cli {
 /// Registers `dexplan inspect` on `app`; the callback writes to `out`.
 void AddInspectCommand(CLI::App* app, std::ostream& out);
 
+/// Registers `dexplan quality` on `app`; results go to `out`, progress and row errors to `err`.
+void AddQualityCommand(CLI::App* app, std::ostream& out, std::ostream& err);
+
 }  // namespace dexplan::cli

@@ -7,9 +7,15 @@ dexplan_add_library(bench
   PRIVATE_DEPS fmt::fmt)
 
 if(DEXPLAN_BUILD_BENCHMARKS)
-  add_executable(dexplan_micro_benchmarks micro/kinematics_benchmark.cc)
-  target_link_libraries(dexplan_micro_benchmarks PRIVATE dexplan::core benchmark::benchmark
-                                                         dexplan_compile_options)
-  target_compile_definitions(dexplan_micro_benchmarks PRIVATE
+  # One binary for every inner-loop benchmark; KDL is a benchmark-only peer for the IK.
+  add_executable(dexplan_micro
+    micro/geodesic_benchmark.cc
+    micro/grasp_benchmark.cc
+    micro/ik_benchmark.cc
+    micro/kinematics_benchmark.cc)
+  target_link_libraries(dexplan_micro PRIVATE dexplan::grasp benchmark::benchmark
+                                              ${orocos_kdl_LIBRARIES} dexplan_compile_options)
+  target_include_directories(dexplan_micro SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_compile_definitions(dexplan_micro PRIVATE
     DEXPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

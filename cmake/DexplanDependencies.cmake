@@ -13,6 +13,8 @@ find_package(nlohmann_json 3 REQUIRED)    # target: nlohmann_json::nlohmann_json
 # -std=c++14, so use the CMake variables instead of pkg-config.
 find_package(ompl REQUIRED)               # variables: OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
 
+find_package(Qhull REQUIRED)             # target: Qhull::qhull_r (reentrant qhull)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # Ipopt 3.11 ships only ipopt.pc
 
@@ -35,4 +37,6 @@ if(DEXPLAN_BUILD_TESTS)
 endif()
 if(DEXPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)        # target: benchmark::benchmark
+  # KDL's IK solvers are the benchmarks' peer for dexplan's finger IK (benchmark-only).
+  find_package(orocos_kdl REQUIRED)       # variables: orocos_kdl_INCLUDE_DIRS, _LIBRARIES
 endif()

@@ -148,7 +148,9 @@ HandModel LoadHand(const ConfigNode& node);
 /// Loads a hand from a URDF file. `fingers` gives, per finger, its name, the URDF link that
 /// carries the fingertip and the tip offset in that link's frame; the chain of each finger
 /// runs from `root_link` (empty: the URDF root) to its tip link. Revolute joints become
-/// finger joints, fixed joints are folded into the next joint origin, cylinders and spheres
+/// finger joints; fixed joints fold into the finger base (before the first revolute joint),
+/// into the next joint origin (between two), or into the tip point and capsules (after the
+/// last); cylinders and spheres
 /// become capsules; the root link's box collision (if any) becomes the palm.
 struct UrdfFingerSpec {
   std::string name;

@@ -3,5 +3,9 @@
 dexplan_add_library(grasp
   SOURCES
     contact_model.cc
+    force_closure.cc
+    grasp_io.cc
+    quality.cc
+    wrench.cc
   PUBLIC_DEPS dexplan::solvers
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS fmt::fmt Qhull::qhull_r nlohmann_json::nlohmann_json)

@@ -20,6 +20,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # benchmark-only peer: KDL's IK solvers, measured beside dexplan's
+  liborocos-kdl-dev
 )
 
 if [ "$(id -u)" -eq 0 ]; then

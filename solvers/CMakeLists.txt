@@ -3,6 +3,12 @@
 # CHOLMOD-based geodesics. Depends only on core.
 dexplan_add_library(solvers
   SOURCES
+    dense_lp.cc
+    finger_ik.cc
+    gs_projection.cc
+    heat_geodesic.cc
+    ipopt_finger_ik.cc
     solver_status.cc
+    surface_path.cc
   PUBLIC_DEPS dexplan::core
   PRIVATE_DEPS PkgConfig::IPOPT dexplan_cholmod)

@@ -24,18 +24,37 @@ dexplan_add_tests(dexplan_core_tests
     core/se3_test.cc
   DEPS dexplan::core fmt::fmt)
 
+dexplan_add_tests(dexplan_solvers_tests
+  SOURCES
+    solvers/dense_lp_test.cc
+    solvers/finger_ik_test.cc
+    solvers/gs_projection_test.cc
+    solvers/heat_geodesic_test.cc
+    solvers/ipopt_finger_ik_test.cc
+    solvers/solver_status_test.cc
+    solvers/surface_path_test.cc
+  DEPS dexplan::solvers fmt::fmt)
+
+dexplan_add_tests(dexplan_grasp_tests
+  SOURCES
+    grasp/contact_model_test.cc
+    grasp/force_closure_test.cc
+    grasp/grasp_io_test.cc
+    grasp/quality_test.cc
+    grasp/wrench_test.cc
+  DEPS dexplan::grasp PkgConfig::IPOPT Qhull::qhull_r fmt::fmt)
+
 dexplan_add_tests(dexplan_module_tests
   SOURCES
     bench/run_list_test.cc
-    grasp/contact_model_test.cc
     planning/planner_status_test.cc
-    solvers/solver_status_test.cc
   DEPS dexplan::bench)
 
 dexplan_add_tests(dexplan_cli_tests
   SOURCES
     apps/cli_test.cc
-  DEPS dexplan::cli)
+    apps/quality_command_test.cc
+  DEPS dexplan::cli nlohmann_json::nlohmann_json)
 
 # The real executable, end to end.
 add_test(NAME dexplan_version COMMAND dexplan --version)

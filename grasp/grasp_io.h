@@ -1,0 +1,3 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// PLACEHOLDER: to be written (issue 3, B).
+#pragma once
