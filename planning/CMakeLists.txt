@@ -2,6 +2,7 @@
 # Validity checks, local paths, the manipulation graph and the planners.
 dexplan_add_library(planning
   SOURCES
+    collision.cc
     planner_status.cc
   PUBLIC_DEPS dexplan::grasp
   PRIVATE_DEPS fcl dexplan_ompl nlohmann_json::nlohmann_json)

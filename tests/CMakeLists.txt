@@ -44,10 +44,15 @@ dexplan_add_tests(dexplan_grasp_tests
     grasp/wrench_test.cc
   DEPS dexplan::grasp PkgConfig::IPOPT Qhull::qhull_r fmt::fmt)
 
-dexplan_add_tests(dexplan_module_tests
+dexplan_add_tests(dexplan_planning_tests
+  SOURCES
+    planning/collision_test.cc
+    planning/planner_status_test.cc
+  DEPS dexplan::planning fmt::fmt)
+
+dexplan_add_tests(dexplan_bench_tests
   SOURCES
     bench/run_list_test.cc
-    planning/planner_status_test.cc
   DEPS dexplan::bench)
 
 dexplan_add_tests(dexplan_cli_tests

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/hand_model.h"
+#include "core/object_model.h"
+
+namespace dexplan {
+
+/// What a collision body is: the palm box, the object mesh, or capsule `capsule` of finger
+/// `finger` (an index into FingerModel::capsules).
+struct BodyId {
+  enum class Type { kPalm, kObject, kLink };
+  Type type = Type::kPalm;
+  int finger = -1;
+  int capsule = -1;
+
+  bool operator==(const BodyId&) const = default;
+};
+
+/// Human-readable name of a body: `palm`, `object`, `east link 2` (link = the capsule's link
+/// index in its finger).
+std::string DescribeBody(const HandModel& hand, const BodyId& body);
+
+/// Outcome of a collision query: the first colliding pair found, if any.
+struct CollisionReport {
+  bool in_collision = false;
+  BodyId a;  ///< valid when in_collision
+  BodyId b;
+};
+
+/// Smallest distance over the checked pairs, with the pair and its nearest points (W).
+/// Negative when bodies penetrate (FCL's signed distance estimate).
+struct DistanceReport {
+  double distance = 0.0;  ///< m
+  BodyId a;
+  BodyId b;
+  Eigen::Vector3d p_Wa = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_Wb = Eigen::Vector3d::Zero();
+};
+
+/// Work counters of a CollisionWorld, for benchmarks and planner statistics.
+struct CollisionStats {
+  std::int64_t queries = 0;     ///< CheckCollision / CheckFinger / MinimumDistance calls
+  std::int64_t pair_tests = 0;  ///< narrow-phase pair tests that passed the AABB cull
+};
+
+/// The collision world of one hand and one object (FCL): the palm box, every link capsule of
+/// the hand model, and the object as an FCL BVH (OBBRSS) of its mesh.
+///
+/// Pairs checked: every link against the object, links against links of other fingers, links
+/// against the palm (except the links of joint 0, which are mounted on the palm), and the
+/// object against the palm. A grasping fingertip touches the object by definition, so for a
+/// finger marked grasping, only the stretch of its distal link within `tip_length` of the
+/// fingertip (FingerModel::tip_length, measured along the capsule axis, plus the capsule
+/// radius) is excluded from the object check; the rest of that finger is checked as usual.
+/// Links of one finger are not checked against each other.
+///
+/// Usage: SetObjectPose(), SetFinger() for every finger, then query. Queries do not allocate.
+class CollisionWorld {
+ public:
+  CollisionWorld(const HandModel& hand, const ObjectModel& object);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  /// Places the object: X_WO is the object frame in the world.
+  void SetObjectPose(const Eigen::Isometry3d& X_WO);
+  /// Places a finger's capsules from its kinematics; `grasping` excludes its tip stretch
+  /// from the object check.
+  void SetFinger(int finger, const FingerData& data, bool grasping);
+
+  /// All pairs; stops at the first collision.
+  CollisionReport CheckCollision();
+  /// Only the pairs that involve finger `finger` (its links against the object, the palm and
+  /// the other fingers): the check of a finger moving alone during a regrasp.
+  CollisionReport CheckFinger(int finger);
+  /// Smallest signed distance over all pairs (clearance).
+  DistanceReport MinimumDistance();
+  /// Smallest distance between finger `finger`'s links and the object, with the tip stretch
+  /// excluded if the finger is grasping.
+  DistanceReport FingerObjectDistance(int finger);
+
+  const CollisionStats& stats() const { return stats_; }
+  void ResetStats() { stats_ = {}; }
+  const HandModel& hand() const { return *hand_; }
+
+ private:
+  struct Impl;
+  const HandModel* hand_;
+  std::unique_ptr<Impl> impl_;
+  CollisionStats stats_;
+};
+
+}  // namespace dexplan
