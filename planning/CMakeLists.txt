@@ -3,6 +3,7 @@
 dexplan_add_library(planning
   SOURCES
     collision.cc
+    finger_motion.cc
     planner_status.cc
   PUBLIC_DEPS dexplan::grasp
   PRIVATE_DEPS fcl dexplan_ompl nlohmann_json::nlohmann_json)
