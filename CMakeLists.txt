@@ -29,6 +29,19 @@ add_subdirectory(bench)
 add_subdirectory(apps)
 add_subdirectory(examples)
 
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h
+        DESTINATION ${DEXPLAN_INSTALL_INCLUDEDIR}/core)
+install(TARGETS dexplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT dexplanTargets NAMESPACE dexplan:: DESTINATION ${DEXPLAN_INSTALL_CMAKEDIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/dexplanConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dexplanConfig.cmake INSTALL_DESTINATION ${DEXPLAN_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dexplanConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dexplanConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/dexplanConfigVersion.cmake
+        DESTINATION ${DEXPLAN_INSTALL_CMAKEDIR})
+
 if(DEXPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -32,6 +32,10 @@ add_library(dexplan_ompl INTERFACE)
 target_include_directories(dexplan_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(dexplan_ompl INTERFACE ${OMPL_LIBRARIES})
 
+# The static libraries' private dependencies are link dependencies of their users: export
+# the wrappers too (cmake/dexplanConfig.cmake.in finds the rest).
+install(TARGETS dexplan_cholmod dexplan_urdfdom dexplan_ompl EXPORT dexplanTargets)
+
 if(DEXPLAN_BUILD_TESTS)
   find_package(GTest REQUIRED)            # targets: GTest::gtest, GTest::gtest_main
 endif()

@@ -12,15 +12,30 @@ if(DEXPLAN_SANITIZE)
   target_link_options(dexplan_compile_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Adds a dexplan library from one folder: target dexplan_<name>, alias dexplan::<name>.
+include(GNUInstallDirs)
+set(DEXPLAN_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/dexplan)
+set(DEXPLAN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dexplan)
+install(TARGETS dexplan_compile_options EXPORT dexplanTargets)
+
+# Adds a dexplan library from one folder: target dexplan_<name>, alias dexplan::<name>, the
+# same name once installed (find_package(dexplan) then dexplan::<name>). Its headers install
+# to include/dexplan/<folder>/, so `#include "core/problem.h"` works in both trees.
 function(dexplan_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(dexplan_${name} ${ARG_SOURCES})
   add_library(dexplan::${name} ALIAS dexplan_${name})
+  set_target_properties(dexplan_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(dexplan_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${DEXPLAN_INSTALL_INCLUDEDIR}>)
   target_link_libraries(dexplan_${name}
     PUBLIC ${ARG_PUBLIC_DEPS}
     PRIVATE dexplan_compile_options ${ARG_PRIVATE_DEPS})
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  install(TARGETS dexplan_${name} EXPORT dexplanTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${DEXPLAN_INSTALL_INCLUDEDIR}/${folder}
+          FILES_MATCHING PATTERN "*.h" PATTERN "micro" EXCLUDE)
 endfunction()

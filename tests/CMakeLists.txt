@@ -75,3 +75,9 @@ set_tests_properties(dexplan_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
 add_test(NAME kinematics_example
          COMMAND kinematics_example ${PROJECT_SOURCE_DIR}/configs/problems/box_reorientation.yaml)
 set_tests_properties(kinematics_example PROPERTIES PASS_REGULAR_EXPRESSION "radial point along")
+# cmake --install, then a separate project builds against the installed package.
+add_test(NAME install_and_find_package
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_find_package PROPERTIES PASS_REGULAR_EXPRESSION "radial point along"
+                     TIMEOUT 300)

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# Installs the build tree into a temporary prefix, builds examples/consumer against it with
+# find_package(dexplan), and runs the result. Usage: install_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+test -f "$work/prefix/include/dexplan/core/problem.h"
+test -f "$work/prefix/include/dexplan/core/version.h"
+test -f "$work/prefix/lib/cmake/dexplan/dexplanConfig.cmake"
+cmake -S "$src/examples/consumer" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
+cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+"$work/build/kinematics_example" "$src/configs/problems/sphere_reorientation.yaml"
