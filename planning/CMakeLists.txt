@@ -3,7 +3,9 @@
 dexplan_add_library(planning
   SOURCES
     collision.cc
+    configuration.cc
     finger_motion.cc
+    validity.cc
     planner_status.cc
   PUBLIC_DEPS dexplan::grasp
   PRIVATE_DEPS fcl dexplan_ompl nlohmann_json::nlohmann_json)

@@ -49,6 +49,7 @@ dexplan_add_tests(dexplan_planning_tests
     planning/collision_test.cc
     planning/finger_motion_test.cc
     planning/planner_status_test.cc
+    planning/validity_test.cc
   DEPS dexplan::planning fmt::fmt)
 
 dexplan_add_tests(dexplan_bench_tests

@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/validity.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/errors.h"
+
+namespace dexplan {
+
+void ValidityOptions::Validate(const std::string& where) const {
+  contact.Validate(where + ".contact");
+  force_closure.Validate(where + ".force_closure");
+  ik.Validate();
+  if (!(ik_tolerance > 0.0) || !std::isfinite(ik_tolerance)) {
+    throw InputError(fmt::format("{}: ik_tolerance: expected a positive distance (m)", where));
+  }
+  if (!(max_approach_angle > 0.0) || max_approach_angle > std::numbers::pi + 1e-12) {
+    throw InputError(
+        fmt::format("{}: max_approach_angle: expected an angle in (0, pi] (rad)", where));
+  }
+}
+
+std::string_view ToString(ValidityFailure failure) {
+  switch (failure) {
+    case ValidityFailure::kNone:
+      return "none";
+    case ValidityFailure::kIk:
+      return "ik";
+    case ValidityFailure::kJointLimits:
+      return "limits";
+    case ValidityFailure::kApproach:
+      return "approach";
+    case ValidityFailure::kForceClosure:
+      return "force_closure";
+    case ValidityFailure::kCollision:
+      return "collision";
+  }
+  return "unknown";
+}
+
+std::string ValidityReport::Describe(const HandModel& hand) const {
+  const auto finger_name = [&] {
+    return finger >= 0 && finger < hand.num_fingers() ? hand.finger(finger).name
+                                                      : std::string("?");
+  };
+  switch (failure) {
+    case ValidityFailure::kNone:
+      return "valid";
+    case ValidityFailure::kIk:
+      return fmt::format("ik: {} cannot reach its contact (closest {:.3g} mm)", finger_name(),
+                         residual * 1e3);
+    case ValidityFailure::kJointLimits:
+      return fmt::format("limits: {} is outside its joint limits", finger_name());
+    case ValidityFailure::kApproach:
+      return fmt::format("approach: {} reaches its contact from inside the object",
+                         finger_name());
+    case ValidityFailure::kForceClosure:
+      return fmt::format("force_closure: the grasp is not force closure (d* = {:.3g})", d_star);
+    case ValidityFailure::kCollision:
+      return fmt::format("collision: {} / {}", DescribeBody(hand, a), DescribeBody(hand, b));
+  }
+  return "unknown";
+}
+
+ValidityChecker::ValidityChecker(const HandModel& hand, const ObjectModel& object,
+                                 const ValidityOptions& options)
+    : hand_(&hand),
+      object_(&object),
+      options_(options),
+      fc_workspace_(hand.num_fingers() * PrimitiveWrenchesPerContact(options.contact),
+                    options.force_closure),
+      wrench_scale_(WrenchScale::FromObject(object)),
+      world_(hand, object),
+      data_(hand) {
+  options_.Validate("validity");
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    if (options_.ik_fallback) {
+      ik_.push_back(std::make_unique<CombinedFingerIk>(hand, f, options_.ik));
+    } else {
+      ik_.push_back(std::make_unique<FastFingerIk>(hand, f, options_.ik));
+    }
+  }
+  contact_buffer_.reserve(hand.num_fingers());
+}
+
+ValidityChecker::~ValidityChecker() = default;
+
+ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, int finger) {
+  DEXPLAN_DEMAND(config->contacts[finger].has_value());
+  ValidityReport report;
+  const SurfacePoint& contact = *config->contacts[finger];
+  const Eigen::Vector3d p_WC = config->X_WO * contact.p_OS;
+  ++counters_.ik_solves;
+  const FingerIkResult ik = ik_[finger]->Solve(p_WC, config->q[finger]);
+  config->q[finger] = ik.q;
+  if (ik.residual > options_.ik_tolerance || !hand_->WithinLimits(finger, ik.q, 1e-9)) {
+    report.failure = ValidityFailure::kIk;
+    report.finger = finger;
+    report.residual = ik.residual;
+    return report;
+  }
+  if (options_.max_approach_angle < std::numbers::pi) {
+    FingerData& data = data_.fingers[finger];
+    UpdateFingerKinematics(*hand_, finger, ik.q, &data);
+    const int last = data.num_joints - 1;
+    const Eigen::Vector3d link = data.p_WT - data.p_WJ[last];
+    const Eigen::Vector3d n_W_inward = -(config->X_WO.linear() * contact.n_O);
+    const double norm = link.norm();
+    // A zero-length distal stretch gives no direction: nothing to check.
+    if (norm > 1e-12 &&
+        link.dot(n_W_inward) < norm * std::cos(options_.max_approach_angle)) {
+      report.failure = ValidityFailure::kApproach;
+      report.finger = finger;
+    }
+  }
+  return report;
+}
+
+ValidityReport ValidityChecker::CheckForceClosure(const std::vector<SurfacePoint>& contacts) {
+  contact_buffer_.clear();
+  for (const SurfacePoint& c : contacts) contact_buffer_.push_back({c.p_OS, -c.n_O});
+  ++counters_.fc_tests;
+  const ForceClosureResult fc =
+      TestForceClosure(contact_buffer_, options_.contact, wrench_scale_, &fc_workspace_);
+  ValidityReport report;
+  report.d_star = fc.d_star;
+  if (!fc.force_closure) report.failure = ValidityFailure::kForceClosure;
+  return report;
+}
+
+ValidityReport ValidityChecker::CheckForceClosure(const ManipulationConfiguration& config) {
+  contact_buffer_.clear();
+  for (const auto& c : config.contacts) {
+    if (c) contact_buffer_.push_back({c->p_OS, -c->n_O});
+  }
+  ++counters_.fc_tests;
+  const ForceClosureResult fc =
+      TestForceClosure(contact_buffer_, options_.contact, wrench_scale_, &fc_workspace_);
+  ValidityReport report;
+  report.d_star = fc.d_star;
+  if (!fc.force_closure) report.failure = ValidityFailure::kForceClosure;
+  return report;
+}
+
+void ValidityChecker::PlaceInWorld(const ManipulationConfiguration& config) {
+  world_.SetObjectPose(config.X_WO);
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    UpdateFingerKinematics(*hand_, f, config.q[f], &data_.fingers[f]);
+    world_.SetFinger(f, data_.fingers[f], config.grasping(f));
+  }
+}
+
+ValidityReport ValidityChecker::CheckCollision(const ManipulationConfiguration& config) {
+  PlaceInWorld(config);
+  ++counters_.collision_checks;
+  const CollisionReport collision = world_.CheckCollision();
+  ValidityReport report;
+  if (collision.in_collision) {
+    report.failure = ValidityFailure::kCollision;
+    report.a = collision.a;
+    report.b = collision.b;
+  }
+  return report;
+}
+
+ValidityReport ValidityChecker::CheckFingerCollision(const ManipulationConfiguration& config,
+                                                     int finger) {
+  PlaceInWorld(config);
+  ++counters_.collision_checks;
+  const CollisionReport collision = world_.CheckFinger(finger);
+  ValidityReport report;
+  if (collision.in_collision) {
+    report.failure = ValidityFailure::kCollision;
+    report.a = collision.a;
+    report.b = collision.b;
+  }
+  return report;
+}
+
+ValidityReport ValidityChecker::Check(ManipulationConfiguration* config) {
+  DEXPLAN_DEMAND(config->num_fingers() == hand_->num_fingers());
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    if (config->grasping(f)) {
+      const ValidityReport ik = SolveFinger(config, f);
+      if (!ik.valid()) return ik;
+    } else if (!hand_->WithinLimits(f, config->q[f], 1e-9)) {
+      ValidityReport report;
+      report.failure = ValidityFailure::kJointLimits;
+      report.finger = f;
+      return report;
+    }
+  }
+  const ValidityReport fc = CheckForceClosure(*config);
+  if (!fc.valid()) return fc;
+  ValidityReport collision = CheckCollision(*config);
+  collision.d_star = fc.d_star;
+  return collision;
+}
+
+}  // namespace dexplan

@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/hand_model.h"
+#include "core/object_model.h"
+#include "grasp/contact_model.h"
+#include "grasp/force_closure.h"
+#include "planning/collision.h"
+#include "planning/configuration.h"
+#include "solvers/finger_ik.h"
+
+namespace dexplan {
+
+/// Options of the validity check of one configuration.
+struct ValidityOptions {
+  /// Contact model of the force-closure test (point contact with friction, mu = 0.8, 8 cone
+  /// edges: the seed paper's).
+  ContactModelOptions contact;
+  ForceClosureOptions force_closure;
+  FingerIkOptions ik;
+  /// Largest accepted fingertip-to-contact distance (m) after IK.
+  double ik_tolerance = 1e-6;
+  /// Use the Ipopt fallback when the fast IK fails (slower, more robust).
+  bool ik_fallback = true;
+  /// A grasping finger must reach its contact from outside the object: the angle between
+  /// its distal link (from the last joint to the tip) and the inward surface normal must be
+  /// below this (rad, in (0, pi]). The collision check ignores the fingertip stretch, so
+  /// without this a thin object could be touched from its far side through itself. pi
+  /// disables the check.
+  double max_approach_angle = 1.5707963267948966;
+
+  /// Throws InputError naming `where` if a field is out of range.
+  void Validate(const std::string& where) const;
+};
+
+/// Which check of a configuration failed.
+enum class ValidityFailure {
+  kNone,          ///< valid
+  kIk,            ///< a grasping fingertip cannot reach its contact within the joint limits
+  kJointLimits,   ///< a free finger's joints are outside their limits
+  kApproach,      ///< a grasping finger reaches its contact from inside the object
+  kForceClosure,  ///< the grasping contacts are not force closure
+  kCollision,     ///< two bodies collide (a, b say which)
+};
+
+/// Stable name of a failure (`none`, `ik`, `limits`, `approach`, `force_closure`,
+/// `collision`).
+std::string_view ToString(ValidityFailure failure);
+
+/// Outcome of a validity check, with enough detail to say why a configuration failed.
+struct ValidityReport {
+  ValidityFailure failure = ValidityFailure::kNone;
+  int finger = -1;       ///< kIk, kJointLimits, kApproach: which finger
+  BodyId a;              ///< kCollision: the pair
+  BodyId b;
+  double residual = 0;   ///< kIk: closest reachable distance (m)
+  double d_star = 0;     ///< force-closure LP margin of the grasp (when tested)
+
+  bool valid() const { return failure == ValidityFailure::kNone; }
+  /// One line such as `collision: east link 2 / object` or `ik: north (residual 3.1 mm)`.
+  std::string Describe(const HandModel& hand) const;
+};
+
+/// Validity of configurations in GS_k^I (seed paper §II): IK of every grasping finger within
+/// its limits, the approach side of every grasping finger, force closure of the grasping
+/// contacts, no collision (free fingers with their tips, grasping fingers without their tip
+/// stretch), free fingers within their limits. Checks run cheapest-first and stop at the
+/// first failure. One checker per thread (it holds IK solvers and workspaces).
+class ValidityChecker {
+ public:
+  /// Throws InputError if the options are invalid. The hand and object must outlive it.
+  ValidityChecker(const HandModel& hand, const ObjectModel& object,
+                  const ValidityOptions& options = {});
+  ~ValidityChecker();
+
+  /// The full check. Solves IK of every grasping finger, warm-started from config->q, and
+  /// writes the solutions into config->q.
+  ValidityReport Check(ManipulationConfiguration* config);
+
+  /// IK of one grasping finger (warm-started from config->q[finger], written back), with the
+  /// approach check. Precondition: the finger grasps in `config`.
+  ValidityReport SolveFinger(ManipulationConfiguration* config, int finger);
+  /// Force closure of the grasping contacts of `config` (depends only on the contacts).
+  ValidityReport CheckForceClosure(const ManipulationConfiguration& config);
+  /// Force closure of an explicit set of contacts (object frame, outward normals).
+  ValidityReport CheckForceClosure(const std::vector<SurfacePoint>& contacts);
+  /// Collision of the whole configuration (joints as given).
+  ValidityReport CheckCollision(const ManipulationConfiguration& config);
+  /// Collision of finger `finger` alone against everything else (joints as given).
+  ValidityReport CheckFingerCollision(const ManipulationConfiguration& config, int finger);
+
+  const HandModel& hand() const { return *hand_; }
+  const ObjectModel& object() const { return *object_; }
+  const ValidityOptions& options() const { return options_; }
+  CollisionWorld& collision_world() { return world_; }
+  /// Work done so far (IK solves, force-closure tests, collision checks).
+  const PlanningCounters& counters() const { return counters_; }
+  void ResetCounters() { counters_ = {}; }
+
+ private:
+  void PlaceInWorld(const ManipulationConfiguration& config);
+
+  const HandModel* hand_;
+  const ObjectModel* object_;
+  ValidityOptions options_;
+  std::vector<std::unique_ptr<FingerIkSolver>> ik_;
+  ForceClosureWorkspace fc_workspace_;
+  WrenchScale wrench_scale_;
+  CollisionWorld world_;
+  HandData data_;
+  std::vector<PointContact> contact_buffer_;
+  PlanningCounters counters_;
+};
+
+}  // namespace dexplan
