@@ -1,2 +1,115 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 3, B).
+#include "grasp/force_closure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <fmt/format.h>
+
+#include "core/errors.h"
+
+namespace dexplan {
+namespace {
+
+constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
+
+void RequireUnitInterval(double value, const char* field, const std::string& where) {
+  if (!std::isfinite(value) || value <= 0.0 || value >= 1.0) {
+    throw InputError(
+        fmt::format("{}: {}: expected a finite number in (0, 1), got {}", where, field, value));
+  }
+}
+
+}  // namespace
+
+void ForceClosureOptions::Validate(const std::string& where) const {
+  RequireUnitInterval(margin_tolerance, "margin_tolerance", where);
+  RequireUnitInterval(rank_tolerance, "rank_tolerance", where);
+  lp.Validate(where + ".lp");
+}
+
+ForceClosureWorkspace::ForceClosureWorkspace(int max_wrenches, ForceClosureOptions options)
+    : options_(options), lp_(6, std::max(max_wrenches, 1), options.lp) {
+  if (max_wrenches < 1) {
+    throw InputError(
+        fmt::format("ForceClosureWorkspace: max_wrenches: expected >= 1, got {}", max_wrenches));
+  }
+  options_.Validate();
+  W_.setZero(6, max_wrenches);
+  A_.setZero(6, max_wrenches);
+  b_.setZero(6);
+  c_.setOnes(max_wrenches);
+}
+
+void ForceClosureWorkspace::Reserve(int num_wrenches) {
+  if (num_wrenches <= lp_.max_cols()) return;
+  // Growing allocates; it happens once per larger size, never in a steady loop.
+  W_.conservativeResize(6, num_wrenches);
+  A_.resize(6, num_wrenches);
+  c_.setOnes(num_wrenches);
+  lp_ = DenseLpSolver(6, num_wrenches, options_.lp);
+}
+
+int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
+  if (W.cols() == 0) return 0;
+  Eigen::Matrix<double, 6, 6> gram;
+  // lazyProduct: a coefficient-wise 6 x 6 product; the GEMM path costs more at this size.
+  gram.noalias() = W.lazyProduct(W.transpose());
+  // Diagonally pivoted LDL^T of the Gram matrix: its pivots reveal the rank of a positive
+  // semidefinite matrix, and it costs ~0.2 us where SelfAdjointEigenSolver costs ~2 us (measured,
+  // BM_WrenchRank_4x8), which was 40 % of the whole force-closure test.
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(gram);
+  const Eigen::Matrix<double, 6, 1> pivots = ldlt.vectorD().cwiseAbs();
+  const double largest = pivots.maxCoeff();
+  if (!(largest > 0.0)) return 0;
+  const double threshold = rank_tolerance * rank_tolerance * largest;
+  int rank = 0;
+  for (int i = 0; i < 6; ++i) rank += pivots(i) > threshold ? 1 : 0;
+  return rank;
+}
+
+ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
+                                    ForceClosureWorkspace* workspace) {
+  ForceClosureResult result;
+  const int n = static_cast<int>(W.cols());
+  result.num_wrenches = n;
+  result.d_star = kMinusInfinity;
+  if (n == 0) {
+    result.status = SolverStatus::kInfeasible;
+    return result;
+  }
+  if (!W.allFinite()) {
+    result.status = SolverStatus::kNumericalFailure;
+    return result;
+  }
+  workspace->Reserve(n);
+  const ForceClosureOptions& options = workspace->options_;
+  result.rank = WrenchRank(W, options.rank_tolerance);
+
+  // λ = μ + d 1 with μ >= 0; 1'λ = 1 gives d = (1 - 1'μ)/N, and W λ = 0 becomes
+  // (W - w̄ 1') μ = -w̄. Maximising d is minimising 1'μ.
+  const Eigen::Matrix<double, 6, 1> mean = W.rowwise().mean();
+  auto A = workspace->A_.leftCols(n);
+  A = W.colwise() - mean;
+  workspace->b_ = -mean;
+  const DenseLpResult lp = workspace->lp_.Solve(A, workspace->b_, workspace->c_.head(n));
+  result.status = lp.status;
+  result.lp_iterations = lp.iterations;
+  if (lp.status != SolverStatus::kSuccess) return result;
+  result.d_star = (1.0 - lp.objective) / n;
+  result.force_closure = result.rank == 6 && result.d_star > options.margin_tolerance;
+  return result;
+}
+
+ForceClosureResult TestForceClosure(std::span<const PointContact> contacts,
+                                    const ContactModelOptions& model, const WrenchScale& scale,
+                                    ForceClosureWorkspace* workspace) {
+  const int n = static_cast<int>(contacts.size()) * PrimitiveWrenchesPerContact(model);
+  workspace->Reserve(n);
+  ComputePrimitiveWrenches(contacts, model, scale, &workspace->W_);
+  return TestForceClosure(workspace->W_.leftCols(n), workspace);
+}
+
+}  // namespace dexplan

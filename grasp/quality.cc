@@ -1,2 +1,203 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 3, B).
+#include "grasp/quality.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <vector>
+
+#include <fmt/format.h>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include "core/errors.h"
+
+namespace dexplan {
+namespace {
+
+// qhull writes its messages to a FILE*; an in-memory stream keeps them off the terminal
+// and lets the caller see them.
+class MemoryFile {
+ public:
+  MemoryFile() : file_(open_memstream(&buffer_, &size_)) {}
+  ~MemoryFile() {
+    if (file_ != nullptr) std::fclose(file_);
+    std::free(buffer_);
+  }
+  MemoryFile(const MemoryFile&) = delete;
+  MemoryFile& operator=(const MemoryFile&) = delete;
+  FILE* get() const { return file_; }
+  std::string Text() {
+    if (file_ == nullptr) return "";
+    std::fflush(file_);
+    return buffer_ == nullptr ? std::string() : std::string(buffer_, size_);
+  }
+
+ private:
+  char* buffer_ = nullptr;
+  std::size_t size_ = 0;
+  FILE* file_ = nullptr;
+};
+
+std::string FirstLines(const std::string& text) {
+  // qhull's error report is long; its first line (QHnnnn ...) says what went wrong.
+  std::string out;
+  for (char ch : text) {
+    if (ch == '\n') {
+      if (!out.empty()) break;
+      continue;
+    }
+    out += ch;
+  }
+  return out.empty() ? "qhull failed" : out;
+}
+
+}  // namespace
+
+HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compute_volume) {
+  HullSummary summary;
+  const int n = static_cast<int>(points.cols());
+  if (n < 7) {
+    summary.message = fmt::format("qhull: {} points cannot span a 6-dimensional hull", n);
+    return summary;
+  }
+  if (!points.allFinite()) {
+    summary.message = "qhull: non-finite input";
+    return summary;
+  }
+  // qhull wants a mutable row-per-point array; a 6 x N column-major matrix is exactly that.
+  std::vector<coordT> coordinates(points.data(), points.data() + 6 * static_cast<std::size_t>(n));
+  if (points.outerStride() != 6) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 6; ++k) coordinates[6 * i + k] = points(k, i);
+    }
+  }
+  MemoryFile errors;
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, errors.get());
+  char flags[] = "qhull Qx Pp";
+  const int exit_code =
+      qh_new_qhull(qh, 6, n, coordinates.data(), False, flags, nullptr, errors.get());
+  if (exit_code == 0) {
+    double min_distance = std::numeric_limits<double>::infinity();
+    int count = 0;
+    facetT* facet;
+    FORALLfacets {
+      min_distance = std::min(min_distance, -facet->offset);
+      ++count;
+    }
+    summary.min_facet_distance = min_distance;
+    summary.num_facets = count;
+    if (compute_volume) {
+      qh_getarea(qh, qh->facet_list);
+      summary.volume = qh->totvol;
+    }
+    summary.status = SolverStatus::kSuccess;
+  } else {
+    summary.message = FirstLines(errors.Text());
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int current_long = 0;
+  int total_long = 0;
+  qh_memfreeshort(qh, &current_long, &total_long);
+  if (summary.status == SolverStatus::kSuccess &&
+      (!std::isfinite(summary.min_facet_distance) || !std::isfinite(summary.volume))) {
+    summary.status = SolverStatus::kNumericalFailure;
+    summary.message = "qhull: non-finite facet data";
+  }
+  return summary;
+}
+
+void QualityOptions::Validate(const std::string& where) const {
+  force_closure.Validate(where + ".force_closure");
+  if (max_minkowski_points < 1) {
+    throw InputError(fmt::format("{}: max_minkowski_points: expected >= 1, got {}", where,
+                                 max_minkowski_points));
+  }
+}
+
+QualityResult EvaluateGraspQuality(std::span<const PointContact> contacts,
+                                   const ContactModelOptions& model, const WrenchScale& scale,
+                                   const QualityOptions& options, const std::string& where) {
+  ValidateContacts(contacts, where);
+  model.Validate(where);
+  scale.Validate(where);
+  options.Validate(where + ": options");
+
+  QualityResult result;
+  result.rho = scale.rho;
+  const WrenchMatrix W = GraspWrenchMatrix(contacts, model, scale, where);
+  result.num_wrenches = static_cast<int>(W.cols());
+  ForceClosureWorkspace workspace(std::max<int>(1, static_cast<int>(W.cols())),
+                                  options.force_closure);
+  result.test = TestForceClosure(W, &workspace);
+  result.rank = result.test.rank;
+  if (result.test.status != SolverStatus::kSuccess &&
+      result.test.status != SolverStatus::kInfeasible) {
+    result.status = result.test.status;
+    result.message = fmt::format("force-closure LP: {}", ToString(result.test.status));
+    return result;
+  }
+  if (!result.test.force_closure) return result;
+
+  const HullSummary hull = ComputeHull(W, /*compute_volume=*/true);
+  if (hull.status != SolverStatus::kSuccess) {
+    result.status = hull.status;
+    result.message = hull.message;
+    return result;
+  }
+  result.force_closure = true;
+  result.d_star = result.test.d_star;
+  result.eps_l1 = std::max(0.0, hull.min_facet_distance);
+  result.volume = hull.volume;
+  result.num_facets = hull.num_facets;
+
+  if (!options.compute_eps_linf) {
+    result.message = "eps_linf not requested";
+    return result;
+  }
+  // Ferrari–Canny's L-infinity wrench space: each contact applies at most a unit normal
+  // force, so its set is conv({0} ∪ {w_ij}), and the space is the Minkowski sum of those
+  // sets: the hull of every sum that takes, from each contact, either nothing or one of its
+  // primitive wrenches, (N_i + 1)^k points, enumerated with an odometer over the choices.
+  const int k = static_cast<int>(contacts.size());
+  const int per_contact = PrimitiveWrenchesPerContact(model);
+  const int choices = per_contact + 1;
+  std::int64_t num_points = 1;
+  for (int i = 0; i < k && num_points <= options.max_minkowski_points; ++i) {
+    num_points *= choices;
+  }
+  if (num_points > options.max_minkowski_points) {
+    result.message = fmt::format(
+        "eps_linf not computed: {}^{} Minkowski points exceed max_minkowski_points = {}",
+        choices, k, options.max_minkowski_points);
+    return result;
+  }
+  WrenchMatrix sums(6, num_points);
+  std::vector<int> index(k, 0);
+  for (std::int64_t p = 0; p < num_points; ++p) {
+    Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i = 0; i < k; ++i) {
+      if (index[i] > 0) sum += W.col(i * per_contact + index[i] - 1);
+    }
+    sums.col(p) = sum;
+    for (int i = 0; i < k; ++i) {
+      if (++index[i] < choices) break;
+      index[i] = 0;
+    }
+  }
+  const HullSummary minkowski = ComputeHull(sums, /*compute_volume=*/false);
+  if (minkowski.status != SolverStatus::kSuccess) {
+    result.status = minkowski.status;
+    result.message = "eps_linf: " + minkowski.message;
+    return result;
+  }
+  result.eps_linf = std::max(0.0, minkowski.min_facet_distance);
+  result.eps_linf_computed = true;
+  return result;
+}
+
+}  // namespace dexplan
