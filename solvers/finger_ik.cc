@@ -1,2 +1,369 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 4, C).
+#include "solvers/finger_ik.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "solvers/ipopt_finger_ik.h"
+
+namespace dexplan {
+namespace {
+
+constexpr int kTaskDim = 3;
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFingerJoints, kMaxFingerJoints>;
+constexpr double kMinDamping = 1e-14;  // m², floor of the adapted damping
+// An accepted step that improves the residual by less than this fraction counts as a stall
+// (the iteration sits at a local minimum of the residual in the box).
+constexpr double kMinRelativeImprovement = 1e-7;
+
+void RequirePositiveFinite(double value, const char* name) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    throw InputError(fmt::format("FingerIkOptions: {}: expected a finite number > 0, got {}",
+                                 name, value));
+  }
+}
+
+void RequirePositive(int value, const char* name, int min_value) {
+  if (value < min_value) {
+    throw InputError(fmt::format("FingerIkOptions: {}: expected an integer >= {}, got {}", name,
+                                 min_value, value));
+  }
+}
+
+// Radical inverse of `index` in `base`: the Halton sequence's coordinate.
+double RadicalInverse(int index, int base) {
+  double result = 0.0;
+  double f = 1.0 / base;
+  for (int i = index; i > 0; i /= base) {
+    result += f * (i % base);
+    f /= base;
+  }
+  return result;
+}
+
+void ClampToBox(const FingerJointVector& lower, const FingerJointVector& upper,
+                FingerJointVector* q) {
+  *q = q->cwiseMax(lower).cwiseMin(upper);
+}
+
+// One bounded damped-least-squares step: minimises |J dq − e|² + λ|dq|² with joints that
+// press against a limit (or whose step would cross it) held at that limit.
+void BoundedStep(const FingerJacobian& J, const Eigen::Vector3d& e, const FingerJointVector& q,
+                 const FingerJointVector& lower, const FingerJointVector& upper, double lambda,
+                 double max_step, FingerJointVector* dq) {
+  const int n = static_cast<int>(q.size());
+  std::array<bool, kMaxFingerJoints> is_free{};
+  const FingerJointVector gradient = J.transpose() * e;  // descent direction of |e|²
+  dq->setZero(n);
+  for (int k = 0; k < n; ++k) {
+    is_free[k] = !((q[k] <= lower[k] && gradient[k] < 0.0) ||
+                   (q[k] >= upper[k] && gradient[k] > 0.0));
+  }
+  FingerJacobian J_free(kTaskDim, n);
+  FingerJointVector step(n);
+  for (int pass = 0; pass <= n; ++pass) {
+    for (int k = 0; k < n; ++k) {
+      if (is_free[k]) {
+        J_free.col(k) = J.col(k);
+      } else {
+        J_free.col(k).setZero();
+      }
+    }
+    const Eigen::Vector3d rhs = e - J * (*dq);
+    int num_free = 0;
+    for (int k = 0; k < n; ++k) num_free += is_free[k] ? 1 : 0;
+    if (num_free <= kTaskDim) {
+      // At most as many free joints as task rows: joint-space normal equations (the
+      // task-space form would invert a rank-deficient J Jᵀ + λI and amplify rounding).
+      JointMatrix M = J_free.transpose() * J_free;
+      M.diagonal().array() += lambda;
+      step = M.ldlt().solve(J_free.transpose() * rhs);
+    } else {
+      const Eigen::Matrix3d A =
+          J_free * J_free.transpose() + lambda * Eigen::Matrix3d::Identity();
+      step.noalias() = J_free.transpose() * A.ldlt().solve(rhs);
+    }
+    bool violated = false;
+    for (int k = 0; k < n; ++k) {
+      if (!is_free[k]) continue;
+      if (q[k] + step[k] < lower[k]) {
+        (*dq)[k] = lower[k] - q[k];
+        is_free[k] = false;
+        violated = true;
+      } else if (q[k] + step[k] > upper[k]) {
+        (*dq)[k] = upper[k] - q[k];
+        is_free[k] = false;
+        violated = true;
+      } else {
+        (*dq)[k] = step[k];
+      }
+    }
+    if (!violated) break;
+  }
+  // Trust region: a long Newton step far from the target overshoots into another basin
+  // (e.g. from one joint limit to the opposite one); cap the largest joint move.
+  const double largest = dq->cwiseAbs().maxCoeff();
+  if (largest > max_step) *dq *= max_step / largest;
+}
+
+// The projection of d onto the null space of the Jacobian columns of the joints free to move
+// along d (joints at a limit that d pushes against are held).
+void NullSpaceStep(const FingerJacobian& J, const FingerJointVector& q,
+                   const FingerJointVector& lower, const FingerJointVector& upper,
+                   const FingerJointVector& d, FingerJointVector* step) {
+  const int n = static_cast<int>(q.size());
+  FingerJacobian J_free = J;
+  FingerJointVector d_free = d;
+  for (int k = 0; k < n; ++k) {
+    if ((q[k] <= lower[k] && d[k] < 0.0) || (q[k] >= upper[k] && d[k] > 0.0)) {
+      J_free.col(k).setZero();
+      d_free[k] = 0.0;
+    }
+  }
+  const Eigen::Matrix3d JJt = J_free * J_free.transpose();
+  const Eigen::Vector3d y = JJt.completeOrthogonalDecomposition().solve(J_free * d_free);
+  *step = d_free - J_free.transpose() * y;
+}
+
+}  // namespace
+
+void FingerIkOptions::Validate() const {
+  RequirePositiveFinite(tolerance, "tolerance");
+  RequirePositive(max_iterations, "max_iterations", 1);
+  RequirePositive(max_restarts, "max_restarts", 0);
+  RequirePositiveFinite(initial_damping, "initial_damping");
+  RequirePositiveFinite(max_damping, "max_damping");
+  if (max_damping < initial_damping) {
+    throw InputError(fmt::format(
+        "FingerIkOptions: max_damping: expected a value >= initial_damping ({}), got {}",
+        initial_damping, max_damping));
+  }
+  RequirePositiveFinite(max_step, "max_step");
+  if (!std::isfinite(descent_damping) || descent_damping < 0.0) {
+    throw InputError(fmt::format(
+        "FingerIkOptions: descent_damping: expected a finite number >= 0, got {}",
+        descent_damping));
+  }
+  RequirePositive(ipopt_max_iterations, "ipopt_max_iterations", 1);
+}
+
+FingerIkSolver::FingerIkSolver(const HandModel& hand, int finger, const FingerIkOptions& options)
+    : hand_(&hand), finger_(finger), options_(options) {
+  DEXPLAN_DEMAND(finger >= 0 && finger < hand.num_fingers());
+  options_.Validate();
+}
+
+FingerIkSolver::~FingerIkSolver() = default;
+
+FastFingerIk::FastFingerIk(const HandModel& hand, int finger, const FingerIkOptions& options)
+    : FingerIkSolver(hand, finger, options),
+      lower_(hand.LowerLimits(finger)),
+      upper_(hand.UpperLimits(finger)),
+      J_(kTaskDim, hand.num_joints(finger)) {
+  static constexpr std::array<int, kMaxFingerJoints> kPrimes = {2, 3, 5, 7, 11, 13, 17, 19};
+  const int n = hand.num_joints(finger);
+  restart_seeds_.reserve(options_.max_restarts);
+  for (int s = 1; s <= options_.max_restarts; ++s) {
+    FingerJointVector seed(n);
+    for (int k = 0; k < n; ++k) {
+      seed[k] = lower_[k] + RadicalInverse(s, kPrimes[k]) * (upper_[k] - lower_[k]);
+    }
+    restart_seeds_.push_back(seed);
+  }
+}
+
+FastFingerIk::Attempt FastFingerIk::Run(const Eigen::Vector3d& p_WT_target,
+                                        const FingerJointVector& q_ref, double damping_floor,
+                                        int max_iterations, FingerJointVector* q) {
+  const int n = static_cast<int>(q->size());
+  ClampToBox(lower_, upper_, q);
+  UpdateFingerKinematics(*hand_, finger_, *q, &data_);
+  Eigen::Vector3d e = p_WT_target - data_.p_WT;
+  double r = e.norm();
+  double lambda = std::max(options_.initial_damping, damping_floor);
+  FingerJointVector dq(n), q_trial(n);
+  int it = 0;
+  Attempt attempt{r, 0, false};
+  bool done = false;
+  for (; it < max_iterations && !done; ++it) {
+    if (r <= options_.tolerance) break;
+    FingertipJacobian(data_, &J_);
+    while (true) {
+      BoundedStep(J_, e, *q, lower_, upper_, lambda, options_.max_step, &dq);
+      q_trial = *q + dq;
+      ClampToBox(lower_, upper_, &q_trial);
+      UpdateFingerKinematics(*hand_, finger_, q_trial, &data_);
+      const Eigen::Vector3d e_trial = p_WT_target - data_.p_WT;
+      const double r_trial = e_trial.norm();
+      if (r_trial < r) {
+        const bool tiny = r - r_trial < kMinRelativeImprovement * r;
+        *q = q_trial;
+        e = e_trial;
+        r = r_trial;
+        lambda = std::max(lambda * 0.1, damping_floor);
+        if (tiny && r > options_.tolerance) {
+          attempt.stalled = true;  // crawling at a local minimum of the distance
+          done = true;
+        }
+        break;
+      }
+      lambda *= 10.0;
+      if (lambda > std::max(options_.max_damping, 1e3 * damping_floor)) {
+        // No step reduces the residual: a local minimum of the distance in the box.
+        UpdateFingerKinematics(*hand_, finger_, *q, &data_);
+        attempt.stalled = true;
+        done = true;
+        break;
+      }
+    }
+  }
+  attempt.residual = r;
+  attempt.iterations = it;
+  if (r <= options_.tolerance && n > kTaskDim) {
+    attempt.iterations += PolishRedundant(p_WT_target, q_ref, q, &attempt.residual);
+  }
+  return attempt;
+}
+
+int FastFingerIk::PolishRedundant(const Eigen::Vector3d& p_WT_target,
+                                  const FingerJointVector& q_ref, FingerJointVector* q,
+                                  double* residual) {
+  // Moves q towards q_ref in the null space of the task, restoring the task with a few
+  // Gauss–Newton steps after each move; a move is kept if the task holds and |q − q_ref|
+  // decreased (a backtracking search on the step length).
+  const int n = static_cast<int>(q->size());
+  FingerJointVector step(n), q_trial(n), dq(n);
+  double alpha = 1.0;
+  int iterations = 0;
+  for (int outer = 0; outer < options_.max_iterations && alpha > 1e-3; ++outer) {
+    UpdateFingerKinematics(*hand_, finger_, *q, &data_);
+    FingertipJacobian(data_, &J_);
+    NullSpaceStep(J_, *q, lower_, upper_, q_ref - *q, &step);
+    if (step.norm() < 1e-9) break;
+    q_trial = *q + alpha * step;
+    ClampToBox(lower_, upper_, &q_trial);
+    double r = 0.0;
+    for (int k = 0; k < 6; ++k, ++iterations) {
+      UpdateFingerKinematics(*hand_, finger_, q_trial, &data_);
+      const Eigen::Vector3d e = p_WT_target - data_.p_WT;
+      r = e.norm();
+      if (r <= options_.tolerance) break;
+      FingertipJacobian(data_, &J_);
+      BoundedStep(J_, e, q_trial, lower_, upper_, kMinDamping, options_.max_step, &dq);
+      q_trial += dq;
+      ClampToBox(lower_, upper_, &q_trial);
+    }
+    if (r <= options_.tolerance && (q_trial - q_ref).norm() < (*q - q_ref).norm()) {
+      *q = q_trial;
+      *residual = r;
+      alpha = std::min(1.0, 2.0 * alpha);
+    } else {
+      alpha *= 0.5;
+    }
+  }
+  return iterations;
+}
+
+FingerIkResult FastFingerIk::Solve(const Eigen::Vector3d& p_WT_target,
+                                   const FingerJointVector& q_ref) {
+  const int n = hand_->num_joints(finger_);
+  DEXPLAN_DEMAND(q_ref.size() == n);
+  FingerIkResult result;
+  result.q = q_ref;
+  ClampToBox(lower_, upper_, &result.q);
+  if (!p_WT_target.allFinite() || !q_ref.allFinite()) {
+    result.q = hand_->MidConfiguration(finger_);
+    result.status = SolverStatus::kNumericalFailure;
+    result.residual = std::numeric_limits<double>::infinity();
+    return result;
+  }
+  FingerJointVector q = q_ref;
+  Attempt best = Run(p_WT_target, q_ref, kMinDamping, options_.max_iterations, &q);
+  result.q = q;
+  result.iterations = best.iterations;
+  result.attempts = 1;
+  const auto try_from = [&](const FingerJointVector& seed, bool descent_first) {
+    q = seed;
+    Attempt attempt{0.0, 0, false};
+    if (descent_first) {
+      attempt = Run(p_WT_target, q_ref, options_.descent_damping, options_.max_iterations, &q);
+      result.iterations += attempt.iterations;
+    }
+    attempt = Run(p_WT_target, q_ref, kMinDamping, options_.max_iterations, &q);
+    result.iterations += attempt.iterations;
+    ++result.attempts;
+    if (attempt.residual < best.residual) {
+      best = attempt;
+      result.q = q;
+    }
+  };
+  // Gauss–Newton steps from the seeds first (fast when the target is reachable) ...
+  for (const FingerJointVector& seed : restart_seeds_) {
+    if (best.residual <= options_.tolerance) break;
+    try_from(seed, false);
+  }
+  // ... then, for a target that still looks out of reach, heavily damped (gradient-like)
+  // descent from q_ref and the seeds before the Gauss–Newton polish: Gauss–Newton aims at
+  // the unreachable target and ends at whichever local minimum of the distance lies that
+  // way, the gradient flow ends in the basin of the seed.
+  if (best.residual > options_.tolerance && options_.descent_damping > 0.0) {
+    try_from(q_ref, true);
+    for (const FingerJointVector& seed : restart_seeds_) {
+      if (best.residual <= options_.tolerance) break;
+      try_from(seed, true);
+    }
+  }
+  result.residual = best.residual;
+  if (best.residual <= options_.tolerance) {
+    result.status = SolverStatus::kSuccess;
+  } else if (best.stalled) {
+    result.status = SolverStatus::kInfeasible;
+  } else {
+    result.status = SolverStatus::kMaxIterations;
+  }
+  return result;
+}
+
+CombinedFingerIk::CombinedFingerIk(const HandModel& hand, int finger,
+                                   const FingerIkOptions& options)
+    : FingerIkSolver(hand, finger, options), fast_(hand, finger, options) {}
+
+CombinedFingerIk::~CombinedFingerIk() = default;
+
+FingerIkResult CombinedFingerIk::Solve(const Eigen::Vector3d& p_WT_target,
+                                       const FingerJointVector& q_ref) {
+  FingerIkResult fast = fast_.Solve(p_WT_target, q_ref);
+  if (fast.status == SolverStatus::kSuccess ||
+      fast.status == SolverStatus::kNumericalFailure) {
+    return fast;
+  }
+  if (ipopt_ == nullptr) {
+    // The fallback's previous solve is unrelated to this one: no warm start.
+    FingerIkOptions ipopt_options = options_;
+    ipopt_options.ipopt_warm_start = false;
+    ipopt_ = std::make_unique<IpoptFingerIk>(*hand_, finger_, ipopt_options);
+  }
+  FingerIkResult ipopt = ipopt_->Solve(p_WT_target, q_ref);
+  ipopt.used_fallback = true;
+  ipopt.attempts = fast.attempts;
+  ipopt.iterations += fast.iterations;
+  if (ipopt.status == SolverStatus::kSuccess) return ipopt;
+  if (ipopt.residual < fast.residual) {
+    ipopt.status = fast.status;
+    return ipopt;
+  }
+  fast.used_fallback = true;
+  fast.iterations = ipopt.iterations;
+  return fast;
+}
+
+}  // namespace dexplan

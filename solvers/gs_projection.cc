@@ -1,2 +1,675 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 4, C).
+#include "solvers/gs_projection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+#include <fmt/format.h>
+
+#include "core/errors.h"
+
+namespace dexplan {
+namespace {
+
+constexpr int kPoseVariables = 7;  // p_WO (3) + quaternion (4)
+constexpr int kChartVariables = 2;
+
+void RequireNonNegative(double value, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    throw InputError(fmt::format(
+        "GsProjectionOptions: {}: expected a finite number >= 0, got {}", name, value));
+  }
+}
+
+void RequirePositive(double value, const char* name) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    throw InputError(fmt::format(
+        "GsProjectionOptions: {}: expected a finite number > 0, got {}", name, value));
+  }
+}
+
+// Unit vectors t1, t2 completing n (unit) to a right-handed orthonormal frame.
+void TangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d* t2) {
+  const Eigen::Vector3d helper =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  *t1 = n.cross(helper).normalized();
+  *t2 = n.cross(*t1);
+}
+
+// R(quat) v with the homogeneous quadratic form R = (w² − |r|²) I + 2 r rᵀ + 2 w [r]×, equal
+// to the rotation matrix of quat at |quat| = 1 (quat = (w, r)).
+Eigen::Vector3d RotateQuadratic(const Eigen::Vector4d& quat, const Eigen::Vector3d& v) {
+  const double w = quat[0];
+  const Eigen::Vector3d r = quat.tail<3>();
+  return (w * w - r.squaredNorm()) * v + 2.0 * r.dot(v) * r + 2.0 * w * r.cross(v);
+}
+
+Eigen::Matrix3d RotationQuadratic(const Eigen::Vector4d& quat) {
+  Eigen::Matrix3d R;
+  for (int k = 0; k < 3; ++k) R.col(k) = RotateQuadratic(quat, Eigen::Vector3d::Unit(k));
+  return R;
+}
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
+// ∂(R(quat) v)/∂quat, 3 x 4.
+Eigen::Matrix<double, 3, 4> RotateQuadraticJacobian(const Eigen::Vector4d& quat,
+                                                    const Eigen::Vector3d& v) {
+  const double w = quat[0];
+  const Eigen::Vector3d r = quat.tail<3>();
+  Eigen::Matrix<double, 3, 4> D;
+  D.col(0) = 2.0 * w * v + 2.0 * r.cross(v);
+  D.rightCols<3>() = -2.0 * v * r.transpose() + 2.0 * r * v.transpose() +
+                     2.0 * r.dot(v) * Eigen::Matrix3d::Identity() - 2.0 * w * Skew(v);
+  return D;
+}
+
+// ∂²(μ · R(quat) v)/∂quat², 4 x 4 (constant in quat).
+Eigen::Matrix4d RotateQuadraticHessian(const Eigen::Vector3d& v, const Eigen::Vector3d& mu) {
+  Eigen::Matrix4d H;
+  H(0, 0) = 2.0 * mu.dot(v);
+  const Eigen::Vector3d cross = 2.0 * v.cross(mu);
+  H.block<1, 3>(0, 1) = cross.transpose();
+  H.block<3, 1>(1, 0) = cross;
+  H.block<3, 3>(1, 1) = -2.0 * mu.dot(v) * Eigen::Matrix3d::Identity() +
+                        2.0 * (v * mu.transpose() + mu * v.transpose());
+  return H;
+}
+
+}  // namespace
+
+void GsProjectionOptions::Validate() const {
+  RequirePositive(translation_weight, "translation_weight");
+  RequirePositive(rotation_weight, "rotation_weight");
+  RequirePositive(contact_weight, "contact_weight");
+  RequireNonNegative(joint_weight, "joint_weight");
+  RequirePositive(radial_chart_radius, "radial_chart_radius");
+  RequirePositive(tangent_chart_radius, "tangent_chart_radius");
+  RequirePositive(tolerance, "tolerance");
+  if (max_iterations < 1) {
+    throw InputError(fmt::format(
+        "GsProjectionOptions: max_iterations: expected an integer >= 1, got {}",
+        max_iterations));
+  }
+}
+
+GsProjectionNlp::GsProjectionNlp(const HandModel& hand, const ObjectModel& object,
+                                 const GsSample& sample, const GsProjectionOptions& options)
+    : hand_(&hand), object_(&object), options_(options) {
+  options_.Validate();
+  chart_ = options_.chart;
+  if (chart_ == SurfaceChart::kAuto) {
+    chart_ = object.is_star_shaped() ? SurfaceChart::kRadial : SurfaceChart::kTangentPlane;
+  }
+  if (chart_ == SurfaceChart::kRadial && !object.is_star_shaped()) {
+    throw InputError(fmt::format(
+        "GsProjectionOptions: chart: the radial chart needs a star-shaped object, '{}' is not",
+        object.name()));
+  }
+  if (!sample.X_WO.matrix().allFinite()) {
+    throw InputError("GsSample: X_WO: expected finite numbers");
+  }
+  const Eigen::Matrix3d R_WO = sample.X_WO.linear();
+  if ((R_WO.transpose() * R_WO - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+      R_WO.determinant() < 0.0) {
+    throw InputError("GsSample: X_WO: expected a rotation");
+  }
+  if (sample.grasp.contacts.empty()) {
+    throw InputError("GsSample: grasp: expected at least one contact");
+  }
+  const double rho = object.rho();
+  translation_scale_ = options_.translation_weight / (rho * rho);
+  contact_scale_ = chart_ == SurfaceChart::kRadial ? options_.contact_weight
+                                                   : options_.contact_weight / (rho * rho);
+  p_WO_sample_ = sample.X_WO.translation();
+  const Eigen::Quaterniond quat(R_WO);
+  quat_sample_ << quat.w(), quat.x(), quat.y(), quat.z();
+
+  int offset = kPoseVariables;
+  int previous_finger = -1;
+  for (std::size_t j = 0; j < sample.grasp.contacts.size(); ++j) {
+    const Contact& contact = sample.grasp.contacts[j];
+    if (contact.finger < 0 || contact.finger >= hand.num_fingers()) {
+      throw InputError(fmt::format("GsSample: grasp.contacts[{}]: finger {} is not in [0, {})",
+                                   j, contact.finger, hand.num_fingers()));
+    }
+    if (contact.finger <= previous_finger) {
+      throw InputError(fmt::format(
+          "GsSample: grasp.contacts[{}]: expected fingers sorted and unique, got {} after {}",
+          j, contact.finger, previous_finger));
+    }
+    previous_finger = contact.finger;
+    if (contact.point.face < 0 || contact.point.face >= object.num_triangles() ||
+        !contact.point.p_OS.allFinite()) {
+      throw InputError(fmt::format(
+          "GsSample: grasp.contacts[{}]: expected a surface point with a face in [0, {})", j,
+          object.num_triangles()));
+    }
+    ContactChart chart;
+    chart.finger = contact.finger;
+    chart.offset = offset;
+    chart.num_joints = hand.num_joints(contact.finger);
+    chart.q_mid = hand.MidConfiguration(contact.finger);
+    if (chart_ == SurfaceChart::kRadial) {
+      chart.origin_O = object.reference_point();
+      const Eigen::Vector3d d = contact.point.p_OS - chart.origin_O;
+      if (d.norm() < 1e-12) {
+        throw InputError(fmt::format(
+            "GsSample: grasp.contacts[{}]: the point coincides with the reference point", j));
+      }
+      chart.normal_O = d.normalized();
+    } else {
+      chart.origin_O = contact.point.p_OS;
+      chart.normal_O = object.face_normal(contact.point.face);
+    }
+    TangentBasis(chart.normal_O, &chart.t1_O, &chart.t2_O);
+    contacts_.push_back(chart);
+    offset += kChartVariables + chart.num_joints;
+  }
+  num_variables_ = offset;
+  num_constraints_ = 1 + 3 * num_contacts();
+  evals_.resize(contacts_.size());
+}
+
+Eigen::VectorXd GsProjectionNlp::SamplePoint(const std::vector<FingerJointVector>& q) const {
+  DEXPLAN_DEMAND(static_cast<int>(q.size()) == num_contacts());
+  Eigen::VectorXd x(num_variables_);
+  x.head<3>() = p_WO_sample_;
+  x.segment<4>(3) = quat_sample_;
+  for (int j = 0; j < num_contacts(); ++j) {
+    const ContactChart& chart = contacts_[j];
+    DEXPLAN_DEMAND(q[j].size() == chart.num_joints);
+    x.segment<2>(chart.offset).setZero();
+    x.segment(chart.offset + kChartVariables, chart.num_joints) = q[j];
+  }
+  return x;
+}
+
+void GsProjectionNlp::Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper) const {
+  constexpr double kInf = 1e20;  // Ipopt's default "no bound"
+  x_lower->setConstant(num_variables_, -kInf);
+  x_upper->setConstant(num_variables_, kInf);
+  const double radius = chart_ == SurfaceChart::kRadial
+                            ? options_.radial_chart_radius
+                            : options_.tangent_chart_radius * object_->rho();
+  for (const ContactChart& chart : contacts_) {
+    x_lower->segment<2>(chart.offset).setConstant(-radius);
+    x_upper->segment<2>(chart.offset).setConstant(radius);
+    x_lower->segment(chart.offset + kChartVariables, chart.num_joints) =
+        hand_->LowerLimits(chart.finger);
+    x_upper->segment(chart.offset + kChartVariables, chart.num_joints) =
+        hand_->UpperLimits(chart.finger);
+  }
+}
+
+bool GsProjectionNlp::EvaluateChart(const ContactChart& chart, const Eigen::Vector2d& u,
+                                    ContactEval* eval, SurfacePoint* point) const {
+  const std::array<Eigen::Vector3d, 2> e = {chart.t1_O, chart.t2_O};
+  if (chart_ == SurfaceChart::kRadial) {
+    const Eigen::Vector3d v = chart.normal_O + u[0] * chart.t1_O + u[1] * chart.t2_O;
+    const std::optional<SurfacePoint> hit = object_->RadialRayCast(v);
+    if (!hit.has_value()) return false;
+    const Eigen::Vector3d& n = object_->face_normal(hit->face);
+    // On the hit face c(v) = c0 + h v / (n·v), h = n·(c − c0) > 0 for a star-shaped mesh.
+    const double h = n.dot(hit->p_OS - chart.origin_O);
+    const double s = n.dot(v);
+    if (!(h > 0.0) || !(s > 0.0)) return false;
+    *point = *hit;
+    if (eval != nullptr) {
+      eval->c_O = hit->p_OS;
+      for (int a = 0; a < 2; ++a) {
+        eval->dc_du.col(a) = (h / s) * (e[a] - v * (n.dot(e[a]) / s));
+      }
+      int index = 0;
+      for (int a = 0; a < 2; ++a) {
+        for (int b = a; b < 2; ++b, ++index) {
+          const double na = n.dot(e[a]), nb = n.dot(e[b]);
+          eval->d2c[index] =
+              h * (-e[a] * nb - e[b] * na) / (s * s) + 2.0 * h * v * (na * nb) / (s * s * s);
+        }
+      }
+    }
+    return true;
+  }
+  // Tangent-plane chart: the line through L along −n0, its crossing nearest to the plane.
+  const Eigen::Vector3d L = chart.origin_O + u[0] * chart.t1_O + u[1] * chart.t2_O;
+  const Eigen::Vector3d d = -chart.normal_O;
+  const TriangleMesh& mesh = object_->mesh();
+  constexpr double kBarycentricTolerance = 1e-12;
+  double best_t = std::numeric_limits<double>::infinity();
+  int best_face = -1;
+  for (int f = 0; f < object_->num_triangles(); ++f) {
+    const Eigen::Vector3i& tri = mesh.triangles[f];
+    const Eigen::Vector3d& v0 = mesh.vertices[tri[0]];
+    const Eigen::Vector3d e1 = mesh.vertices[tri[1]] - v0;
+    const Eigen::Vector3d e2 = mesh.vertices[tri[2]] - v0;
+    const Eigen::Vector3d pvec = d.cross(e2);
+    const double det = e1.dot(pvec);
+    if (std::abs(det) < 1e-300) continue;
+    const double inv = 1.0 / det;
+    const Eigen::Vector3d tvec = L - v0;
+    const double bu = tvec.dot(pvec) * inv;
+    if (bu < -kBarycentricTolerance || bu > 1.0 + kBarycentricTolerance) continue;
+    const Eigen::Vector3d qvec = tvec.cross(e1);
+    const double bv = d.dot(qvec) * inv;
+    if (bv < -kBarycentricTolerance || bu + bv > 1.0 + kBarycentricTolerance) continue;
+    const double t = e2.dot(qvec) * inv;
+    if (std::abs(t) < std::abs(best_t)) {
+      best_t = t;
+      best_face = f;
+    }
+  }
+  if (best_face < 0) return false;
+  const Eigen::Vector3d& n = object_->face_normal(best_face);
+  const double nd = n.dot(d);
+  if (std::abs(nd) < 1e-9) return false;
+  point->p_OS = L + best_t * d;
+  point->n_O = n;
+  point->face = best_face;
+  if (eval != nullptr) {
+    eval->c_O = point->p_OS;
+    for (int a = 0; a < 2; ++a) eval->dc_du.col(a) = e[a] - d * (n.dot(e[a]) / nd);
+    for (Eigen::Vector3d& d2 : eval->d2c) d2.setZero();  // c is affine in u on a face
+  }
+  return true;
+}
+
+std::optional<SurfacePoint> GsProjectionNlp::ContactPoint(int j, const Eigen::Vector2d& u) const {
+  SurfacePoint point;
+  if (!EvaluateChart(contacts_[j], u, nullptr, &point)) return std::nullopt;
+  return point;
+}
+
+bool GsProjectionNlp::Evaluate(const Eigen::VectorXd& x) {
+  if (x_evaluated_.size() == x.size() && x_evaluated_ == x) return evaluation_ok_;
+  x_evaluated_ = x;
+  evaluation_ok_ = x.allFinite();
+  for (int j = 0; j < num_contacts() && evaluation_ok_; ++j) {
+    const ContactChart& chart = contacts_[j];
+    SurfacePoint point;
+    evaluation_ok_ = EvaluateChart(chart, x.segment<2>(chart.offset), &evals_[j], &point);
+    if (!evaluation_ok_) break;
+    UpdateFingerKinematics(*hand_, chart.finger,
+                           x.segment(chart.offset + kChartVariables, chart.num_joints),
+                           &evals_[j].kinematics);
+  }
+  return evaluation_ok_;
+}
+
+double GsProjectionNlp::DistanceToSample(const Eigen::VectorXd& x) const {
+  double f = translation_scale_ * (x.head<3>() - p_WO_sample_).squaredNorm() +
+             4.0 * options_.rotation_weight * (x.segment<4>(3) - quat_sample_).squaredNorm();
+  for (const ContactChart& chart : contacts_) {
+    f += contact_scale_ * x.segment<2>(chart.offset).squaredNorm();
+  }
+  return f;
+}
+
+Eigen::Isometry3d GsProjectionNlp::Pose(const Eigen::VectorXd& x) const {
+  const Eigen::Quaterniond quat(x[3], x[4], x[5], x[6]);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = quat.normalized().toRotationMatrix();
+  X_WO.translation() = x.head<3>();
+  return X_WO;
+}
+
+bool GsProjectionNlp::Objective(const Eigen::VectorXd& x, double* f) {
+  *f = DistanceToSample(x);
+  for (const ContactChart& chart : contacts_) {
+    *f += options_.joint_weight *
+          (x.segment(chart.offset + kChartVariables, chart.num_joints) - chart.q_mid)
+              .squaredNorm();
+  }
+  return std::isfinite(*f);
+}
+
+bool GsProjectionNlp::ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) {
+  gradient->setZero(num_variables_);
+  gradient->head<3>() = 2.0 * translation_scale_ * (x.head<3>() - p_WO_sample_);
+  gradient->segment<4>(3) = 8.0 * options_.rotation_weight * (x.segment<4>(3) - quat_sample_);
+  for (const ContactChart& chart : contacts_) {
+    gradient->segment<2>(chart.offset) = 2.0 * contact_scale_ * x.segment<2>(chart.offset);
+    gradient->segment(chart.offset + kChartVariables, chart.num_joints) =
+        2.0 * options_.joint_weight *
+        (x.segment(chart.offset + kChartVariables, chart.num_joints) - chart.q_mid);
+  }
+  return gradient->allFinite();
+}
+
+bool GsProjectionNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+  if (!Evaluate(x)) return false;
+  g->resize(num_constraints_);
+  const Eigen::Vector4d quat = x.segment<4>(3);
+  (*g)[0] = quat.squaredNorm();
+  for (int j = 0; j < num_contacts(); ++j) {
+    g->segment<3>(1 + 3 * j) =
+        evals_[j].kinematics.p_WT - x.head<3>() - RotateQuadratic(quat, evals_[j].c_O);
+  }
+  return true;
+}
+
+bool GsProjectionNlp::ConstraintJacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) {
+  if (!Evaluate(x)) return false;
+  J->setZero(num_constraints_, num_variables_);
+  const Eigen::Vector4d quat = x.segment<4>(3);
+  J->block<1, 4>(0, 3) = 2.0 * quat.transpose();
+  const Eigen::Matrix3d R = RotationQuadratic(quat);
+  FingerJacobian J_WT;
+  for (int j = 0; j < num_contacts(); ++j) {
+    const ContactChart& chart = contacts_[j];
+    const int row = 1 + 3 * j;
+    J->block<3, 3>(row, 0) = -Eigen::Matrix3d::Identity();
+    J->block<3, 4>(row, 3) = -RotateQuadraticJacobian(quat, evals_[j].c_O);
+    J->block<3, 2>(row, chart.offset) = -R * evals_[j].dc_du;
+    FingertipJacobian(evals_[j].kinematics, &J_WT);
+    J->block(row, chart.offset + kChartVariables, 3, chart.num_joints) = J_WT;
+  }
+  return true;
+}
+
+bool GsProjectionNlp::LagrangianHessian(const Eigen::VectorXd& x, double sigma,
+                                        const Eigen::VectorXd& lambda, Eigen::MatrixXd* H) {
+  if (!Evaluate(x)) return false;
+  H->setZero(num_variables_, num_variables_);
+  const Eigen::Vector4d quat = x.segment<4>(3);
+  for (int k = 0; k < 3; ++k) (*H)(k, k) = 2.0 * sigma * translation_scale_;
+  H->block<4, 4>(3, 3) +=
+      (8.0 * sigma * options_.rotation_weight + 2.0 * lambda[0]) * Eigen::Matrix4d::Identity();
+  for (int j = 0; j < num_contacts(); ++j) {
+    const ContactChart& chart = contacts_[j];
+    const ContactEval& eval = evals_[j];
+    const Eigen::Vector3d mu = lambda.segment<3>(1 + 3 * j);
+    const int u = chart.offset;
+    const int q = chart.offset + kChartVariables;
+    // −μ·R(quat) c(u): quat–quat, quat–u, u–u blocks.
+    H->block<4, 4>(3, 3) -= RotateQuadraticHessian(eval.c_O, mu);
+    for (int a = 0; a < 2; ++a) {
+      const Eigen::Matrix<double, 1, 4> cross =
+          -mu.transpose() * RotateQuadraticJacobian(quat, eval.dc_du.col(a));
+      H->block<1, 4>(u + a, 3) = cross;
+      H->block<4, 1>(3, u + a) = cross.transpose();
+    }
+    const Eigen::Matrix3d R = RotationQuadratic(quat);
+    const double uu[3] = {-mu.dot(R * eval.d2c[0]), -mu.dot(R * eval.d2c[1]),
+                          -mu.dot(R * eval.d2c[2])};
+    (*H)(u, u) += uu[0] + 2.0 * sigma * contact_scale_;
+    (*H)(u, u + 1) += uu[1];
+    (*H)(u + 1, u) += uu[1];
+    (*H)(u + 1, u + 1) += uu[2] + 2.0 * sigma * contact_scale_;
+    // μ·fk(q): ∂²p/∂q_i∂q_k = a_i × (a_k × (p − o_k)) for i ≤ k.
+    const FingerData& data = eval.kinematics;
+    for (int k = 0; k < chart.num_joints; ++k) {
+      const Eigen::Vector3d a_k_cross_r = data.axis_W[k].cross(data.p_WT - data.p_WJ[k]);
+      for (int i = 0; i <= k; ++i) {
+        const double value = mu.dot(data.axis_W[i].cross(a_k_cross_r));
+        (*H)(q + i, q + k) += value;
+        if (i != k) (*H)(q + k, q + i) += value;
+      }
+      (*H)(q + k, q + k) += 2.0 * sigma * options_.joint_weight;
+    }
+  }
+  return H->allFinite();
+}
+
+std::vector<std::pair<int, int>> GsProjectionNlp::JacobianStructure() const {
+  std::vector<std::pair<int, int>> entries;
+  for (int k = 3; k < kPoseVariables; ++k) entries.emplace_back(0, k);
+  for (int j = 0; j < num_contacts(); ++j) {
+    const ContactChart& chart = contacts_[j];
+    for (int r = 1 + 3 * j; r < 4 + 3 * j; ++r) {
+      for (int k = 0; k < kPoseVariables; ++k) entries.emplace_back(r, k);
+      for (int k = 0; k < kChartVariables + chart.num_joints; ++k) {
+        entries.emplace_back(r, chart.offset + k);
+      }
+    }
+  }
+  return entries;
+}
+
+std::vector<std::pair<int, int>> GsProjectionNlp::HessianStructure() const {
+  std::vector<std::pair<int, int>> entries;
+  for (int k = 0; k < 3; ++k) entries.emplace_back(k, k);
+  for (int r = 3; r < kPoseVariables; ++r) {
+    for (int c = 3; c <= r; ++c) entries.emplace_back(r, c);
+  }
+  for (const ContactChart& chart : contacts_) {
+    const int u = chart.offset;
+    for (int a = 0; a < 2; ++a) {
+      for (int c = 3; c < kPoseVariables; ++c) entries.emplace_back(u + a, c);
+      for (int b = 0; b <= a; ++b) entries.emplace_back(u + a, u + b);
+    }
+    const int q = chart.offset + kChartVariables;
+    for (int i = 0; i < chart.num_joints; ++i) {
+      for (int k = 0; k <= i; ++k) entries.emplace_back(q + i, q + k);
+    }
+  }
+  return entries;
+}
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class GsProjectionTnlp final : public Ipopt::TNLP {
+ public:
+  GsProjectionTnlp(GsProjectionNlp* nlp, Eigen::VectorXd x0)
+      : nlp_(nlp),
+        x0_(std::move(x0)),
+        jacobian_structure_(nlp->JacobianStructure()),
+        hessian_structure_(nlp->HessianStructure()) {
+    nlp_->Bounds(&x_lower_, &x_upper_);
+    x_ = x0_;
+    x_work_.resize(nlp_->num_variables());
+    lambda_work_.resize(nlp_->num_constraints());
+  }
+
+  const Eigen::VectorXd& x() const { return x_; }
+  bool finalized() const { return finalized_; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = nlp_->num_variables();
+    m = nlp_->num_constraints();
+    nnz_jac_g = static_cast<Index>(jacobian_structure_.size());
+    nnz_h_lag = static_cast<Index>(hessian_structure_.size());
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    for (Index k = 0; k < n; ++k) {
+      x_l[k] = x_lower_[k];
+      x_u[k] = x_upper_[k];
+    }
+    g_l[0] = g_u[0] = 1.0;  // unit quaternion
+    for (Index c = 1; c < m; ++c) g_l[c] = g_u[c] = 0.0;
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
+    for (Index k = 0; k < n; ++k) x[k] = x0_[k];
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    Load(n, x);
+    return nlp_->Objective(x_work_, &obj_value);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    Load(n, x);
+    if (!nlp_->ObjectiveGradient(x_work_, &gradient_)) return false;
+    for (Index k = 0; k < n; ++k) grad_f[k] = gradient_[k];
+    return true;
+  }
+
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    Load(n, x);
+    if (!nlp_->Constraints(x_work_, &g_)) return false;
+    for (Index c = 0; c < m; ++c) g[c] = g_[c];
+    return true;
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (values == nullptr) {
+      for (std::size_t e = 0; e < jacobian_structure_.size(); ++e) {
+        iRow[e] = jacobian_structure_[e].first;
+        jCol[e] = jacobian_structure_[e].second;
+      }
+      return true;
+    }
+    Load(n, x);
+    if (!nlp_->ConstraintJacobian(x_work_, &J_)) return false;
+    for (std::size_t e = 0; e < jacobian_structure_.size(); ++e) {
+      values[e] = J_(jacobian_structure_[e].first, jacobian_structure_[e].second);
+    }
+    return true;
+  }
+
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index, Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      for (std::size_t e = 0; e < hessian_structure_.size(); ++e) {
+        iRow[e] = hessian_structure_[e].first;
+        jCol[e] = hessian_structure_[e].second;
+      }
+      return true;
+    }
+    Load(n, x);
+    for (Index c = 0; c < m; ++c) lambda_work_[c] = lambda[c];
+    if (!nlp_->LagrangianHessian(x_work_, obj_factor, lambda_work_, &H_)) return false;
+    for (std::size_t e = 0; e < hessian_structure_.size(); ++e) {
+      values[e] = H_(hessian_structure_[e].first, hessian_structure_[e].second);
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    finalized_ = true;
+  }
+
+ private:
+  void Load(Index n, const Number* x) {
+    for (Index k = 0; k < n; ++k) x_work_[k] = x[k];
+  }
+
+  GsProjectionNlp* nlp_;
+  Eigen::VectorXd x0_, x_, x_lower_, x_upper_, x_work_, lambda_work_, gradient_, g_;
+  Eigen::MatrixXd J_, H_;
+  std::vector<std::pair<int, int>> jacobian_structure_, hessian_structure_;
+  bool finalized_ = false;
+};
+
+}  // namespace
+
+struct GsProjector::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+};
+
+GsProjector::GsProjector(const HandModel& hand, const ObjectModel& object,
+                         const GsProjectionOptions& options)
+    : hand_(&hand), object_(&object), options_(options), impl_(std::make_unique<Impl>()) {
+  options_.Validate();
+  // The initial joints need only be near: one Gauss–Newton attempt, no restarts or
+  // closest-point descent (a randomly sampled contact is often out of reach).
+  FingerIkOptions ik_options;
+  ik_options.max_restarts = 0;
+  ik_options.descent_damping = 0.0;
+  for (int i = 0; i < hand.num_fingers(); ++i) {
+    ik_.push_back(std::make_unique<FastFingerIk>(hand, i, ik_options));
+  }
+  impl_->app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *impl_->app->Options();
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("sb", "yes");
+  o.SetIntegerValue("max_iter", options_.max_iterations);
+  o.SetNumericValue("tol", 1e-8);
+  o.SetNumericValue("constr_viol_tol", 0.1 * options_.tolerance);
+  o.SetNumericValue("acceptable_tol", 1e-6);
+  o.SetNumericValue("acceptable_constr_viol_tol", 0.1 * options_.tolerance);
+  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
+    throw std::runtime_error("GsProjector: Ipopt failed to initialise");
+  }
+}
+
+GsProjector::~GsProjector() = default;
+
+GsProjectionResult GsProjector::Project(const GsSample& sample) {
+  GsProjectionNlp nlp(*hand_, *object_, sample, options_);
+  const int num_contacts = nlp.num_contacts();
+  // Joints from the fast IK of the sampled contacts (the closest configuration when a
+  // contact is out of reach).
+  std::vector<FingerJointVector> q0;
+  for (const Contact& contact : sample.grasp.contacts) {
+    const Eigen::Vector3d p_WC = sample.X_WO * contact.point.p_OS;
+    q0.push_back(ik_[contact.finger]->Solve(p_WC, hand_->MidConfiguration(contact.finger)).q);
+  }
+  Ipopt::SmartPtr<GsProjectionTnlp> tnlp = new GsProjectionTnlp(&nlp, nlp.SamplePoint(q0));
+  const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(tnlp);
+
+  GsProjectionResult result;
+  const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
+  result.iterations = IsValid(stats) ? stats->IterationCount() : 0;
+  result.converged =
+      status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  const Eigen::VectorXd x = tnlp->finalized() ? tnlp->x() : nlp.SamplePoint(q0);
+  result.X_WO = nlp.Pose(x);
+  result.distance = nlp.DistanceToSample(x);
+  result.residual = 0.0;
+  bool on_surface = true;
+  for (int j = 0; j < num_contacts; ++j) {
+    const int finger = sample.grasp.contacts[j].finger;
+    const int offset = nlp.contact_offset(j);
+    FingerJointVector q = x.segment(offset + 2, hand_->num_joints(finger));
+    q = q.cwiseMax(hand_->LowerLimits(finger)).cwiseMin(hand_->UpperLimits(finger));
+    result.q.push_back(q);
+    std::optional<SurfacePoint> point = nlp.ContactPoint(j, x.segment<2>(offset));
+    Contact contact;
+    contact.finger = finger;
+    if (point.has_value()) {
+      contact.point = *point;
+      const double distance =
+          (FingertipPosition(*hand_, finger, q) - result.X_WO * point->p_OS).norm();
+      result.residual = std::max(result.residual, distance);
+    } else {
+      contact.point = sample.grasp.contacts[j].point;
+      on_surface = false;
+    }
+    result.grasp.contacts.push_back(contact);
+  }
+  if (!on_surface || !std::isfinite(result.residual)) {
+    result.residual = std::numeric_limits<double>::infinity();
+    result.status = SolverStatus::kNumericalFailure;
+  } else if (result.residual <= options_.tolerance) {
+    result.status = SolverStatus::kSuccess;
+  } else if (status == Ipopt::Infeasible_Problem_Detected ||
+             status == Ipopt::Restoration_Failed) {
+    result.status = SolverStatus::kInfeasible;
+  } else if (status == Ipopt::Maximum_Iterations_Exceeded) {
+    result.status = SolverStatus::kMaxIterations;
+  } else if (result.converged) {
+    result.status = SolverStatus::kInfeasible;  // optimal to Ipopt's tolerance, not ours
+  } else {
+    result.status = SolverStatus::kNumericalFailure;
+  }
+  return result;
+}
+
+}  // namespace dexplan
