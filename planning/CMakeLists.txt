@@ -5,6 +5,7 @@ dexplan_add_library(planning
     collision.cc
     configuration.cc
     finger_motion.cc
+    local_paths.cc
     validity.cc
     planner_status.cc
   PUBLIC_DEPS dexplan::grasp

@@ -88,23 +88,28 @@ ValidityChecker::ValidityChecker(const HandModel& hand, const ObjectModel& objec
 
 ValidityChecker::~ValidityChecker() = default;
 
-ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, int finger) {
-  DEXPLAN_DEMAND(config->contacts[finger].has_value());
+ValidityReport ValidityChecker::SolveFingertip(ManipulationConfiguration* config, int finger,
+                                              const Eigen::Vector3d& p_WT) {
   ValidityReport report;
-  const SurfacePoint& contact = *config->contacts[finger];
-  const Eigen::Vector3d p_WC = config->X_WO * contact.p_OS;
   ++counters_.ik_solves;
-  const FingerIkResult ik = ik_[finger]->Solve(p_WC, config->q[finger]);
+  const FingerIkResult ik = ik_[finger]->Solve(p_WT, config->q[finger]);
   config->q[finger] = ik.q;
   if (ik.residual > options_.ik_tolerance || !hand_->WithinLimits(finger, ik.q, 1e-9)) {
     report.failure = ValidityFailure::kIk;
     report.finger = finger;
     report.residual = ik.residual;
-    return report;
   }
+  return report;
+}
+
+ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, int finger) {
+  DEXPLAN_DEMAND(config->contacts[finger].has_value());
+  const SurfacePoint& contact = *config->contacts[finger];
+  ValidityReport report = SolveFingertip(config, finger, config->X_WO * contact.p_OS);
+  if (!report.valid()) return report;
   if (options_.max_approach_angle < std::numbers::pi) {
     FingerData& data = data_.fingers[finger];
-    UpdateFingerKinematics(*hand_, finger, ik.q, &data);
+    UpdateFingerKinematics(*hand_, finger, config->q[finger], &data);
     const int last = data.num_joints - 1;
     const Eigen::Vector3d link = data.p_WT - data.p_WJ[last];
     const Eigen::Vector3d n_W_inward = -(config->X_WO.linear() * contact.n_O);
@@ -167,8 +172,9 @@ ValidityReport ValidityChecker::CheckCollision(const ManipulationConfiguration& 
 }
 
 ValidityReport ValidityChecker::CheckFingerCollision(const ManipulationConfiguration& config,
-                                                     int finger) {
+                                                     int finger, bool exclude_tip) {
   PlaceInWorld(config);
+  if (exclude_tip) world_.SetFinger(finger, data_.fingers[finger], /*grasping=*/true);
   ++counters_.collision_checks;
   const CollisionReport collision = world_.CheckFinger(finger);
   ValidityReport report;

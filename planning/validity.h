@@ -91,8 +91,17 @@ class ValidityChecker {
   ValidityReport CheckForceClosure(const std::vector<SurfacePoint>& contacts);
   /// Collision of the whole configuration (joints as given).
   ValidityReport CheckCollision(const ManipulationConfiguration& config);
-  /// Collision of finger `finger` alone against everything else (joints as given).
-  ValidityReport CheckFingerCollision(const ManipulationConfiguration& config, int finger);
+  /// Collision of finger `finger` alone against everything else (joints as given). With
+  /// `exclude_tip`, its fingertip stretch is ignored against the object whether or not it
+  /// grasps (a fingertip lifting off or landing).
+  ValidityReport CheckFingerCollision(const ManipulationConfiguration& config, int finger,
+                                      bool exclude_tip = false);
+  /// IK of finger `finger` to the world point p_WT, warm-started from config->q[finger]
+  /// (written back); no approach check. kIk if it is out of reach.
+  ValidityReport SolveFingertip(ManipulationConfiguration* config, int finger,
+                                const Eigen::Vector3d& p_WT);
+  /// Puts the configuration into the collision world (object pose, every finger).
+  void PlaceInWorld(const ManipulationConfiguration& config);
 
   const HandModel& hand() const { return *hand_; }
   const ObjectModel& object() const { return *object_; }
@@ -103,8 +112,6 @@ class ValidityChecker {
   void ResetCounters() { counters_ = {}; }
 
  private:
-  void PlaceInWorld(const ManipulationConfiguration& config);
-
   const HandModel* hand_;
   const ObjectModel* object_;
   ValidityOptions options_;

@@ -48,6 +48,7 @@ dexplan_add_tests(dexplan_planning_tests
   SOURCES
     planning/collision_test.cc
     planning/finger_motion_test.cc
+    planning/local_paths_test.cc
     planning/planner_status_test.cc
     planning/validity_test.cc
   DEPS dexplan::planning fmt::fmt)

@@ -27,12 +27,16 @@ fingers:
       - name: proximal                    # flexion towards the palm centre (+x_B)
         origin: {xyz: [0, 0, 0.015]}      # on top of the knuckle
         axis: [0, 1, 0]
-        limits_deg: [-30, 90]
+        # Leaning back to -45 deg lets a fingertip lift off outwards from contacts close
+        # above its own base (regrasps start with a lift along the surface normal).
+        limits_deg: [-45, 90]
         capsule: {from: [0, 0, 0], to: [0, 0, 0.05], radius: 0.009}    # 5 cm proximal link
       - name: distal
         origin: {xyz: [0, 0, 0.05]}       # at the end of the proximal link
         axis: [0, 1, 0]
-        limits_deg: [0, 110]
+        # 135 deg (a human PIP + DIP together reach about 180 deg) shrinks the unreachable
+        # core around the proximal joint to a 3.6 cm radius.
+        limits_deg: [0, 135]
         # 4 cm distal link; the capsule's round end reaches exactly the fingertip point
         capsule: {from: [0, 0, 0], to: [0, 0, 0.032], radius: 0.008}
     tip:

@@ -3,7 +3,7 @@
 # How the grasps were chosen. The four fingertips touch the sphere 20 degrees below its
 # equator, one on each side, facing their finger bases. With the sphere's centre 8.5 cm
 # above the palm, each finger reaches its contact with the proximal joint at about -25 deg
-# and the distal joint at about 96 deg (inside the limits [-30, 90] and [0, 110]), and the
+# and the distal joint at about 96 deg (inside the limits [-45, 90] and [0, 135]), and the
 # distal link points along the inward surface normal (about 3 deg off it), well inside the
 # friction cone (mu = 0.8, half-angle 38.7 deg). The links keep 7 mm from the sphere outside
 # the last 1.5 cm of the distal link, and 4 cm from each other. Four contacts spread around

@@ -65,7 +65,7 @@ TEST(CliTest, InspectPrintsTheSeedProblems) {
     for (const char* finger : {"east", "north", "west", "south"}) {
       EXPECT_THAT(r.out, HasSubstr(std::string("finger ") + finger));
     }
-    EXPECT_THAT(r.out, HasSubstr("[-30.0, 90.0]"));  // proximal limits in degrees
+    EXPECT_THAT(r.out, HasSubstr("[-45.0, 90.0]"));  // proximal limits in degrees
     EXPECT_THAT(r.out, HasSubstr("star-shaped   yes"));
     EXPECT_THAT(r.out, HasSubstr("rho = "));
     EXPECT_THAT(r.out, HasSubstr("start     object pose"));

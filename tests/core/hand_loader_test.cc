@@ -64,10 +64,10 @@ TEST(HandLoaderTest, LoadsTheFourFingerHand) {
     EXPECT_EQ(finger.joints[2].name, "distal");
     EXPECT_NEAR(finger.joints[0].lower, -30 * kDeg, 1e-15);
     EXPECT_NEAR(finger.joints[0].upper, 30 * kDeg, 1e-15);
-    EXPECT_NEAR(finger.joints[1].lower, -30 * kDeg, 1e-15);
+    EXPECT_NEAR(finger.joints[1].lower, -45 * kDeg, 1e-15);
     EXPECT_NEAR(finger.joints[1].upper, 90 * kDeg, 1e-15);
     EXPECT_NEAR(finger.joints[2].lower, 0.0, 1e-15);
-    EXPECT_NEAR(finger.joints[2].upper, 110 * kDeg, 1e-15);
+    EXPECT_NEAR(finger.joints[2].upper, 135 * kDeg, 1e-15);
     EXPECT_EQ(finger.joints[1].axis_J, Eigen::Vector3d::UnitY());
     EXPECT_EQ(finger.joints[2].X_PJ.translation(), Eigen::Vector3d(0, 0, 0.05));
     EXPECT_LT((finger.X_HB.translation() - bases[i]).norm(), 1e-15);

@@ -216,8 +216,8 @@ TEST(HandModelTest, AccessorsOfTheFourFingerHand) {
   const FingerJointVector mid = hand.MidConfiguration(1);
   ASSERT_EQ(mid.size(), 3);
   EXPECT_NEAR(mid[0], 0.0, 1e-15);
-  EXPECT_NEAR(mid[1], 30 * kDeg, 1e-15);
-  EXPECT_NEAR(mid[2], 55 * kDeg, 1e-15);
+  EXPECT_NEAR(mid[1], 22.5 * kDeg, 1e-15);  // limits [-45, 90]
+  EXPECT_NEAR(mid[2], 67.5 * kDeg, 1e-15);  // limits [0, 135]
   EXPECT_TRUE(hand.WithinLimits(1, mid));
   const Eigen::Vector3d over(0.0, 90 * kDeg + 1e-3, 0.0);
   EXPECT_FALSE(hand.WithinLimits(1, over));

@@ -1,0 +1,323 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/local_paths.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "core/se3.h"
+
+namespace dexplan {
+namespace {
+
+PlanningCounters Difference(const PlanningCounters& after, const PlanningCounters& before) {
+  PlanningCounters d;
+  d.ik_solves = after.ik_solves - before.ik_solves;
+  d.fc_tests = after.fc_tests - before.fc_tests;
+  d.collision_checks = after.collision_checks - before.collision_checks;
+  return d;
+}
+
+double ContactRadius(const ManipulationConfiguration& config) {
+  double r = 0.0;
+  for (const auto& c : config.contacts) {
+    if (c) r = std::max(r, c->p_OS.norm());
+  }
+  return r;
+}
+
+// Checks configurations 1..n-1 of a path in bisection order (the midpoint first, then the
+// quarter points, ...), each warm-started from the interval end it splits. `make(i, warm)`
+// builds configuration i from the warm start's joints; `check(config)` validates it.
+// Configurations 0 and n are given. Fills `out` (n + 1 entries) on success.
+template <typename Make, typename Check>
+bool CheckInBisectionOrder(int n, Make make, Check check,
+                           std::vector<ManipulationConfiguration>* out, int* failed_index,
+                           ValidityReport* reason) {
+  std::deque<std::pair<int, int>> intervals;
+  intervals.emplace_back(0, n);
+  while (!intervals.empty()) {
+    const auto [lo, hi] = intervals.front();
+    intervals.pop_front();
+    if (hi - lo < 2) continue;
+    const int mid = (lo + hi) / 2;
+    (*out)[mid] = make(mid, (*out)[lo]);
+    const ValidityReport report = check(&(*out)[mid]);
+    if (!report.valid()) {
+      *failed_index = mid;
+      *reason = report;
+      return false;
+    }
+    intervals.emplace_back(lo, mid);
+    intervals.emplace_back(mid, hi);
+  }
+  return true;
+}
+
+}  // namespace
+
+void PathResolution::Validate(const std::string& where) const {
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"contact_step", contact_step},
+        {"translation_step", translation_step},
+        {"rotation_step", rotation_step},
+        {"fingertip_step", fingertip_step}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw InputError(fmt::format("{}: {}: expected a positive number", where, name));
+    }
+  }
+  if (max_steps < 1) {
+    throw InputError(fmt::format("{}: max_steps: expected an integer >= 1", where));
+  }
+}
+
+void LocalPlannerOptions::Validate(const std::string& where) const {
+  resolution.Validate(where + ".resolution");
+  if (!(lift_height > 0.0) || !std::isfinite(lift_height)) {
+    throw InputError(fmt::format("{}: lift_height: expected a positive distance (m)", where));
+  }
+  finger_motion.Validate(where + ".finger_motion");
+}
+
+LocalPlanner::LocalPlanner(ValidityChecker* checker, SurfacePathFactory* paths,
+                           const LocalPlannerOptions& options)
+    : checker_(checker), paths_(paths), options_(options) {
+  DEXPLAN_DEMAND(checker_ != nullptr && paths_ != nullptr);
+  options_.Validate("local_planner");
+}
+
+int LocalPlanner::NumSteps(double contact_travel, double translation, double rotation,
+                           double contact_radius) const {
+  const PathResolution& r = options_.resolution;
+  const double tip_travel = translation + rotation * contact_radius + contact_travel;
+  const double pieces =
+      std::max({contact_travel / r.contact_step, translation / r.translation_step,
+                rotation / r.rotation_step, tip_travel / r.fingertip_step, 1.0});
+  return std::clamp(static_cast<int>(std::ceil(pieces - 1e-9)), 1, r.max_steps);
+}
+
+LocalPathResult LocalPlanner::CheckLinearPath(const ManipulationConfiguration& a,
+                                              const ManipulationConfiguration& b) {
+  DEXPLAN_DEMAND(a.num_fingers() == b.num_fingers());
+  const PlanningCounters before = checker_->counters();
+  LocalPathResult result;
+  const int num_fingers = a.num_fingers();
+  std::vector<std::optional<SurfacePath>> contact_paths(num_fingers);
+  double contact_travel = 0.0;
+  for (int f = 0; f < num_fingers; ++f) {
+    DEXPLAN_DEMAND(a.grasping(f) == b.grasping(f));
+    if (!a.grasping(f)) continue;
+    SurfacePathResult path = paths_->MakePath(*a.contacts[f], *b.contacts[f]);
+    if (path.status != SolverStatus::kSuccess) {
+      result.invalid_s = 0.0;
+      result.reason.failure = ValidityFailure::kIk;
+      result.reason.finger = f;
+      result.spent = Difference(checker_->counters(), before);
+      return result;
+    }
+    contact_travel = std::max(contact_travel, path.path.length());
+    contact_paths[f] = std::move(path.path);
+  }
+  const double translation = (a.X_WO.translation() - b.X_WO.translation()).norm();
+  const double rotation = RotationAngle(a.X_WO.linear().transpose() * b.X_WO.linear());
+  const int n = NumSteps(contact_travel, translation, rotation,
+                         std::max(ContactRadius(a), ContactRadius(b)));
+
+  std::vector<ManipulationConfiguration>& configs = result.configurations;
+  configs.resize(n + 1);
+  configs[0] = a;
+  configs[n] = b;
+  // Free fingers move linearly in joint space between the endpoints.
+  auto make = [&](int i, const ManipulationConfiguration& warm) {
+    const double s = static_cast<double>(i) / n;
+    ManipulationConfiguration c = warm;
+    c.X_WO = InterpolatePose(a.X_WO, b.X_WO, s);
+    for (int f = 0; f < num_fingers; ++f) {
+      if (contact_paths[f]) {
+        c.contacts[f] = contact_paths[f]->Evaluate(s);
+      } else {
+        c.q[f] = a.q[f] + (b.q[f] - a.q[f]) * s;
+      }
+    }
+    return c;
+  };
+  int failed = -1;
+  const bool ok = CheckInBisectionOrder(
+      n, make, [&](ManipulationConfiguration* c) { return checker_->Check(c); }, &configs,
+      &failed, &result.reason);
+  result.valid = ok;
+  if (!ok) {
+    result.invalid_s = static_cast<double>(failed) / n;
+    result.configurations.clear();
+  }
+  result.spent = Difference(checker_->counters(), before);
+  return result;
+}
+
+LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
+                                            const Eigen::Isometry3d& X_WO_end) {
+  const PlanningCounters before = checker_->counters();
+  LocalPathResult result;
+  // The contacts do not move in the object frame: force closure holds everywhere or nowhere.
+  const ValidityReport fc = checker_->CheckForceClosure(a);
+  if (!fc.valid()) {
+    result.invalid_s = 0.0;
+    result.reason = fc;
+    result.spent = Difference(checker_->counters(), before);
+    return result;
+  }
+  const double translation = (a.X_WO.translation() - X_WO_end.translation()).norm();
+  const double rotation = RotationAngle(a.X_WO.linear().transpose() * X_WO_end.linear());
+  const int n = NumSteps(0.0, translation, rotation, ContactRadius(a));
+  std::vector<ManipulationConfiguration>& configs = result.configurations;
+  configs.resize(n + 1);
+  configs[0] = a;
+  auto make = [&](int i, const ManipulationConfiguration& warm) {
+    ManipulationConfiguration c = warm;
+    c.X_WO = InterpolatePose(a.X_WO, X_WO_end, static_cast<double>(i) / n);
+    return c;
+  };
+  auto check = [&](ManipulationConfiguration* c) {
+    for (int f : c->GraspingFingers()) {
+      const ValidityReport ik = checker_->SolveFinger(c, f);
+      if (!ik.valid()) return ik;
+    }
+    return checker_->CheckCollision(*c);
+  };
+  // The end is not a node yet: check it first, then the inside in bisection order.
+  configs[n] = make(n, a);
+  int failed = -1;
+  ValidityReport end_report = check(&configs[n]);
+  bool ok = end_report.valid();
+  if (!ok) {
+    failed = n;
+    result.reason = end_report;
+  } else {
+    ok = CheckInBisectionOrder(n, make, check, &configs, &failed, &result.reason);
+  }
+  result.valid = ok;
+  if (!ok) {
+    result.invalid_s = static_cast<double>(failed) / n;
+    result.configurations.clear();
+  }
+  result.spent = Difference(checker_->counters(), before);
+  return result;
+}
+
+bool LocalPlanner::FingertipLine(ManipulationConfiguration* config, int finger,
+                                 const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                 std::vector<FingerJointVector>* path, ValidityReport* reason) {
+  const int n = std::max(
+      1, static_cast<int>(std::ceil((to - from).norm() / options_.resolution.fingertip_step)));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d p = from + (to - from) * (static_cast<double>(i) / n);
+    *reason = checker_->SolveFingertip(config, finger, p);
+    if (!reason->valid()) return false;
+    *reason = checker_->CheckFingerCollision(*config, finger, /*exclude_tip=*/true);
+    if (!reason->valid()) return false;
+    path->push_back(config->q[finger]);
+  }
+  return true;
+}
+
+RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int finger,
+                                        const SurfacePoint& new_contact, std::uint64_t seed) {
+  DEXPLAN_DEMAND(finger >= 0 && finger < a.num_fingers() && a.grasping(finger));
+  const PlanningCounters before = checker_->counters();
+  RegraspResult result;
+  result.finger = finger;
+  std::int64_t motion_checks = 0;  // PlanFingerMotion counts its own collision checks
+  auto finish = [&](std::string message) {
+    result.message = std::move(message);
+    result.spent = Difference(checker_->counters(), before);
+    result.spent.collision_checks += motion_checks;
+    return result;
+  };
+
+  // The other fingers hold the object alone while this one moves.
+  ManipulationConfiguration held = a;
+  held.contacts[finger].reset();
+  result.reason = checker_->CheckForceClosure(held);
+  if (!result.reason.valid()) return finish("the other fingers are not force closure");
+
+  const SurfacePoint& old_contact = *a.contacts[finger];
+  const Eigen::Vector3d p_from = a.X_WO * old_contact.p_OS;
+  const Eigen::Vector3d n_from = a.X_WO.linear() * old_contact.n_O;
+  const Eigen::Vector3d p_to = a.X_WO * new_contact.p_OS;
+  const Eigen::Vector3d n_to = a.X_WO.linear() * new_contact.n_O;
+
+  // Lift-off, then the landing computed backwards from the new contact (so it ends exactly
+  // there), each at the full lift height or, failing that, half of it.
+  std::vector<FingerJointVector> lift, land;
+  ManipulationConfiguration lifted = held, landing = held;
+  bool lifted_ok = false, landing_ok = false;
+  for (double h : {options_.lift_height, 0.5 * options_.lift_height}) {
+    lift.clear();
+    lifted = held;
+    lifted.q[finger] = a.q[finger];
+    if (FingertipLine(&lifted, finger, p_from, p_from + h * n_from, &lift, &result.reason)) {
+      lifted_ok = true;
+      break;
+    }
+  }
+  if (!lifted_ok) {
+    return finish("the fingertip cannot lift off its contact: " +
+                  result.reason.Describe(checker_->hand()));
+  }
+  // Warm-start the landing from the configuration that solves the new contact itself.
+  landing.q[finger] = a.q[finger];
+  result.reason = checker_->SolveFingertip(&landing, finger, p_to);
+  if (!result.reason.valid()) {
+    return finish("the new contact is out of reach: " + result.reason.Describe(checker_->hand()));
+  }
+  const FingerJointVector q_at_new = landing.q[finger];
+  for (double h : {options_.lift_height, 0.5 * options_.lift_height}) {
+    land.clear();
+    landing.q[finger] = q_at_new;
+    if (FingertipLine(&landing, finger, p_to, p_to + h * n_to, &land, &result.reason)) {
+      landing_ok = true;
+      break;
+    }
+  }
+  if (!landing_ok) {
+    return finish("the fingertip cannot reach above its new contact: " +
+                  result.reason.Describe(checker_->hand()));
+  }
+  std::reverse(land.begin(), land.end());
+
+  // The free motion between the two, with the other fingers and the object in place.
+  checker_->PlaceInWorld(held);
+  const FingerMotionResult motion =
+      PlanFingerMotion(checker_->hand(), finger, lift.back(), land.front(),
+                       &checker_->collision_world(), seed, options_.finger_motion);
+  motion_checks = motion.collision_checks;
+  if (!motion.solved) {
+    result.reason.failure = ValidityFailure::kCollision;
+    return finish("no collision-free finger motion: " + motion.message);
+  }
+
+  // The configuration after the regrasp must be valid as a whole.
+  ManipulationConfiguration end = a;
+  end.contacts[finger] = new_contact;
+  end.q[finger] = q_at_new;
+  result.reason = checker_->Check(&end);
+  if (!result.reason.valid()) {
+    return finish("the configuration after the regrasp is invalid: " +
+                  result.reason.Describe(checker_->hand()));
+  }
+  result.joint_path = std::move(lift);
+  result.lift_end = static_cast<int>(result.joint_path.size()) - 1;
+  result.joint_path.insert(result.joint_path.end(), motion.path.begin() + 1,
+                           motion.path.end() - 1);
+  result.land_start = static_cast<int>(result.joint_path.size());
+  result.joint_path.insert(result.joint_path.end(), land.begin(), land.end());
+  result.end = std::move(end);
+  result.valid = true;
+  return finish("");
+}
+
+}  // namespace dexplan
