@@ -5,6 +5,7 @@ dexplan_add_library(cli
     cli.cc
     inspect_command.cc
     quality_command.cc
+    validate_command.cc
   PUBLIC_DEPS dexplan::bench
   PRIVATE_DEPS CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 

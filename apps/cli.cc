@@ -22,6 +22,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
              "3 internal error.");
   AddInspectCommand(&app, out);
   AddQualityCommand(&app, out, err);
+  AddValidateCommand(&app, out, err);
 
   try {
     // CLI11 takes the arguments in reverse order.
@@ -41,6 +42,9 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     err << "dexplan: error: " << e.what() << "\n"
         << "Run 'dexplan --help' for usage.\n";
     return kExitBadInput;
+  } catch (const CommandFailure& e) {
+    err << "dexplan: " << e.what() << "\n";
+    return kExitFailure;
   } catch (const InputError& e) {
     err << "dexplan: error: " << e.what() << "\n";
     return kExitBadInput;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,14 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 /// An unexpected internal error (a bug): please report it.
 inline constexpr int kExitInternalError = 3;
+
+/// Thrown by a subcommand that ran on good input but could not do its job (no plan found, a
+/// plan that fails validation); Run() prints its message and returns kExitFailure. The
+/// message may span several lines (e.g. a validation report).
+class CommandFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Runs the dexplan command line with `args` (without the program name), writing results to
 /// `out` and messages to `err`. Returns the exit code. Never throws.

@@ -13,4 +13,7 @@ void AddInspectCommand(CLI::App* app, std::ostream& out);
 /// Registers `dexplan quality` on `app`; results go to `out`, progress and row errors to `err`.
 void AddQualityCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 
+/// Registers `dexplan validate` on `app`.
+void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err);
+
 }  // namespace dexplan::cli

@@ -6,6 +6,8 @@ dexplan_add_library(planning
     configuration.cc
     finger_motion.cc
     local_paths.cc
+    plan.cc
+    plan_validator.cc
     validity.cc
     planner_status.cc
   PUBLIC_DEPS dexplan::grasp

@@ -49,6 +49,8 @@ dexplan_add_tests(dexplan_planning_tests
     planning/collision_test.cc
     planning/finger_motion_test.cc
     planning/local_paths_test.cc
+    planning/plan_test.cc
+    planning/plan_validator_test.cc
     planning/planner_status_test.cc
     planning/validity_test.cc
   DEPS dexplan::planning fmt::fmt)
@@ -62,6 +64,7 @@ dexplan_add_tests(dexplan_cli_tests
   SOURCES
     apps/cli_test.cc
     apps/quality_command_test.cc
+    apps/validate_command_test.cc
   DEPS dexplan::cli nlohmann_json::nlohmann_json)
 
 # The real executable, end to end.

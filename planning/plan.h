@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/hand_model.h"
+#include "core/object_model.h"
+#include "planning/configuration.h"
+
+namespace dexplan {
+
+/// One state of a plan: the object pose and the joints of every finger. Consecutive
+/// waypoints of a step are joined by interpolation: object pose by lerp + slerp
+/// (InterpolatePose), joints linearly.
+struct PlanWaypoint {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  std::vector<FingerJointVector> q;  ///< q[f]: finger f's joints (rad)
+};
+
+/// One elementary motion of a plan (seed paper §II.A.2).
+struct PlanStep {
+  enum class Type {
+    /// The object moves; the grasping fingers' contacts stay fixed in the object frame.
+    kTransfer,
+    /// The object is still; finger `finger` leaves contact `from` and lands on `to` while
+    /// the other grasping fingers hold the object.
+    kRegrasp,
+  };
+  Type type = Type::kTransfer;
+  /// The contacts that hold the object during the step (object frame): contacts[f] for
+  /// every finger f; nullopt for free fingers. For a regrasp the moving finger is free here.
+  std::vector<std::optional<SurfacePoint>> contacts;
+  int finger = -1;   ///< regrasp: the finger that relocates
+  SurfacePoint from; ///< regrasp: its contact before (object frame)
+  SurfacePoint to;   ///< regrasp: its contact after (object frame)
+  /// At least two waypoints. A transfer's object poses change and its joints follow IK; a
+  /// regrasp's object pose and every other finger's joints stay fixed.
+  std::vector<PlanWaypoint> waypoints;
+};
+
+/// Stable names `transfer`, `regrasp`.
+std::string_view ToString(PlanStep::Type type);
+
+/// What planning cost. Times are wall-clock seconds.
+struct PlanStatistics {
+  double time_total = 0.0;
+  double time_graph = 0.0;      ///< Algorithm 1 (graph construction)
+  double time_search = 0.0;     ///< A* on the graph
+  double time_decompose = 0.0;  ///< GS_n edges into transfer/regrasp sequences
+  double time_minimise = 0.0;   ///< regrasp minimisation
+  double time_smooth = 0.0;     ///< path smoothing
+  int nodes = 0;
+  int edges = 0;
+  int components = 0;
+  PlanningCounters counters;    ///< IK solves, force-closure tests, collision checks
+  int regrasps = 0;                     ///< regrasps in the final plan
+  int regrasps_before_minimisation = 0;
+};
+
+/// A manipulation plan: an ordered list of transfer and regrasp steps from the problem's
+/// start to its goal. The end of each step is the start of the next.
+struct Plan {
+  std::string problem;       ///< the problem's name
+  std::string planner;       ///< `dmp` or `classic`
+  std::uint64_t seed = 0;
+  std::vector<PlanStep> steps;
+  PlanStatistics stats;
+
+  int num_regrasps() const;
+};
+
+/// Writes a plan as JSON (schema: docs/plan-format.md). Deterministic: the same plan gives
+/// the same bytes. Numbers are written with 17 significant digits (round trip exact).
+std::string PlanToJson(const Plan& plan, const HandModel& hand);
+
+/// Reads a plan written by PlanToJson. Throws InputError naming `source` and the JSON path of
+/// the first problem (missing key, wrong type, wrong joint count, unknown finger, non-finite
+/// number, unknown step type, fewer than two waypoints).
+Plan PlanFromJson(const std::string& json, const HandModel& hand, const std::string& source);
+
+/// File versions of the two; throw InputError if the file cannot be written or read.
+void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file);
+Plan LoadPlan(const std::filesystem::path& file, const HandModel& hand);
+
+}  // namespace dexplan

@@ -1,0 +1,3 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// PLACEHOLDER: to be written (issue 6, D2).
+#pragma once
