@@ -12,8 +12,9 @@ if(DEXPLAN_BUILD_BENCHMARKS)
     micro/geodesic_benchmark.cc
     micro/grasp_benchmark.cc
     micro/ik_benchmark.cc
-    micro/kinematics_benchmark.cc)
-  target_link_libraries(dexplan_micro PRIVATE dexplan::grasp benchmark::benchmark
+    micro/kinematics_benchmark.cc
+    micro/planning_benchmark.cc)
+  target_link_libraries(dexplan_micro PRIVATE dexplan::planning benchmark::benchmark
                                               ${orocos_kdl_LIBRARIES} dexplan_compile_options)
   target_include_directories(dexplan_micro SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_compile_definitions(dexplan_micro PRIVATE

@@ -1,2 +1,412 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 6, D2).
+// Plan JSON export and import (schema: docs/plan-format.md), with nlohmann-json.
+#include "planning/plan.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+
+namespace dexplan {
+
+std::string_view ToString(PlanStep::Type type) {
+  switch (type) {
+    case PlanStep::Type::kTransfer:
+      return "transfer";
+    case PlanStep::Type::kRegrasp:
+      return "regrasp";
+  }
+  return "unknown";
+}
+
+int Plan::num_regrasps() const {
+  int count = 0;
+  for (const PlanStep& step : steps) count += step.type == PlanStep::Type::kRegrasp ? 1 : 0;
+  return count;
+}
+
+namespace {
+
+// ordered_json keeps insertion order, so the keys come out in the documented order.
+using Json = nlohmann::ordered_json;
+
+/// Format identification written to and demanded from every plan file.
+constexpr const char* kFormatName = "dexplan-plan";
+constexpr int kFormatVersion = 1;
+
+// ---------------------------------------------------------------- export
+
+Json VectorJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  Json array = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) array.push_back(v[i]);
+  return array;
+}
+
+Json PoseJson(const Eigen::Isometry3d& X) {
+  Json rotation = Json::array();
+  for (int r = 0; r < 3; ++r) {
+    rotation.push_back(Json::array({X.linear()(r, 0), X.linear()(r, 1), X.linear()(r, 2)}));
+  }
+  Json pose = Json::object();
+  pose["translation"] = VectorJson(X.translation());
+  pose["rotation"] = std::move(rotation);
+  return pose;
+}
+
+Json SurfacePointJson(const SurfacePoint& point) {
+  Json json = Json::object();
+  json["p_O"] = VectorJson(point.p_OS);
+  json["n_O"] = VectorJson(point.n_O);
+  json["face"] = point.face;
+  return json;
+}
+
+Json ContactsJson(const std::vector<std::optional<SurfacePoint>>& contacts,
+                  const HandModel& hand) {
+  DEXPLAN_DEMAND(static_cast<int>(contacts.size()) == hand.num_fingers());
+  Json json = Json::object();
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    json[hand.finger(f).name] = contacts[f] ? SurfacePointJson(*contacts[f]) : Json(nullptr);
+  }
+  return json;
+}
+
+Json WaypointJson(const PlanWaypoint& waypoint, const HandModel& hand) {
+  DEXPLAN_DEMAND(static_cast<int>(waypoint.q.size()) == hand.num_fingers());
+  Json q = Json::object();
+  for (int f = 0; f < hand.num_fingers(); ++f) q[hand.finger(f).name] = VectorJson(waypoint.q[f]);
+  Json json = Json::object();
+  json["X_WO"] = PoseJson(waypoint.X_WO);
+  json["q"] = std::move(q);
+  return json;
+}
+
+Json StatisticsJson(const PlanStatistics& stats) {
+  Json json = Json::object();
+  json["time_total"] = stats.time_total;
+  json["time_graph"] = stats.time_graph;
+  json["time_search"] = stats.time_search;
+  json["time_decompose"] = stats.time_decompose;
+  json["time_minimise"] = stats.time_minimise;
+  json["time_smooth"] = stats.time_smooth;
+  json["nodes"] = stats.nodes;
+  json["edges"] = stats.edges;
+  json["components"] = stats.components;
+  json["ik_solves"] = stats.counters.ik_solves;
+  json["fc_tests"] = stats.counters.fc_tests;
+  json["collision_checks"] = stats.counters.collision_checks;
+  json["regrasps"] = stats.regrasps;
+  json["regrasps_before_minimisation"] = stats.regrasps_before_minimisation;
+  return json;
+}
+
+// ---------------------------------------------------------------- import
+
+// A JSON value with its path from the document root, for error messages.
+class Node {
+ public:
+  Node(const Json& value, std::string path, const std::string* source)
+      : value_(&value), path_(std::move(path)), source_(source) {}
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw InputError(fmt::format("{}: {}: {}", *source_, path_.empty() ? "(root)" : path_, what));
+  }
+  const Json& value() const { return *value_; }
+  const std::string& path() const { return path_; }
+  bool is_null() const { return value_->is_null(); }
+
+  // A key of an object (InputError naming it if missing).
+  Node Key(const char* key) const {
+    RequireObject();
+    const auto it = value_->find(key);
+    if (it == value_->end()) Child(key).Fail("missing key");
+    return Child(key, *it);
+  }
+  bool Has(const char* key) const { return value_->is_object() && value_->contains(key); }
+  void CheckKeys(std::initializer_list<const char*> keys) const {
+    RequireObject();
+    for (auto it = value_->begin(); it != value_->end(); ++it) {
+      bool known = false;
+      for (const char* key : keys) known = known || it.key() == key;
+      if (!known) Child(it.key()).Fail("unknown key");
+    }
+  }
+  Node Element(std::size_t i) const {
+    return Node((*value_)[i], fmt::format("{}[{}]", path_, i), source_);
+  }
+  void RequireObject() const {
+    if (!value_->is_object()) Fail("expected an object");
+  }
+  std::size_t RequireArray() const {
+    if (!value_->is_array()) Fail("expected a list");
+    return value_->size();
+  }
+
+  double Number() const {
+    if (!value_->is_number()) Fail("expected a finite number");
+    const double x = value_->get<double>();
+    if (!std::isfinite(x)) Fail("expected a finite number");
+    return x;
+  }
+  std::int64_t Integer(std::int64_t lo = std::numeric_limits<std::int64_t>::min(),
+                       std::int64_t hi = std::numeric_limits<std::int64_t>::max()) const {
+    if (value_->is_number_unsigned()) {
+      const std::uint64_t u = value_->get<std::uint64_t>();
+      if (u > static_cast<std::uint64_t>(hi)) Fail(fmt::format("expected an integer <= {}", hi));
+      return static_cast<std::int64_t>(u);
+    }
+    if (!value_->is_number_integer()) Fail("expected an integer");
+    const std::int64_t i = value_->get<std::int64_t>();
+    if (i < lo || i > hi) Fail(fmt::format("expected an integer in [{}, {}]", lo, hi));
+    return i;
+  }
+  std::uint64_t Unsigned() const {
+    if (!value_->is_number_unsigned()) Fail("expected an integer >= 0");
+    return value_->get<std::uint64_t>();
+  }
+  std::string String() const {
+    if (!value_->is_string()) Fail("expected a string");
+    return value_->get<std::string>();
+  }
+  // Exactly n finite numbers.
+  Eigen::VectorXd Numbers(int n) const {
+    const std::string expected = fmt::format("expected {} number{}", n, n == 1 ? "" : "s");
+    if (!value_->is_array() || static_cast<int>(value_->size()) != n) Fail(expected);
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) {
+      const Json& x = (*value_)[i];
+      if (!x.is_number() || !std::isfinite(x.get<double>())) Fail(expected);
+      v[i] = x.get<double>();
+    }
+    return v;
+  }
+
+ private:
+  Node Child(const std::string& key) const { return Node(*value_, Join(key), source_); }
+  Node Child(const std::string& key, const Json& value) const {
+    return Node(value, Join(key), source_);
+  }
+  std::string Join(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+
+  const Json* value_;
+  std::string path_;
+  const std::string* source_;
+};
+
+Eigen::Isometry3d ParsePose(const Node& node) {
+  node.CheckKeys({"translation", "rotation"});
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = node.Key("translation").Numbers(3);
+  const Node rotation = node.Key("rotation");
+  if (rotation.RequireArray() != 3) rotation.Fail("expected 3 rows of 3 numbers");
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r) R.row(r) = rotation.Element(r).Numbers(3).transpose();
+  // A written rotation is orthonormal to rounding; 1e-9 leaves room for hand-edited files
+  // with 10 or more digits.
+  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-9) ||
+      std::abs(R.determinant() - 1.0) > 1e-9) {
+    rotation.Fail("expected a rotation matrix (orthonormal rows, determinant +1, to 1e-9)");
+  }
+  X.linear() = R;
+  return X;
+}
+
+SurfacePoint ParseSurfacePoint(const Node& node) {
+  node.CheckKeys({"p_O", "n_O", "face"});
+  SurfacePoint point;
+  point.p_OS = node.Key("p_O").Numbers(3);
+  const Node normal = node.Key("n_O");
+  point.n_O = normal.Numbers(3);
+  if (std::abs(point.n_O.norm() - 1.0) > 1e-6) normal.Fail("expected a unit vector (to 1e-6)");
+  point.face = static_cast<int>(node.Key("face").Integer(-1, std::numeric_limits<int>::max()));
+  return point;
+}
+
+// Every key must be a finger of the hand, and every finger must be present.
+template <typename Parse>
+void ForEachFinger(const Node& node, const HandModel& hand, Parse parse) {
+  node.RequireObject();
+  for (auto it = node.value().begin(); it != node.value().end(); ++it) {
+    if (hand.FindFinger(it.key()) < 0) {
+      std::string names;
+      for (const FingerModel& finger : hand.fingers()) {
+        names += (names.empty() ? "" : ", ") + finger.name;
+      }
+      node.Key(it.key().c_str())
+          .Fail(fmt::format("unknown finger (the hand '{}' has: {})", hand.name(), names));
+    }
+  }
+  for (int f = 0; f < hand.num_fingers(); ++f) parse(f, node.Key(hand.finger(f).name.c_str()));
+}
+
+std::vector<std::optional<SurfacePoint>> ParseContacts(const Node& node, const HandModel& hand) {
+  std::vector<std::optional<SurfacePoint>> contacts(hand.num_fingers());
+  ForEachFinger(node, hand, [&](int f, const Node& contact) {
+    if (!contact.is_null()) contacts[f] = ParseSurfacePoint(contact);
+  });
+  return contacts;
+}
+
+PlanWaypoint ParseWaypoint(const Node& node, const HandModel& hand) {
+  node.CheckKeys({"X_WO", "q"});
+  PlanWaypoint waypoint;
+  waypoint.X_WO = ParsePose(node.Key("X_WO"));
+  waypoint.q.resize(hand.num_fingers());
+  ForEachFinger(node.Key("q"), hand, [&](int f, const Node& q) {
+    waypoint.q[f] = q.Numbers(hand.num_joints(f));
+  });
+  return waypoint;
+}
+
+PlanStep ParseStep(const Node& node, const HandModel& hand) {
+  PlanStep step;
+  const Node type = node.Key("type");
+  const std::string name = type.String();
+  if (name == "transfer") {
+    step.type = PlanStep::Type::kTransfer;
+    node.CheckKeys({"type", "contacts", "waypoints"});
+  } else if (name == "regrasp") {
+    step.type = PlanStep::Type::kRegrasp;
+    node.CheckKeys({"type", "finger", "from", "to", "contacts", "waypoints"});
+    const Node finger = node.Key("finger");
+    step.finger = hand.FindFinger(finger.String());
+    if (step.finger < 0) finger.Fail(fmt::format("unknown finger '{}'", finger.String()));
+    step.from = ParseSurfacePoint(node.Key("from"));
+    step.to = ParseSurfacePoint(node.Key("to"));
+  } else {
+    type.Fail(fmt::format("expected `transfer` or `regrasp`, got '{}'", name));
+  }
+  step.contacts = ParseContacts(node.Key("contacts"), hand);
+  if (step.type == PlanStep::Type::kRegrasp && step.contacts[step.finger]) {
+    node.Key("contacts").Key(hand.finger(step.finger).name.c_str())
+        .Fail("expected null: the regrasping finger holds nothing during its regrasp");
+  }
+  const Node waypoints = node.Key("waypoints");
+  const std::size_t n = waypoints.RequireArray();
+  if (n < 2) waypoints.Fail(fmt::format("expected at least 2 waypoints, got {}", n));
+  for (std::size_t i = 0; i < n; ++i) step.waypoints.push_back(ParseWaypoint(waypoints.Element(i), hand));
+  return step;
+}
+
+PlanStatistics ParseStatistics(const Node& node) {
+  node.CheckKeys({"time_total", "time_graph", "time_search", "time_decompose", "time_minimise",
+                  "time_smooth", "nodes", "edges", "components", "ik_solves", "fc_tests",
+                  "collision_checks", "regrasps", "regrasps_before_minimisation"});
+  PlanStatistics stats;
+  stats.time_total = node.Key("time_total").Number();
+  stats.time_graph = node.Key("time_graph").Number();
+  stats.time_search = node.Key("time_search").Number();
+  stats.time_decompose = node.Key("time_decompose").Number();
+  stats.time_minimise = node.Key("time_minimise").Number();
+  stats.time_smooth = node.Key("time_smooth").Number();
+  constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+  stats.nodes = static_cast<int>(node.Key("nodes").Integer(0, kIntMax));
+  stats.edges = static_cast<int>(node.Key("edges").Integer(0, kIntMax));
+  stats.components = static_cast<int>(node.Key("components").Integer(0, kIntMax));
+  stats.counters.ik_solves = node.Key("ik_solves").Integer(0);
+  stats.counters.fc_tests = node.Key("fc_tests").Integer(0);
+  stats.counters.collision_checks = node.Key("collision_checks").Integer(0);
+  stats.regrasps = static_cast<int>(node.Key("regrasps").Integer(0, kIntMax));
+  stats.regrasps_before_minimisation =
+      static_cast<int>(node.Key("regrasps_before_minimisation").Integer(0, kIntMax));
+  return stats;
+}
+
+}  // namespace
+
+std::string PlanToJson(const Plan& plan, const HandModel& hand) {
+  Json json = Json::object();
+  json["format"] = kFormatName;
+  json["version"] = kFormatVersion;
+  json["problem"] = plan.problem;
+  json["planner"] = plan.planner;
+  json["seed"] = plan.seed;
+  json["hand"] = hand.name();
+  json["regrasps"] = plan.num_regrasps();
+  json["statistics"] = StatisticsJson(plan.stats);
+  Json steps = Json::array();
+  for (const PlanStep& step : plan.steps) {
+    Json s = Json::object();
+    s["type"] = std::string(ToString(step.type));
+    if (step.type == PlanStep::Type::kRegrasp) {
+      DEXPLAN_DEMAND(step.finger >= 0 && step.finger < hand.num_fingers());
+      s["finger"] = hand.finger(step.finger).name;
+      s["from"] = SurfacePointJson(step.from);
+      s["to"] = SurfacePointJson(step.to);
+    }
+    s["contacts"] = ContactsJson(step.contacts, hand);
+    Json waypoints = Json::array();
+    for (const PlanWaypoint& waypoint : step.waypoints) waypoints.push_back(WaypointJson(waypoint, hand));
+    s["waypoints"] = std::move(waypoints);
+    steps.push_back(std::move(s));
+  }
+  json["steps"] = std::move(steps);
+  // nlohmann writes every double in the shortest form that reads back to the same bits
+  // (at most 17 significant digits), so the round trip is exact and the bytes deterministic.
+  return json.dump(1) + "\n";
+}
+
+Plan PlanFromJson(const std::string& text, const HandModel& hand, const std::string& source) {
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(fmt::format("{}: invalid JSON: {}", source, e.what()));
+  }
+  const Node root(json, "", &source);
+  root.CheckKeys({"format", "version", "problem", "planner", "seed", "hand", "regrasps",
+                  "statistics", "steps"});
+  const Node format = root.Key("format");
+  if (format.String() != kFormatName) {
+    format.Fail(fmt::format("expected '{}', got '{}'", kFormatName, format.String()));
+  }
+  const Node version = root.Key("version");
+  if (version.Integer() != kFormatVersion) {
+    version.Fail(fmt::format("expected {} (this dexplan reads plan format version {})",
+                             kFormatVersion, kFormatVersion));
+  }
+  const Node hand_name = root.Key("hand");
+  if (hand_name.String() != hand.name()) {
+    hand_name.Fail(fmt::format("expected '{}' (the problem's hand), got '{}'", hand.name(),
+                               hand_name.String()));
+  }
+  Plan plan;
+  plan.problem = root.Key("problem").String();
+  plan.planner = root.Key("planner").String();
+  plan.seed = root.Key("seed").Unsigned();
+  plan.stats = ParseStatistics(root.Key("statistics"));
+  const Node steps = root.Key("steps");
+  const std::size_t n = steps.RequireArray();
+  for (std::size_t i = 0; i < n; ++i) plan.steps.push_back(ParseStep(steps.Element(i), hand));
+  const Node regrasps = root.Key("regrasps");
+  if (regrasps.Integer() != plan.num_regrasps()) {
+    regrasps.Fail(fmt::format("expected {} (the number of regrasp steps), got {}",
+                              plan.num_regrasps(), regrasps.Integer()));
+  }
+  return plan;
+}
+
+void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file) {
+  const std::string text = PlanToJson(plan, hand);
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw InputError(fmt::format("{}: cannot write the plan file", file.string()));
+}
+
+Plan LoadPlan(const std::filesystem::path& file, const HandModel& hand) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot read the plan file", file.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  return PlanFromJson(text.str(), hand, file.string());
+}
+
+}  // namespace dexplan

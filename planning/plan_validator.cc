@@ -1,2 +1,693 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 6, D2).
+// The independent plan validator (issue 6). It deliberately re-implements its collision
+// geometry and uses the qhull force-closure measure instead of the planner's LP, so that a
+// bug in the planner's acceptance code cannot also hide the resulting bad plan.
+#include "planning/plan_validator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "core/se3.h"
+#include "grasp/quality.h"
+#include "grasp/wrench.h"
+
+namespace dexplan {
+
+void PlanValidationOptions::Validate(const std::string& where) const {
+  contact.Validate(where + ".contact");
+  auto positive = [&](double value, const char* name) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw InputError(fmt::format("{}.{}: expected a finite number > 0, got {}", where, name, value));
+    }
+  };
+  auto non_negative = [&](double value, const char* name) {
+    if (!(std::isfinite(value) && value >= 0.0)) {
+      throw InputError(fmt::format("{}.{}: expected a finite number >= 0, got {}", where, name, value));
+    }
+  };
+  non_negative(min_eps_l1, "min_eps_l1");
+  positive(translation_step, "translation_step");
+  positive(rotation_step, "rotation_step");
+  positive(joint_step, "joint_step");
+  if (max_samples_per_segment < 1) {
+    throw InputError(fmt::format("{}.max_samples_per_segment: expected an integer >= 1, got {}",
+                                 where, max_samples_per_segment));
+  }
+  non_negative(limit_tolerance, "limit_tolerance");
+  non_negative(waypoint_contact_tolerance, "waypoint_contact_tolerance");
+  non_negative(interpolated_contact_tolerance, "interpolated_contact_tolerance");
+  non_negative(surface_tolerance, "surface_tolerance");
+  non_negative(contact_match_tolerance, "contact_match_tolerance");
+  non_negative(continuity_tolerance, "continuity_tolerance");
+  non_negative(endpoint_tolerance, "endpoint_tolerance");
+  if (!std::isfinite(collision_margin)) {
+    throw InputError(fmt::format("{}.collision_margin: expected a finite number", where));
+  }
+  positive(collision_min_step, "collision_min_step");
+}
+
+std::string PlanValidationFailure::Describe() const {
+  std::string where;
+  if (step < 0) {
+    where = "plan";
+  } else if (waypoint >= 0) {
+    where = fmt::format("step {} waypoint {}", step, waypoint);
+  } else if (segment >= 0) {
+    where = fmt::format("step {} segment {} s={:.4g}", step, segment, s);
+  } else {
+    where = fmt::format("step {}", step);
+  }
+  std::string line = fmt::format("{}: {}: {}", where, check, message);
+  if (occurrences > 1) line += fmt::format(" (and at {} more samples)", occurrences - 1);
+  return line;
+}
+
+bool PlanValidationReport::Has(const std::string& check) const {
+  return std::any_of(failures.begin(), failures.end(),
+                     [&](const PlanValidationFailure& f) { return f.check == check; });
+}
+
+std::string PlanValidationReport::DescribeFailures() const {
+  std::string text;
+  for (const PlanValidationFailure& failure : failures) text += failure.Describe() + "\n";
+  return text;
+}
+
+namespace {
+
+constexpr double kMm = 1000.0;
+
+// ------------------------------------------------------------------ geometry
+
+// Closest points of segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection,
+// §5.1.9); returns the distance.
+double SegmentSegmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                              const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kEps = 1e-18;
+  double s = 0.0, t = 0.0;
+  if (a <= kEps && e <= kEps) return r.norm();
+  if (a <= kEps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > kEps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
+}
+
+double PointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// The object in the world: signed distance (negative inside) by an exact closest-point query
+// and an inside test (radial ray cast for star-shaped objects: inside iff nearer to c than
+// the surface along that ray; otherwise the side of the closest face's plane).
+class ObjectGeometry {
+ public:
+  explicit ObjectGeometry(const ObjectModel& object) : object_(&object) {
+    for (const Eigen::Vector3d& v : object.mesh().vertices) {
+      bounding_radius_ = std::max(bounding_radius_, (v - object.reference_point()).norm());
+    }
+  }
+  void SetPose(const Eigen::Isometry3d& X_WO) {
+    X_WO_ = X_WO;
+    X_OW_ = X_WO.inverse();
+    p_WC_ = X_WO * object_->reference_point();
+  }
+  double SignedDistance(const Eigen::Vector3d& p_W) const {
+    const Eigen::Vector3d p_O = X_OW_ * p_W;
+    const ClosestPoint closest = object_->FindClosestPoint(p_O);
+    return Inside(p_O, closest) ? -closest.distance : closest.distance;
+  }
+  bool Inside(const Eigen::Vector3d& p_O, const ClosestPoint& closest) const {
+    if (object_->is_star_shaped()) {
+      const Eigen::Vector3d u = p_O - object_->reference_point();
+      if (u.norm() == 0.0) return true;
+      const std::optional<SurfacePoint> hit = object_->RadialRayCast(u);
+      if (!hit) return false;
+      return u.norm() < (hit->p_OS - object_->reference_point()).norm();
+    }
+    return (p_O - closest.point.p_OS).dot(closest.point.n_O) < 0.0;
+  }
+  const Eigen::Vector3d& p_WC() const { return p_WC_; }
+  double bounding_radius() const { return bounding_radius_; }
+  const Eigen::Isometry3d& X_WO() const { return X_WO_; }
+
+ private:
+  const ObjectModel* object_;
+  Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d p_WC_ = Eigen::Vector3d::Zero();
+  double bounding_radius_ = 0.0;
+};
+
+// Signed distance from a world point to the palm box.
+double PalmSignedDistance(const Eigen::Isometry3d& X_BoxW, const Eigen::Vector3d& half,
+                          const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d q = (X_BoxW * p_W).cwiseAbs() - half;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+// Smallest value of distance(x) - radius along segment [a, b], by sphere tracing (distance is
+// 1-Lipschitz, so no point closer than the traced values lies within one advance), stopping
+// as soon as it drops below `margin`. Advances at least `min_step`.
+template <typename Distance>
+double TraceClearance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                      double margin, double min_step, Distance distance) {
+  const double length = (b - a).norm();
+  double clearance = distance(a) - radius;
+  double smallest = clearance;
+  double t = 0.0;
+  while (clearance >= margin && t < length) {
+    // No point within (clearance - margin) of the last traced one is closer than margin.
+    t = std::min(length, t + std::max(min_step, clearance - margin));
+    clearance = distance(a + (b - a) * (t / length)) - radius;
+    smallest = std::min(smallest, clearance);
+  }
+  return smallest;
+}
+
+// ------------------------------------------------------------------ the validator
+
+struct Segment {
+  Eigen::Vector3d a_L, b_L;
+  bool empty = false;
+};
+
+class Validator {
+ public:
+  Validator(const Problem& problem, const Plan& plan, const PlanValidationOptions& options)
+      : problem_(problem), hand_(problem.hand), plan_(plan), options_(options),
+        object_(problem.object), data_(problem.hand),
+        scale_(WrenchScale::FromObject(problem.object)) {
+    X_WBox_ = hand_.X_WH() * hand_.palm().X_HBox;
+    half_ = 0.5 * hand_.palm().size;
+    has_palm_ = half_.minCoeff() > 0.0;
+    // The object-check segment of every capsule with the tip stretch excluded: the part of
+    // the axis of a distal-link capsule farther than tip_length (along the axis) from the
+    // fingertip.
+    body_.resize(hand_.num_fingers());
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      const FingerModel& finger = hand_.finger(f);
+      for (const Capsule& c : finger.capsules) {
+        Segment s{c.p_La, c.p_Lb, false};
+        if (c.link == finger.num_joints() - 1 && finger.tip_length > 0.0) {
+          const Eigen::Vector3d ab = c.p_Lb - c.p_La;
+          const double len = ab.norm();
+          if (len > 0.0) {
+            const Eigen::Vector3d u = ab / len;
+            // Distance along the axis from a to the tip, minus the tip stretch.
+            const double keep = (finger.p_LT - c.p_La).dot(u) - finger.tip_length;
+            if (keep <= 0.0) {
+              s.empty = true;
+            } else if (keep < len) {
+              s.b_L = c.p_La + u * keep;
+            }
+          } else if ((finger.p_LT - c.p_La).norm() <= finger.tip_length) {
+            s.empty = true;
+          }
+        }
+        body_[f].push_back(s);
+      }
+    }
+  }
+
+  PlanValidationReport Run() {
+    report_.steps = static_cast<int>(plan_.steps.size());
+    if (plan_.steps.empty()) {
+      Fail(-1, "structure", "", "the plan has no steps");
+    }
+    // The grasp carried from step to step, starting with the problem's start grasp.
+    std::vector<std::optional<SurfacePoint>> grasp(hand_.num_fingers());
+    for (const Contact& c : problem_.start_grasp.contacts) grasp[c.finger] = c.point;
+    for (int k = 0; k < report_.steps; ++k) {
+      const PlanStep& step = plan_.steps[k];
+      step_ = k;
+      (step.type == PlanStep::Type::kTransfer ? report_.transfers : report_.regrasps) += 1;
+      report_.waypoints += static_cast<int>(step.waypoints.size());
+      if (!CheckStructure(step)) continue;
+      CheckGraspCarried(step, grasp);
+      if (k > 0 && CheckStructure(plan_.steps[k - 1], /*report=*/false)) {
+        CheckContinuity(plan_.steps[k - 1].waypoints.back(), step.waypoints.front());
+      }
+      CheckStep(step);
+      if (step.type == PlanStep::Type::kRegrasp) {
+        grasp = step.contacts;
+        grasp[step.finger] = step.to;
+      } else {
+        grasp = step.contacts;
+      }
+    }
+    CheckEnds(grasp);
+    report_.passed = report_.failures.empty();
+    return std::move(report_);
+  }
+
+ private:
+  // Records a failure unless the same (step, check, subject) failed already in this step;
+  // then it only counts.
+  void Fail(int step, const std::string& check, const std::string& subject,
+            const std::string& message, int waypoint = -1, int segment = -1, double s = 0.0) {
+    const std::string key = fmt::format("{}|{}|{}", step, check, subject);
+    const auto it = seen_.find(key);
+    if (it != seen_.end()) {
+      report_.failures[it->second].occurrences += 1;
+      return;
+    }
+    seen_.emplace(key, report_.failures.size());
+    report_.failures.push_back({step, waypoint, segment, s, check, message, 1});
+  }
+  const std::string& Name(int f) const { return hand_.finger(f).name; }
+
+  bool CheckStructure(const PlanStep& step, bool report = true) {
+    std::vector<std::string> problems;
+    const int n = hand_.num_fingers();
+    if (static_cast<int>(step.contacts.size()) != n) {
+      problems.push_back(fmt::format("{} contact entries for {} fingers", step.contacts.size(), n));
+    }
+    if (step.waypoints.size() < 2) {
+      problems.push_back(fmt::format("{} waypoints (at least 2 needed)", step.waypoints.size()));
+    }
+    for (std::size_t i = 0; i < step.waypoints.size(); ++i) {
+      const PlanWaypoint& w = step.waypoints[i];
+      bool ok = static_cast<int>(w.q.size()) == n;
+      for (int f = 0; ok && f < n; ++f) ok = w.q[f].size() == hand_.num_joints(f) && w.q[f].allFinite();
+      ok = ok && w.X_WO.matrix().allFinite();
+      if (!ok) problems.push_back(fmt::format("waypoint {}: joint vectors do not match the hand", i));
+    }
+    if (step.type == PlanStep::Type::kRegrasp) {
+      if (step.finger < 0 || step.finger >= n) {
+        problems.push_back(fmt::format("regrasp finger {} out of range", step.finger));
+      } else if (static_cast<int>(step.contacts.size()) == n && step.contacts[step.finger]) {
+        problems.push_back("the regrasping finger is listed as holding");
+      }
+    }
+    if (report) {
+      for (const std::string& p : problems) Fail(step_, "structure", p, p);
+    }
+    return problems.empty();
+  }
+
+  bool SameContact(const SurfacePoint& a, const SurfacePoint& b) const {
+    return (a.p_OS - b.p_OS).norm() <= options_.contact_match_tolerance;
+  }
+
+  void CheckGraspCarried(const PlanStep& step,
+                         const std::vector<std::optional<SurfacePoint>>& grasp) {
+    const char* check = step_ == 0 ? "start" : "grasp";
+    const std::string before =
+        step_ == 0 ? "the problem's start grasp" : fmt::format("the grasp after step {}", step_ - 1);
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      const bool moving = step.type == PlanStep::Type::kRegrasp && f == step.finger;
+      if (moving) {
+        if (!grasp[f]) {
+          Fail(step_, check, Name(f),
+               fmt::format("{} regrasps but does not hold a contact in {}", Name(f), before));
+        } else if (!SameContact(*grasp[f], step.from)) {
+          Fail(step_, check, Name(f),
+               fmt::format("{} regrasps from a contact {:.3g} mm away from its contact in {}",
+                           Name(f), (grasp[f]->p_OS - step.from.p_OS).norm() * kMm, before));
+        }
+        continue;
+      }
+      if (grasp[f].has_value() != step.contacts[f].has_value()) {
+        Fail(step_, check, Name(f),
+             fmt::format("{} {} in this step but {} in {}", Name(f),
+                         step.contacts[f] ? "holds" : "is free", grasp[f] ? "holds" : "is free",
+                         before));
+      } else if (grasp[f] && !SameContact(*grasp[f], *step.contacts[f])) {
+        Fail(step_, check, Name(f),
+             fmt::format("{}'s contact is {:.3g} mm away from its contact in {}", Name(f),
+                         (grasp[f]->p_OS - step.contacts[f]->p_OS).norm() * kMm, before));
+      }
+    }
+  }
+
+  void CheckContinuity(const PlanWaypoint& end, const PlanWaypoint& start) {
+    const double dp = (end.X_WO.translation() - start.X_WO.translation()).norm();
+    const double da = RotationAngle(end.X_WO.linear().transpose() * start.X_WO.linear());
+    if (dp > options_.continuity_tolerance || da > options_.continuity_tolerance) {
+      Fail(step_, "continuity", "pose",
+           fmt::format("the object pose jumps by {:.3g} mm, {:.3g} deg from the end of step {}",
+                       dp * kMm, da * 180.0 / std::numbers::pi, step_ - 1),
+           0);
+    }
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      const double dq = (end.q[f] - start.q[f]).cwiseAbs().maxCoeff();
+      if (dq > options_.continuity_tolerance) {
+        Fail(step_, "continuity", Name(f),
+             fmt::format("{}'s joints jump by {:.3g} rad from the end of step {}", Name(f), dq,
+                         step_ - 1),
+             0);
+      }
+    }
+  }
+
+  void CheckEnds(const std::vector<std::optional<SurfacePoint>>& grasp) {
+    if (plan_.steps.empty()) return;
+    auto pose_check = [&](const Eigen::Isometry3d& X_plan, const Eigen::Isometry3d& X_problem,
+                          int step, int waypoint, const char* check, const char* what) {
+      const double dp = (X_plan.translation() - X_problem.translation()).norm();
+      const double da = RotationAngle(X_plan.linear().transpose() * X_problem.linear());
+      if (dp > options_.endpoint_tolerance || da > options_.endpoint_tolerance) {
+        Fail(step, check, "pose",
+             fmt::format("the object pose is {:.3g} mm, {:.3g} deg from the problem's {} pose",
+                         dp * kMm, da * 180.0 / std::numbers::pi, what),
+             waypoint);
+      }
+    };
+    const PlanStep& first = plan_.steps.front();
+    if (!first.waypoints.empty()) {
+      pose_check(first.waypoints.front().X_WO, problem_.X_WO_start, 0, 0, "start", "start");
+    }
+    const int last = static_cast<int>(plan_.steps.size()) - 1;
+    const PlanStep& final_step = plan_.steps.back();
+    if (!final_step.waypoints.empty()) {
+      pose_check(final_step.waypoints.back().X_WO, problem_.X_WO_goal, last,
+                 static_cast<int>(final_step.waypoints.size()) - 1, "goal", "goal");
+    }
+    if (static_cast<int>(grasp.size()) != hand_.num_fingers()) return;
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      const Contact* goal = problem_.goal_grasp.Find(f);
+      if ((goal != nullptr) != grasp[f].has_value()) {
+        Fail(last, "goal", Name(f),
+             fmt::format("{} {} at the end but {} in the problem's goal grasp", Name(f),
+                         grasp[f] ? "holds" : "is free", goal ? "holds" : "is free"));
+      } else if (goal && !SameContact(goal->point, *grasp[f])) {
+        Fail(last, "goal", Name(f),
+             fmt::format("{} ends {:.3g} mm away from its goal contact", Name(f),
+                         (goal->point.p_OS - grasp[f]->p_OS).norm() * kMm));
+      }
+    }
+  }
+
+  // Force closure of a set of contacts by qhull (cached: it depends only on the contacts).
+  void CheckForceClosure(const std::vector<std::optional<SurfacePoint>>& contacts) {
+    std::vector<PointContact> points;
+    std::string names;
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      if (!contacts[f]) continue;
+      points.push_back({contacts[f]->p_OS, -contacts[f]->n_O});
+      names += (names.empty() ? "" : ", ") + Name(f);
+    }
+    if (names.empty()) names = "no finger";
+    if (points.empty()) {
+      Fail(step_, "force_closure", "", "no finger holds the object");
+      return;
+    }
+    ++report_.fc_tests;
+    const WrenchMatrix W = GraspWrenchMatrix(points, options_.contact, scale_, "plan contacts");
+    const HullSummary hull = ComputeHull(W, /*compute_volume=*/false);
+    if (hull.status != SolverStatus::kSuccess) {
+      Fail(step_, "force_closure", "",
+           fmt::format("the holding contacts ({}) are not force closure: their wrenches do not "
+                       "span the wrench space (qhull failed)",
+                       names));
+    } else if (!(hull.min_facet_distance > options_.min_eps_l1)) {
+      Fail(step_, "force_closure", "",
+           fmt::format("the holding contacts ({}) are not force closure: eps_L1 = {:.3g} <= {:.3g}",
+                       names, hull.min_facet_distance, options_.min_eps_l1));
+    }
+  }
+
+  void CheckSurface(const SurfacePoint& point, const std::string& what) {
+    const double d = problem_.object.FindClosestPoint(point.p_OS).distance;
+    if (d > options_.surface_tolerance) {
+      Fail(step_, "surface", what,
+           fmt::format("{} is {:.3g} mm off the object surface", what, d * kMm));
+    }
+  }
+
+  void CheckStep(const PlanStep& step) {
+    const bool regrasp = step.type == PlanStep::Type::kRegrasp;
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      if (step.contacts[f]) CheckSurface(*step.contacts[f], fmt::format("{}'s contact", Name(f)));
+    }
+    if (regrasp) {
+      CheckSurface(step.from, "the regrasp's `from` contact");
+      CheckSurface(step.to, "the regrasp's `to` contact");
+    }
+    CheckForceClosure(step.contacts);
+    const PlanWaypoint& w0 = step.waypoints.front();
+    const int n = static_cast<int>(step.waypoints.size());
+    if (regrasp) {
+      // Only `finger` moves: the object pose and the other joints are those of waypoint 0.
+      for (int i = 1; i < n; ++i) {
+        const PlanWaypoint& w = step.waypoints[i];
+        const double dp = (w.X_WO.translation() - w0.X_WO.translation()).norm();
+        const double da = RotationAngle(w.X_WO.linear().transpose() * w0.X_WO.linear());
+        if (dp > options_.continuity_tolerance || da > options_.continuity_tolerance) {
+          Fail(step_, "regrasp_motion", "pose",
+               fmt::format("the object moves during the regrasp ({:.3g} mm, {:.3g} deg)", dp * kMm,
+                           da * 180.0 / std::numbers::pi),
+               i);
+        }
+        for (int f = 0; f < hand_.num_fingers(); ++f) {
+          if (f == step.finger) continue;
+          const double dq = (w.q[f] - w0.q[f]).cwiseAbs().maxCoeff();
+          if (dq > options_.continuity_tolerance) {
+            Fail(step_, "regrasp_motion", Name(f),
+                 fmt::format("{} moves ({:.3g} rad) while {} regrasps", Name(f), dq,
+                             Name(step.finger)),
+                 i);
+          }
+        }
+      }
+      // Its tip starts at `from` and ends at `to`.
+      const Eigen::Vector3d p_first = FingertipPosition(hand_, step.finger, w0.q[step.finger]);
+      const Eigen::Vector3d p_last =
+          FingertipPosition(hand_, step.finger, step.waypoints.back().q[step.finger]);
+      const double d_from = (p_first - w0.X_WO * step.from.p_OS).norm();
+      const double d_to = (p_last - step.waypoints.back().X_WO * step.to.p_OS).norm();
+      if (d_from > options_.waypoint_contact_tolerance) {
+        Fail(step_, "regrasp_ends", "from",
+             fmt::format("{}'s fingertip starts {:.3g} mm from its `from` contact",
+                         Name(step.finger), d_from * kMm),
+             0);
+      }
+      if (d_to > options_.waypoint_contact_tolerance) {
+        Fail(step_, "regrasp_ends", "to",
+             fmt::format("{}'s fingertip ends {:.3g} mm from its `to` contact", Name(step.finger),
+                         d_to * kMm),
+             n - 1);
+      }
+    }
+    // Samples: every waypoint, and between waypoints at the resolution.
+    for (int i = 0; i + 1 < n; ++i) {
+      const PlanWaypoint& a = step.waypoints[i];
+      const PlanWaypoint& b = step.waypoints[i + 1];
+      const double translation = (b.X_WO.translation() - a.X_WO.translation()).norm();
+      const double rotation = RotationAngle(a.X_WO.linear().transpose() * b.X_WO.linear());
+      double joints = 0.0;
+      for (int f = 0; f < hand_.num_fingers(); ++f) {
+        joints = std::max(joints, (b.q[f] - a.q[f]).cwiseAbs().maxCoeff());
+      }
+      const double pieces = std::max({1.0, std::ceil(translation / options_.translation_step),
+                                      std::ceil(rotation / options_.rotation_step),
+                                      std::ceil(joints / options_.joint_step)});
+      const int m = static_cast<int>(std::min<double>(pieces, options_.max_samples_per_segment));
+      for (int k = i == 0 ? 0 : 1; k <= m; ++k) {
+        const double s = static_cast<double>(k) / m;
+        PlanWaypoint sample;
+        sample.X_WO = InterpolatePose(a.X_WO, b.X_WO, s);
+        sample.q.resize(hand_.num_fingers());
+        for (int f = 0; f < hand_.num_fingers(); ++f) sample.q[f] = a.q[f] + (b.q[f] - a.q[f]) * s;
+        // At a waypoint, the failure names the waypoint; between, the segment and s.
+        int waypoint = -1, segment = i;
+        if (k == 0) waypoint = i, segment = -1;
+        if (k == m) waypoint = i + 1, segment = -1;
+        CheckSample(step, sample, waypoint, segment, s);
+      }
+    }
+  }
+
+  void CheckSample(const PlanStep& step, const PlanWaypoint& w, int waypoint, int segment,
+                   double s) {
+    ++report_.samples;
+    const bool regrasp = step.type == PlanStep::Type::kRegrasp;
+    const int nf = hand_.num_fingers();
+    object_.SetPose(w.X_WO);
+    for (int f = 0; f < nf; ++f) UpdateFingerKinematics(hand_, f, w.q[f], &data_.fingers[f]);
+    auto fail = [&](const char* check, const std::string& subject, const std::string& message) {
+      Fail(step_, check, subject, message, waypoint, segment, s);
+    };
+    // Joint limits.
+    for (int f = 0; f < nf; ++f) {
+      for (int j = 0; j < hand_.num_joints(f); ++j) {
+        const JointModel& joint = hand_.finger(f).joints[j];
+        const double q = w.q[f][j];
+        if (q < joint.lower - options_.limit_tolerance || q > joint.upper + options_.limit_tolerance) {
+          fail("joint_limits", fmt::format("{} {}", Name(f), j),
+               fmt::format("{} joint {} ({}) is at {:.4f} rad, outside [{:.4f}, {:.4f}]", Name(f),
+                           j, joint.name, q, joint.lower, joint.upper));
+        }
+      }
+    }
+    // Holding fingertips on their contacts.
+    const bool at_waypoint = waypoint >= 0;
+    const double tolerance = at_waypoint ? options_.waypoint_contact_tolerance
+                                         : options_.interpolated_contact_tolerance;
+    for (int f = 0; f < nf; ++f) {
+      if (!step.contacts[f]) continue;
+      ++report_.contact_checks;
+      const double d = (data_.fingers[f].p_WT - w.X_WO * step.contacts[f]->p_OS).norm();
+      if (d > tolerance) {
+        fail("contact", Name(f),
+             fmt::format("{}'s fingertip is {:.3g} mm off its contact (tolerance {:.3g} mm)",
+                         Name(f), d * kMm, tolerance * kMm));
+      }
+    }
+    // The regrasping fingertip never inside the object.
+    if (regrasp) {
+      const double d = object_.SignedDistance(data_.fingers[step.finger].p_WT);
+      if (d < -options_.waypoint_contact_tolerance) {
+        fail("penetration", Name(step.finger),
+             fmt::format("{}'s fingertip is {:.3g} mm inside the object", Name(step.finger),
+                         -d * kMm));
+      }
+    }
+    CheckCollisions(step, fail);
+  }
+
+  template <typename FailFn>
+  void CheckCollisions(const PlanStep& step, FailFn& fail) {
+    const int nf = hand_.num_fingers();
+    const double margin = options_.collision_margin;
+    auto link = [&](int f, int c) {
+      return fmt::format("{} link {}", Name(f), hand_.finger(f).capsules[c].link);
+    };
+    for (int f = 0; f < nf; ++f) {
+      const FingerModel& finger = hand_.finger(f);
+      const FingerData& data = data_.fingers[f];
+      // Tip stretch excluded against the object for holding fingers and the regrasping one.
+      const bool exclude_tip =
+          step.contacts[f].has_value() ||
+          (step.type == PlanStep::Type::kRegrasp && f == step.finger);
+      for (int c = 0; c < static_cast<int>(finger.capsules.size()); ++c) {
+        const Capsule& capsule = finger.capsules[c];
+        const Eigen::Isometry3d& X_WL = data.X_WL[capsule.link];
+        const Eigen::Vector3d a = X_WL * capsule.p_La, b = X_WL * capsule.p_Lb;
+        // Against the object.
+        const Segment& body = body_[f][c];
+        if (!(exclude_tip && body.empty)) {
+          const Eigen::Vector3d oa = X_WL * body.a_L;
+          const Eigen::Vector3d ob = exclude_tip ? X_WL * body.b_L : b;
+          const double reach = PointSegmentDistance(object_.p_WC(), oa, ob);
+          if (reach - object_.bounding_radius() - capsule.radius < margin) {
+            ++report_.collision_tests;
+            const double clearance = TraceClearance(
+                oa, ob, capsule.radius, margin, options_.collision_min_step,
+                [&](const Eigen::Vector3d& p) { return object_.SignedDistance(p); });
+            if (clearance < margin) {
+              fail("collision", link(f, c) + " / object",
+                   fmt::format("{} / object (clearance {:.3g} mm)", link(f, c), clearance * kMm));
+            }
+          }
+        }
+        // Against the palm (links of joint 0 are mounted on it).
+        if (has_palm_ && capsule.link > 0) {
+          ++report_.collision_tests;
+          const Eigen::Isometry3d X_BoxW = X_WBox_.inverse();
+          const double clearance = TraceClearance(
+              a, b, capsule.radius, margin, options_.collision_min_step,
+              [&](const Eigen::Vector3d& p) { return PalmSignedDistance(X_BoxW, half_, p); });
+          if (clearance < margin) {
+            fail("collision", link(f, c) + " / palm",
+                 fmt::format("{} / palm (clearance {:.3g} mm)", link(f, c), clearance * kMm));
+          }
+        }
+        // Against the links of the other fingers.
+        for (int g = f + 1; g < nf; ++g) {
+          const FingerModel& other = hand_.finger(g);
+          for (int e = 0; e < static_cast<int>(other.capsules.size()); ++e) {
+            const Capsule& oc = other.capsules[e];
+            const Eigen::Isometry3d& X_WM = data_.fingers[g].X_WL[oc.link];
+            ++report_.collision_tests;
+            const double clearance =
+                SegmentSegmentDistance(a, b, X_WM * oc.p_La, X_WM * oc.p_Lb) - capsule.radius -
+                oc.radius;
+            if (clearance < margin) {
+              fail("collision", link(f, c) + " / " + link(g, e),
+                   fmt::format("{} / {} (clearance {:.3g} mm)", link(f, c), link(g, e),
+                               clearance * kMm));
+            }
+          }
+        }
+      }
+    }
+    // The object against the palm: its vertices inside the box, or the box corners inside it.
+    if (has_palm_) {
+      const Eigen::Isometry3d X_BoxW = X_WBox_.inverse();
+      const double centre = PalmSignedDistance(X_BoxW, half_, object_.p_WC());
+      if (centre - object_.bounding_radius() < margin) {
+        ++report_.collision_tests;
+        double clearance = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3d& v : problem_.object.mesh().vertices) {
+          clearance = std::min(clearance, PalmSignedDistance(X_BoxW, half_, object_.X_WO() * v));
+        }
+        for (int corner = 0; corner < 8; ++corner) {
+          const Eigen::Vector3d sign((corner & 1) ? 1 : -1, (corner & 2) ? 1 : -1,
+                                     (corner & 4) ? 1 : -1);
+          clearance = std::min(clearance,
+                               object_.SignedDistance(X_WBox_ * sign.cwiseProduct(half_)));
+        }
+        if (clearance < margin) {
+          fail("collision", "object / palm",
+               fmt::format("object / palm (clearance {:.3g} mm)", clearance * kMm));
+        }
+      }
+    }
+  }
+
+  const Problem& problem_;
+  const HandModel& hand_;
+  const Plan& plan_;
+  PlanValidationOptions options_;
+  ObjectGeometry object_;
+  HandData data_;
+  WrenchScale scale_;
+  Eigen::Isometry3d X_WBox_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_ = Eigen::Vector3d::Zero();
+  bool has_palm_ = false;
+  std::vector<std::vector<Segment>> body_;
+  PlanValidationReport report_;
+  std::map<std::string, std::size_t> seen_;
+  int step_ = -1;
+};
+
+}  // namespace
+
+PlanValidationReport ValidatePlan(const Problem& problem, const Plan& plan,
+                                  const PlanValidationOptions& options) {
+  options.Validate("validation");
+  Validator validator(problem, plan, options);
+  return validator.Run();
+}
+
+}  // namespace dexplan

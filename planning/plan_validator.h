@@ -1,3 +1,121 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// PLACEHOLDER: to be written (issue 6, D2).
 #pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/problem.h"
+#include "grasp/contact_model.h"
+#include "planning/plan.h"
+
+namespace dexplan {
+
+/// Options of ValidatePlan(): how densely a plan is re-checked and with which tolerances.
+/// The defaults re-check four times denser than the planner's own resolution
+/// (PathResolution: 2 mm, 2 deg; FingerMotionOptions::resolution: 2 deg).
+struct PlanValidationOptions {
+  /// Contact model of the force-closure check (the seed paper's: point contact with
+  /// friction, mu = 0.8, 8 cone edges).
+  ContactModelOptions contact;
+  /// A grasp is force closure when its Ferrari–Canny eps_L1 (qhull, grasp/quality.h) exceeds
+  /// this (dimensionless, >= 0).
+  double min_eps_l1 = 1e-6;
+  /// Between two waypoints, checked samples differ by at most this much object translation
+  /// (m), object rotation (rad) and joint motion (rad, max over all joints). Defaults 0.5 mm,
+  /// 0.5 deg, 0.5 deg.
+  double translation_step = 0.0005;
+  double rotation_step = 0.5 * 3.14159265358979323846 / 180.0;
+  double joint_step = 0.5 * 3.14159265358979323846 / 180.0;
+  /// Upper bound on the samples of one segment between two waypoints.
+  int max_samples_per_segment = 20000;
+  /// Joint limits may be exceeded by this (rad).
+  double limit_tolerance = 1e-9;
+  /// A grasping fingertip must be within this (m) of its contact X_WO * p_OC at a waypoint
+  /// (the planner's IK tolerance is 1e-6 m) ...
+  double waypoint_contact_tolerance = 1e-5;
+  /// ... and within this (m) between waypoints, where the joints are interpolated linearly
+  /// and the tip drifts off the contact by a second-order amount.
+  double interpolated_contact_tolerance = 5e-4;
+  /// Contacts must lie within this (m) of the object surface.
+  double surface_tolerance = 1e-6;
+  /// Two contacts are the same when their points are within this (m): the grasp carried
+  /// from step to step, the start and goal grasps.
+  double contact_match_tolerance = 1e-6;
+  /// Consecutive steps join, and a regrasp keeps the object pose and the other fingers'
+  /// joints, to within this (m for translations, rad for rotations and joints).
+  double continuity_tolerance = 1e-9;
+  /// The first and last object poses match the problem's start and goal to within this
+  /// (m, rad).
+  double endpoint_tolerance = 1e-6;
+  /// Bodies must keep at least this clearance (m); 0 accepts touching, a negative value
+  /// accepts penetration that deep.
+  double collision_margin = 0.0;
+  /// Smallest advance (m) of the sphere-traced capsule-against-object and -palm checks (a
+  /// penetration shallower than half of this between two traced points may go unseen).
+  double collision_min_step = 2e-4;
+
+  /// Throws InputError naming `where` if a field is out of range.
+  void Validate(const std::string& where = "validation") const;
+};
+
+/// One failed check, and where in the plan.
+struct PlanValidationFailure {
+  int step = -1;      ///< step index, -1 for the whole plan
+  int waypoint = -1;  ///< the waypoint, when the failure is at one (else -1)
+  int segment = -1;   ///< between waypoints `segment` and `segment + 1` (else -1)
+  double s = 0.0;     ///< the parameter in [0, 1] along `segment`
+  /// Stable check name: `structure`, `start`, `goal`, `continuity`, `grasp`, `surface`,
+  /// `force_closure`, `joint_limits`, `collision`, `contact`, `regrasp_motion`,
+  /// `regrasp_ends`, `penetration`.
+  std::string check;
+  std::string message;
+  /// Samples of the same step where the same check failed for the same subject (the first
+  /// is the one reported).
+  int occurrences = 1;
+
+  /// One line, e.g. `step 3 segment 2 s=0.25: collision: east link 2 / object (clearance
+  /// -1.2 mm)`.
+  std::string Describe() const;
+};
+
+/// Outcome of ValidatePlan(): every failure found (not only the first) and what was checked.
+struct PlanValidationReport {
+  bool passed = false;
+  std::vector<PlanValidationFailure> failures;
+  int steps = 0;
+  int transfers = 0;
+  int regrasps = 0;
+  int waypoints = 0;
+  std::int64_t samples = 0;          ///< configurations checked (waypoints + interpolated)
+  std::int64_t fc_tests = 0;         ///< force-closure (qhull) evaluations
+  std::int64_t collision_tests = 0;  ///< body-pair tests that were not culled
+  std::int64_t contact_checks = 0;   ///< fingertip-on-contact checks
+
+  /// True if some failure has this check name.
+  bool Has(const std::string& check) const;
+  /// The failures as lines (Describe()).
+  std::string DescribeFailures() const;
+};
+
+/// Re-checks a plan against its problem (issue 6; seed paper §II.A: transfer and regrasp
+/// paths), independently of the planner: it shares the models (HandModel kinematics,
+/// ObjectModel queries) but no acceptance code (no ValidityChecker, CollisionWorld,
+/// LocalPlanner or LP force-closure test). Checks, at every waypoint and at samples between
+/// waypoints (docs/plan-format.md, "Validation"):
+/// - structure: joint and contact counts match the hand; every step has >= 2 waypoints;
+/// - force closure of the holding contacts (eps_L1 of conv{w_ij} by qhull > min_eps_l1);
+/// - joint limits; no collision (own geometric tests: capsule segment–segment distances
+///   between fingers, sphere tracing of capsule axes against the object's signed distance
+///   and the palm box, object vertices against the palm box);
+/// - transfer: every grasping fingertip on X_WO * p_OC;
+/// - regrasp: object pose and the other fingers' joints constant, the moving finger's tip at
+///   `from` first and `to` last, and never inside the object (while it moves, its tip
+///   stretch is excluded from the capsule-against-object test, as for a grasping finger);
+/// - continuity between steps, grasp carried over (after a regrasp the finger holds `to`);
+/// - start at the problem's start (pose, grasp), end at its goal.
+/// Throws InputError if the options are invalid. Allocates; a tool, not an inner loop.
+PlanValidationReport ValidatePlan(const Problem& problem, const Plan& plan,
+                                  const PlanValidationOptions& options = {});
+
+}  // namespace dexplan

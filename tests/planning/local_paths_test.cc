@@ -122,6 +122,36 @@ TEST_F(SphereLocalPathTest, TransferIntoThePalmIsRejected) {
       << r.reason.Describe(problem_.hand);
 }
 
+TEST(TransferThroughThePalmTest, FingerDrivenIntoThePalmIsRejectedWithThatReason) {
+  // The seed hand's fingers stand on top of the palm, where no transfer of an object held
+  // above the palm can push a link into it. Mount the east finger beside the palm instead
+  // (base at x = 8 cm, 2 cm below the palm top, next to its edge at x = 7 cm): flexing it
+  // inwards by more than about 10 degrees swings its proximal link into the palm's edge.
+  Problem problem = LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml");
+  std::vector<FingerModel> fingers = problem.hand.fingers();
+  const int east = problem.hand.FindFinger("east");
+  fingers[east].X_HB.translation() = Eigen::Vector3d(0.08, 0, -0.02);
+  problem.hand = HandModel("side_mounted_east", problem.hand.X_WH(), problem.hand.palm(),
+                           fingers, "test");
+  ValidityChecker checker(problem.hand, problem.object);
+  SurfacePathFactory paths(problem.object);
+  LocalPlanner planner(&checker, &paths);
+  // The ball 1.5 cm towards east, so that the east finger reaches it nearly upright.
+  ManipulationConfiguration start =
+      MakeConfiguration(problem.hand, problem.X_WO_start, problem.start_grasp);
+  start.X_WO.translation().x() += 0.015;
+  const ValidityReport at_start = checker.Check(&start);
+  ASSERT_TRUE(at_start.valid()) << at_start.Describe(problem.hand);
+  // Carry the ball 1 cm back west: the east finger has to lean in further and hits the palm.
+  Eigen::Isometry3d X_end = start.X_WO;
+  X_end.translation().x() -= 0.01;
+  const LocalPathResult r = planner.CheckTransfer(start, X_end);
+  ASSERT_FALSE(r.valid);
+  ASSERT_EQ(r.reason.failure, ValidityFailure::kCollision) << r.reason.Describe(problem.hand);
+  EXPECT_EQ(r.reason.Describe(problem.hand), "collision: east link 1 / palm");
+  EXPECT_GT(r.invalid_s, 0.0);
+}
+
 TEST_F(SphereLocalPathTest, RegraspAroundTheObjectStaysOutsideIt) {
   // East relocates 40 degrees around the ball towards north, at the same latitude. The
   // straight joint-space motion between the lifted points would sweep the fingertip
