@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "apps/cli.h"
+#include "tests/apps/cli_test_utils.h"
 
 #include <sstream>
 
@@ -11,25 +12,13 @@
 namespace dexplan::cli {
 namespace {
 
+using test::CliResult;
+using test::RunCli;
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 
 const std::string kSourceDir = DEXPLAN_SOURCE_DIR;
-
-struct CliResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliResult RunCli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliResult result;
-  result.code = Run(args, out, err);
-  result.out = out.str();
-  result.err = err.str();
-  return result;
-}
 
 TEST(CliTest, VersionAndHelp) {
   const CliResult version = RunCli({"--version"});

@@ -11,27 +11,16 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli.h"
+#include "tests/apps/cli_test_utils.h"
 
 namespace dexplan::cli {
 namespace {
 
+using test::CliResult;
+using test::RunCli;
+
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-struct CliResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliResult RunCli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliResult result;
-  result.code = Run(args, out, err);
-  result.out = out.str();
-  result.err = err.str();
-  return result;
-}
 
 std::string TempDir() {
   const auto dir = std::filesystem::temp_directory_path() / "dexplan_quality_command_test";

@@ -12,9 +12,13 @@
 #include "core/errors.h"
 #include "core/hand_model.h"
 #include "core/random.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
+
+using test::InputErrorMessage;
+
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -22,16 +26,6 @@ using ::testing::StartsWith;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 const std::string kHandsDir = DEXPLAN_SOURCE_DIR "/tests/data/hands/";
-
-std::string InputErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return {};
-}
 
 HandModel LoadText(const std::string& text, const std::string& source = "hand.yaml") {
   return LoadHand(ConfigNode::LoadString(text, source));

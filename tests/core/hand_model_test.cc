@@ -14,9 +14,14 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
+
+using test::FourFingerHand;
+using test::RandomInLimits;
+using test::InputErrorMessage;
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -24,32 +29,9 @@ using ::testing::StartsWith;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-HandModel FourFingerHand() {
-  return LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
-}
-
-Eigen::VectorXd RandomInLimits(const HandModel& hand, int finger, RandomGenerator* rng) {
-  const FingerJointVector lower = hand.LowerLimits(finger);
-  const FingerJointVector upper = hand.UpperLimits(finger);
-  Eigen::VectorXd q(lower.size());
-  for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
-  return q;
-}
-
 Eigen::Vector3d Tip(const HandModel& hand, int finger, double abduction, double proximal,
                     double distal) {
   return FingertipPosition(hand, finger, Eigen::Vector3d(abduction, proximal, distal));
-}
-
-// The message of the InputError `fn` throws, or a test failure.
-std::string InputErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return {};
 }
 
 TEST(FingerKinematicsTest, JacobianMatchesCentralDifferences) {

@@ -13,25 +13,18 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
+using test::FourFingerHand;
+using test::RandomInLimits;
+using test::InputErrorMessage;
+
 using ::testing::HasSubstr;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-HandModel FourFingerHand() {
-  return LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
-}
-
-FingerJointVector RandomInLimits(const HandModel& hand, int finger, RandomGenerator* rng) {
-  const FingerJointVector lower = hand.LowerLimits(finger);
-  const FingerJointVector upper = hand.UpperLimits(finger);
-  FingerJointVector q(lower.size());
-  for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
-  return q;
-}
 
 // A one-finger hand with a 4-joint (redundant for a position target) finger: the seed
 // finger with its distal link split in two by an extra flexion joint.
@@ -49,16 +42,6 @@ HandModel RedundantHand() {
   finger.capsules.clear();
   finger.p_LT = Eigen::Vector3d(0.0, 0.0, 0.02);
   return HandModel("redundant_hand", seed.X_WH(), seed.palm(), {finger}, "test");
-}
-
-std::string InputErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return {};
 }
 
 TEST(FingerIkOptionsTest, DefaultsAreValid) { EXPECT_NO_THROW(FingerIkOptions{}.Validate()); }

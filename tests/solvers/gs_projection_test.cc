@@ -14,25 +14,15 @@
 #include "core/random.h"
 #include "core/se3.h"
 #include "solvers/finger_ik.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
+using test::SeedProblem;
+using test::InputErrorMessage;
+
 using ::testing::HasSubstr;
-
-Problem SeedProblem(const std::string& name) {
-  return LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml");
-}
-
-std::string InputErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return {};
-}
 
 // A surface point whose direction from the reference point is `p_OS`'s turned by an angle
 // of up to `max_angle` about a random axis (radial cast, so it is on the mesh).

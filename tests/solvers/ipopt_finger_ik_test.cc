@@ -10,23 +10,15 @@
 
 #include "core/random.h"
 #include "solvers/finger_ik.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
+using test::FourFingerHand;
+using test::RandomInLimits;
+
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-HandModel FourFingerHand() {
-  return LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
-}
-
-FingerJointVector RandomInLimits(const HandModel& hand, int finger, RandomGenerator* rng) {
-  const FingerJointVector lower = hand.LowerLimits(finger);
-  const FingerJointVector upper = hand.UpperLimits(finger);
-  FingerJointVector q(lower.size());
-  for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
-  return q;
-}
 
 // The seed finger with its distal link split by an extra flexion joint (4 joints).
 HandModel RedundantHand() {

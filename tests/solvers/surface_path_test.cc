@@ -13,31 +13,14 @@
 #include "core/errors.h"
 #include "core/object_model.h"
 #include "core/random.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::MakeTorus;
 
-TriangleMesh MakeTorus(double R, double r, int nu, int nv) {
-  TriangleMesh mesh;
-  for (int i = 0; i < nu; ++i) {
-    const double u = 2.0 * kPi * i / nu;
-    for (int j = 0; j < nv; ++j) {
-      const double v = 2.0 * kPi * j / nv;
-      mesh.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u),
-                                 (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
-    }
-  }
-  auto id = [&](int i, int j) { return ((i + nu) % nu) * nv + (j + nv) % nv; };
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      mesh.triangles.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      mesh.triangles.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  }
-  return mesh;
-}
+constexpr double kPi = 3.14159265358979323846;
 
 SurfacePoint OnSurface(const ObjectModel& object, const Eigen::Vector3d& p) {
   return object.FindClosestPoint(p).point;

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Helpers shared by the test files: the seed models, random joints, error messages, meshes.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "core/hand_model.h"
+#include "core/object_model.h"
+#include "core/problem.h"
+#include "core/random.h"
+
+namespace dexplan::test {
+
+/// The seed hand, configs/hands/four_finger_hand.yaml.
+inline HandModel FourFingerHand() {
+  return LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
+}
+
+/// A seed problem by name: `sphere_reorientation`, `box_reorientation`, `pencil_inverting`.
+inline Problem SeedProblem(const std::string& name) {
+  return LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml");
+}
+
+/// Joints of `finger` drawn uniformly inside its limits.
+inline FingerJointVector RandomInLimits(const HandModel& hand, int finger,
+                                        RandomGenerator* rng) {
+  const FingerJointVector lower = hand.LowerLimits(finger);
+  const FingerJointVector upper = hand.UpperLimits(finger);
+  FingerJointVector q(lower.size());
+  for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
+  return q;
+}
+
+/// The message of the InputError `fn` throws, or a test failure and "".
+inline std::string InputErrorMessage(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return {};
+}
+
+/// Torus about the z axis (tube radius r around a circle of radius R, nu x nv quads): a
+/// closed mesh that is not star-shaped about its centre.
+inline TriangleMesh MakeTorus(double R, double r, int nu, int nv) {
+  constexpr double kPi = std::numbers::pi;
+  TriangleMesh mesh;
+  for (int i = 0; i < nu; ++i) {
+    const double u = 2.0 * kPi * i / nu;
+    for (int j = 0; j < nv; ++j) {
+      const double v = 2.0 * kPi * j / nv;
+      mesh.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u),
+                                 (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    }
+  }
+  auto id = [&](int i, int j) { return ((i + nu) % nu) * nv + (j + nv) % nv; };
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      mesh.triangles.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      mesh.triangles.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  }
+  return mesh;
+}
+
+}  // namespace dexplan::test
