@@ -87,6 +87,10 @@ struct CollisionWorld::Impl {
            other.id.type == BodyId::Type::kObject && grasping[body.id.finger];
   }
 
+  CollisionReport Report(const Pair& pair) const {
+    return {true, bodies[pair.a].id, bodies[pair.b].id};
+  }
+
   bool Collide(const Pair& pair, CollisionStats* stats) const {
     const Body& a = bodies[pair.a];
     const Body& b = bodies[pair.b];
@@ -229,32 +233,19 @@ void CollisionWorld::SetFinger(int finger, const FingerData& data, bool grasping
 
 CollisionReport CollisionWorld::CheckCollision() {
   ++stats_.queries;
-  CollisionReport report;
   for (const Impl::Pair& pair : impl_->pairs) {
-    if (impl_->Collide(pair, &stats_)) {
-      report.in_collision = true;
-      report.a = impl_->bodies[pair.a].id;
-      report.b = impl_->bodies[pair.b].id;
-      return report;
-    }
+    if (impl_->Collide(pair, &stats_)) return impl_->Report(pair);
   }
-  return report;
+  return {};
 }
 
 CollisionReport CollisionWorld::CheckFinger(int finger) {
   DEXPLAN_DEMAND(finger >= 0 && finger < hand_->num_fingers());
   ++stats_.queries;
-  CollisionReport report;
   for (int index : impl_->finger_pairs[finger]) {
-    const Impl::Pair& pair = impl_->pairs[index];
-    if (impl_->Collide(pair, &stats_)) {
-      report.in_collision = true;
-      report.a = impl_->bodies[pair.a].id;
-      report.b = impl_->bodies[pair.b].id;
-      return report;
-    }
+    if (impl_->Collide(impl_->pairs[index], &stats_)) return impl_->Report(impl_->pairs[index]);
   }
-  return report;
+  return {};
 }
 
 DistanceReport CollisionWorld::MinimumDistance() {

@@ -124,9 +124,7 @@ ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, i
   return report;
 }
 
-ValidityReport ValidityChecker::CheckForceClosure(const std::vector<SurfacePoint>& contacts) {
-  contact_buffer_.clear();
-  for (const SurfacePoint& c : contacts) contact_buffer_.push_back({c.p_OS, -c.n_O});
+ValidityReport ValidityChecker::TestContactBuffer() {
   ++counters_.fc_tests;
   const ForceClosureResult fc =
       TestForceClosure(contact_buffer_, options_.contact, wrench_scale_, &fc_workspace_);
@@ -136,18 +134,18 @@ ValidityReport ValidityChecker::CheckForceClosure(const std::vector<SurfacePoint
   return report;
 }
 
+ValidityReport ValidityChecker::CheckForceClosure(const std::vector<SurfacePoint>& contacts) {
+  contact_buffer_.clear();
+  for (const SurfacePoint& c : contacts) contact_buffer_.push_back({c.p_OS, -c.n_O});
+  return TestContactBuffer();
+}
+
 ValidityReport ValidityChecker::CheckForceClosure(const ManipulationConfiguration& config) {
   contact_buffer_.clear();
   for (const auto& c : config.contacts) {
     if (c) contact_buffer_.push_back({c->p_OS, -c->n_O});
   }
-  ++counters_.fc_tests;
-  const ForceClosureResult fc =
-      TestForceClosure(contact_buffer_, options_.contact, wrench_scale_, &fc_workspace_);
-  ValidityReport report;
-  report.d_star = fc.d_star;
-  if (!fc.force_closure) report.failure = ValidityFailure::kForceClosure;
-  return report;
+  return TestContactBuffer();
 }
 
 void ValidityChecker::PlaceInWorld(const ManipulationConfiguration& config) {
@@ -158,10 +156,9 @@ void ValidityChecker::PlaceInWorld(const ManipulationConfiguration& config) {
   }
 }
 
-ValidityReport ValidityChecker::CheckCollision(const ManipulationConfiguration& config) {
-  PlaceInWorld(config);
-  ++counters_.collision_checks;
-  const CollisionReport collision = world_.CheckCollision();
+namespace {
+
+ValidityReport FromCollision(const CollisionReport& collision) {
   ValidityReport report;
   if (collision.in_collision) {
     report.failure = ValidityFailure::kCollision;
@@ -171,19 +168,20 @@ ValidityReport ValidityChecker::CheckCollision(const ManipulationConfiguration& 
   return report;
 }
 
+}  // namespace
+
+ValidityReport ValidityChecker::CheckCollision(const ManipulationConfiguration& config) {
+  PlaceInWorld(config);
+  ++counters_.collision_checks;
+  return FromCollision(world_.CheckCollision());
+}
+
 ValidityReport ValidityChecker::CheckFingerCollision(const ManipulationConfiguration& config,
                                                      int finger, bool exclude_tip) {
   PlaceInWorld(config);
   if (exclude_tip) world_.SetFinger(finger, data_.fingers[finger], /*grasping=*/true);
   ++counters_.collision_checks;
-  const CollisionReport collision = world_.CheckFinger(finger);
-  ValidityReport report;
-  if (collision.in_collision) {
-    report.failure = ValidityFailure::kCollision;
-    report.a = collision.a;
-    report.b = collision.b;
-  }
-  return report;
+  return FromCollision(world_.CheckFinger(finger));
 }
 
 ValidityReport ValidityChecker::Check(ManipulationConfiguration* config) {

@@ -112,6 +112,9 @@ class ValidityChecker {
   void ResetCounters() { counters_ = {}; }
 
  private:
+  // Force closure of contact_buffer_ (inward normals), counted.
+  ValidityReport TestContactBuffer();
+
   const HandModel* hand_;
   const ObjectModel* object_;
   ValidityOptions options_;
