@@ -6,6 +6,7 @@ dexplan_add_library(planning
     configuration.cc
     finger_motion.cc
     local_paths.cc
+    manipulation_graph.cc
     plan.cc
     plan_validator.cc
     validity.cc

@@ -49,6 +49,7 @@ dexplan_add_tests(dexplan_planning_tests
     planning/collision_test.cc
     planning/finger_motion_test.cc
     planning/local_paths_test.cc
+    planning/manipulation_graph_test.cc
     planning/plan_test.cc
     planning/plan_validator_test.cc
     planning/planner_status_test.cc

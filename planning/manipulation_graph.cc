@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/manipulation_graph.h"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <queue>
+
+#include <ompl/datastructures/NearestNeighborsGNAT.h>
+
+#include "core/errors.h"
+#include "core/se3.h"
+
+namespace dexplan {
+
+double NodeMetric::PoseDistance(const ManipulationConfiguration& a,
+                                const ManipulationConfiguration& b) const {
+  return dexplan::PoseDistance(a.X_WO, b.X_WO, length_scale);
+}
+
+double NodeMetric::Distance(const ManipulationConfiguration& a,
+                            const ManipulationConfiguration& b) const {
+  double d = PoseDistance(a, b);
+  const int n = std::min(a.num_fingers(), b.num_fingers());
+  for (int f = 0; f < n; ++f) {
+    if (a.contacts[f] && b.contacts[f]) {
+      d += contact_weight * (a.contacts[f]->p_OS - b.contacts[f]->p_OS).norm();
+    }
+  }
+  return d;
+}
+
+// GNAT stores node ids; id -1 stands for the configuration of the current query.
+struct ManipulationGraph::Index {
+  ompl::NearestNeighborsGNAT<int> gnat;
+  const ManipulationConfiguration* query = nullptr;
+};
+
+ManipulationGraph::ManipulationGraph(NodeMetric metric)
+    : metric_(metric), index_(std::make_unique<Index>()) {
+  index_->gnat.setDistanceFunction([this](const int& a, const int& b) {
+    const ManipulationConfiguration& ca = a < 0 ? *index_->query : nodes_[a];
+    const ManipulationConfiguration& cb = b < 0 ? *index_->query : nodes_[b];
+    return metric_.Distance(ca, cb);
+  });
+}
+
+ManipulationGraph::~ManipulationGraph() = default;
+// The distance function captures `this`: moving a graph would leave it dangling, so the
+// move operations rebuild the index.
+ManipulationGraph::ManipulationGraph(ManipulationGraph&& other) noexcept
+    : ManipulationGraph(other.metric_) {
+  *this = std::move(other);
+}
+ManipulationGraph& ManipulationGraph::operator=(ManipulationGraph&& other) noexcept {
+  if (this == &other) return *this;
+  metric_ = other.metric_;
+  nodes_ = std::move(other.nodes_);
+  edges_ = std::move(other.edges_);
+  adjacency_ = std::move(other.adjacency_);
+  parent_ = std::move(other.parent_);
+  size_ = std::move(other.size_);
+  num_components_ = other.num_components_;
+  index_->gnat.clear();
+  for (int i = 0; i < num_nodes(); ++i) index_->gnat.add(i);
+  return *this;
+}
+
+int ManipulationGraph::AddNode(ManipulationConfiguration config) {
+  const int id = num_nodes();
+  nodes_.push_back(std::move(config));
+  adjacency_.emplace_back();
+  parent_.push_back(id);
+  size_.push_back(1);
+  ++num_components_;
+  index_->gnat.add(id);
+  return id;
+}
+
+int ManipulationGraph::Component(int node) {
+  int root = node;
+  while (parent_[root] != root) root = parent_[root];
+  while (parent_[node] != root) {
+    const int next = parent_[node];
+    parent_[node] = root;
+    node = next;
+  }
+  return root;
+}
+
+int ManipulationGraph::AddEdge(const GraphEdge& edge) {
+  DEXPLAN_DEMAND(edge.a >= 0 && edge.a < num_nodes() && edge.b >= 0 && edge.b < num_nodes());
+  DEXPLAN_DEMAND(edge.cost >= 0.0);
+  const int id = num_edges();
+  edges_.push_back(edge);
+  adjacency_[edge.a].push_back(id);
+  if (edge.b != edge.a) adjacency_[edge.b].push_back(id);
+  int ra = Component(edge.a), rb = Component(edge.b);
+  if (ra != rb) {
+    if (size_[ra] < size_[rb]) std::swap(ra, rb);
+    parent_[rb] = ra;
+    size_[ra] += size_[rb];
+    --num_components_;
+  }
+  return id;
+}
+
+std::vector<int> ManipulationGraph::Components() {
+  std::vector<int> roots;
+  for (int i = 0; i < num_nodes(); ++i) {
+    if (Component(i) == i) roots.push_back(i);
+  }
+  return roots;
+}
+
+std::vector<int> ManipulationGraph::Nearest(const ManipulationConfiguration& config,
+                                            int k) const {
+  std::vector<int> out;
+  if (k <= 0 || nodes_.empty()) return out;
+  index_->query = &config;
+  index_->gnat.nearestK(-1, static_cast<std::size_t>(k), out);
+  index_->query = nullptr;
+  return out;
+}
+
+std::optional<std::vector<int>> ManipulationGraph::ShortestPath(int start, int goal) const {
+  DEXPLAN_DEMAND(start >= 0 && start < num_nodes() && goal >= 0 && goal < num_nodes());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> g(num_nodes(), kInf);
+  std::vector<int> via(num_nodes(), -1);  // edge that reached each node
+  std::vector<char> closed(num_nodes(), 0);
+  using Entry = std::pair<double, int>;  // (f = g + h, node)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const ManipulationConfiguration& target = nodes_[goal];
+  g[start] = 0.0;
+  open.emplace(metric_.PoseDistance(nodes_[start], target), start);
+  while (!open.empty()) {
+    const int u = open.top().second;
+    open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    if (u == goal) break;
+    for (int e : adjacency_[u]) {
+      const GraphEdge& edge = edges_[e];
+      const int v = edge.a == u ? edge.b : edge.a;
+      const double candidate = g[u] + edge.cost;
+      // Ties go to the lower edge id, so the result does not depend on heap order.
+      if (candidate < g[v] || (candidate == g[v] && via[v] > e)) {
+        g[v] = candidate;
+        via[v] = e;
+        open.emplace(candidate + metric_.PoseDistance(nodes_[v], target), v);
+      }
+    }
+  }
+  if (g[goal] == kInf) return std::nullopt;
+  std::vector<int> path;
+  for (int v = goal; v != start;) {
+    const GraphEdge& edge = edges_[via[v]];
+    path.push_back(via[v]);
+    v = edge.a == v ? edge.b : edge.a;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace dexplan

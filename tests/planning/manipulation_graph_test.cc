@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/manipulation_graph.h"
+
+#include <algorithm>
+#include <limits>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "core/random.h"
+#include "core/se3.h"
+
+namespace dexplan {
+namespace {
+
+// Random configurations with 3 fingers, 2 of them grasping somewhere on a unit-ish sphere.
+ManipulationConfiguration RandomNode(RandomGenerator* rng) {
+  ManipulationConfiguration c;
+  c.X_WO = RandomPoseNear(Eigen::Isometry3d::Identity(), 0.1, std::numbers::pi, rng);
+  c.contacts.resize(3);
+  c.q.resize(3, FingerJointVector::Zero(3));
+  for (int f = 0; f < 2; ++f) {
+    SurfacePoint p;
+    p.p_OS = 0.03 * rng->UnitVector();
+    c.contacts[f] = p;
+  }
+  return c;
+}
+
+TEST(ManipulationGraphTest, ComponentsMergeWithEdges) {
+  RandomGenerator rng(1);
+  ManipulationGraph graph;
+  for (int i = 0; i < 6; ++i) graph.AddNode(RandomNode(&rng));
+  EXPECT_EQ(graph.num_components(), 6);
+  graph.AddEdge({0, 1, GraphEdgeType::kGsPath, graph.metric().Distance(graph.node(0), graph.node(1)), -1});
+  graph.AddEdge({2, 3, GraphEdgeType::kGsPath, 1.0, -1});
+  graph.AddEdge({3, 4, GraphEdgeType::kTransferRegrasp, 1.0, 7});
+  EXPECT_EQ(graph.num_components(), 3);
+  EXPECT_TRUE(graph.SameComponent(2, 4));
+  EXPECT_FALSE(graph.SameComponent(0, 4));
+  EXPECT_FALSE(graph.SameComponent(5, 0));
+  graph.AddEdge({1, 4, GraphEdgeType::kGsPath, 1.0, -1});
+  EXPECT_EQ(graph.num_components(), 2);
+  EXPECT_TRUE(graph.SameComponent(0, 3));
+  EXPECT_EQ(graph.Components().size(), 2u);
+  EXPECT_EQ(graph.edge(2).payload, 7);
+  EXPECT_EQ(graph.edges_at(4).size(), 2u);
+}
+
+TEST(ManipulationGraphTest, NearestAgreesWithBruteForce) {
+  RandomGenerator rng(2);
+  ManipulationGraph graph;
+  for (int i = 0; i < 400; ++i) graph.AddNode(RandomNode(&rng));
+  for (int trial = 0; trial < 50; ++trial) {
+    const ManipulationConfiguration query = RandomNode(&rng);
+    std::vector<std::pair<double, int>> all;
+    for (int i = 0; i < graph.num_nodes(); ++i) {
+      all.emplace_back(graph.metric().Distance(query, graph.node(i)), i);
+    }
+    std::sort(all.begin(), all.end());
+    const std::vector<int> nearest = graph.Nearest(query, 7);
+    ASSERT_EQ(nearest.size(), 7u);
+    for (int k = 0; k < 7; ++k) EXPECT_EQ(nearest[k], all[k].second) << "trial " << trial;
+  }
+  EXPECT_TRUE(graph.Nearest(RandomNode(&rng), 0).empty());
+}
+
+TEST(ManipulationGraphTest, MetricIsSymmetricAndZeroOnItself) {
+  RandomGenerator rng(3);
+  const NodeMetric metric;
+  for (int i = 0; i < 50; ++i) {
+    const ManipulationConfiguration a = RandomNode(&rng), b = RandomNode(&rng);
+    EXPECT_NEAR(metric.Distance(a, b), metric.Distance(b, a), 1e-15);
+    EXPECT_EQ(metric.Distance(a, a), 0.0);
+    EXPECT_LE(metric.PoseDistance(a, b), metric.Distance(a, b));
+  }
+}
+
+// Bellman-Ford: an implementation of shortest paths independent of the A* under test.
+double BellmanFord(const ManipulationGraph& g, int start, int goal) {
+  std::vector<double> d(g.num_nodes(), std::numeric_limits<double>::infinity());
+  d[start] = 0;
+  for (int round = 0; round < g.num_nodes(); ++round) {
+    for (int e = 0; e < g.num_edges(); ++e) {
+      const GraphEdge& edge = g.edge(e);
+      d[edge.b] = std::min(d[edge.b], d[edge.a] + edge.cost);
+      d[edge.a] = std::min(d[edge.a], d[edge.b] + edge.cost);
+    }
+  }
+  return d[goal];
+}
+
+TEST(ManipulationGraphTest, AStarFindsCheapestPaths) {
+  RandomGenerator rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    ManipulationGraph graph;
+    for (int i = 0; i < 60; ++i) graph.AddNode(RandomNode(&rng));
+    for (int e = 0; e < 120; ++e) {
+      const int a = static_cast<int>(rng.UniformIndex(60));
+      const int b = static_cast<int>(rng.UniformIndex(60));
+      // Costs at least the pose distance (the heuristic stays admissible), sometimes more.
+      const double cost = graph.metric().PoseDistance(graph.node(a), graph.node(b)) *
+                          rng.Uniform(1.0, 3.0);
+      graph.AddEdge({a, b, GraphEdgeType::kGsPath, cost, -1});
+    }
+    const int start = 0, goal = 59;
+    const double expected = BellmanFord(graph, start, goal);
+    const auto path = graph.ShortestPath(start, goal);
+    if (std::isinf(expected)) {
+      EXPECT_FALSE(path.has_value());
+      EXPECT_FALSE(graph.SameComponent(start, goal));
+      continue;
+    }
+    ASSERT_TRUE(path.has_value());
+    double cost = 0.0;
+    int at = start;
+    for (int e : *path) {
+      const GraphEdge& edge = graph.edge(e);
+      ASSERT_TRUE(edge.a == at || edge.b == at);  // the edges chain from start to goal
+      at = edge.a == at ? edge.b : edge.a;
+      cost += edge.cost;
+    }
+    EXPECT_EQ(at, goal);
+    EXPECT_NEAR(cost, expected, 1e-12);
+  }
+}
+
+TEST(ManipulationGraphTest, PathToItselfIsEmptyAndMoveKeepsTheIndex) {
+  RandomGenerator rng(5);
+  ManipulationGraph graph;
+  for (int i = 0; i < 10; ++i) graph.AddNode(RandomNode(&rng));
+  ASSERT_TRUE(graph.ShortestPath(3, 3).has_value());
+  EXPECT_TRUE(graph.ShortestPath(3, 3)->empty());
+  const ManipulationConfiguration query = RandomNode(&rng);
+  const std::vector<int> before = graph.Nearest(query, 3);
+  ManipulationGraph moved = std::move(graph);
+  EXPECT_EQ(moved.Nearest(query, 3), before);
+}
+
+}  // namespace
+}  // namespace dexplan
