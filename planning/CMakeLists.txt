@@ -3,6 +3,7 @@
 dexplan_add_library(planning
   SOURCES
     collision.cc
+    dmp_planner.cc
     configuration.cc
     finger_motion.cc
     local_paths.cc

@@ -1,0 +1,460 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/dmp_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "core/random.h"
+#include "core/se3.h"
+
+namespace dexplan {
+
+void DmpPlannerOptions::Validate(const std::string& where) const {
+  auto in01 = [&](double v, const char* name) {
+    if (!(v > 0.0 && v < 1.0)) {
+      throw InputError(fmt::format("{}: {}: expected a number in (0, 1)", where, name));
+    }
+  };
+  in01(alpha_start, "alpha_start");
+  in01(alpha_end, "alpha_end");
+  auto positive = [&](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw InputError(fmt::format("{}: {}: expected a positive number", where, name));
+    }
+  };
+  positive(alpha_half_life, "alpha_half_life");
+  positive(max_connection_distance, "max_connection_distance");
+  positive(contact_cone_angle, "contact_cone_angle");
+  positive(min_decomposition_fraction, "min_decomposition_fraction");
+  if (!(position_margin >= 0.0) || !std::isfinite(position_margin)) {
+    throw InputError(fmt::format("{}: position_margin: expected a distance >= 0 (m)", where));
+  }
+  if (!(regrasp_cost >= 0.0) || !std::isfinite(regrasp_cost)) {
+    throw InputError(fmt::format("{}: regrasp_cost: expected a number >= 0", where));
+  }
+  if (neighbors < 1) throw InputError(fmt::format("{}: neighbors: expected >= 1", where));
+  if (max_nodes < 2) throw InputError(fmt::format("{}: max_nodes: expected >= 2", where));
+  validity.Validate(where + ".validity");
+  local.Validate(where + ".local");
+  projection.Validate();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+PlanWaypoint Waypoint(const ManipulationConfiguration& c) { return {c.X_WO, c.q}; }
+
+bool SameContact(const SurfacePoint& a, const SurfacePoint& b) {
+  return (a.p_OS - b.p_OS).norm() < 1e-12;
+}
+
+}  // namespace
+
+struct DmpPlanner::Impl {
+  Impl(const Problem& p, const DmpPlannerOptions& o, std::uint64_t s)
+      : problem(p),
+        options(o),
+        seed(s),
+        rng(s),
+        checker(p.hand, p.object, o.validity),
+        paths(p.object),
+        local(&checker, &paths, o.local),
+        projector(p.hand, p.object, o.projection),
+        graph(o.metric) {}
+
+  const Problem& problem;
+  DmpPlannerOptions options;
+  std::uint64_t seed;
+  RandomGenerator rng;
+  ValidityChecker checker;
+  SurfacePathFactory paths;
+  LocalPlanner local;
+  GsProjector projector;
+  ManipulationGraph graph;
+  std::vector<std::vector<ManipulationConfiguration>> gs_paths;  // payloads of GS_n edges
+  std::vector<std::vector<PlanStep>> sequences;  // payloads of transfer-regrasp edges
+  std::set<std::pair<int, int>> blocked;          // GS_n edges whose decomposition failed
+  std::uint64_t regrasp_counter = 0;
+  Clock::time_point t0;
+  Termination termination;
+
+  bool TimeUp() const {
+    return Seconds(t0) >= termination.time_limit ||
+           (termination.stop != nullptr && termination.stop->load());
+  }
+
+  double Alpha() const {
+    return options.alpha_end + (options.alpha_start - options.alpha_end) *
+                                   std::exp2(-graph.num_nodes() / options.alpha_half_life);
+  }
+
+  // ---- elementary motions as plan steps ---------------------------------------------
+
+  static PlanStep TransferStep(const LocalPathResult& transfer) {
+    PlanStep step;
+    step.type = PlanStep::Type::kTransfer;
+    step.contacts = transfer.configurations.front().contacts;
+    for (const ManipulationConfiguration& c : transfer.configurations) {
+      step.waypoints.push_back(Waypoint(c));
+    }
+    return step;
+  }
+
+  static PlanStep RegraspStep(const ManipulationConfiguration& before, const RegraspResult& r) {
+    PlanStep step;
+    step.type = PlanStep::Type::kRegrasp;
+    step.contacts = before.contacts;
+    step.contacts[r.finger].reset();
+    step.finger = r.finger;
+    step.from = *before.contacts[r.finger];
+    step.to = *r.end.contacts[r.finger];
+    PlanWaypoint w = Waypoint(before);
+    for (const FingerJointVector& q : r.joint_path) {
+      w.q[r.finger] = q;
+      step.waypoints.push_back(w);
+    }
+    return step;
+  }
+
+  // Transfer from a's pose to b's with a's contacts, then relocate every finger whose
+  // contact differs to b's (or the relocations first, at a's pose). On success appends the
+  // steps and sets *end to the configuration reached (b's pose and contacts).
+  bool TransferRegrasp(const ManipulationConfiguration& a, const ManipulationConfiguration& b,
+                       bool transfer_first, std::vector<PlanStep>* steps,
+                       ManipulationConfiguration* end) {
+    std::vector<PlanStep> out;
+    ManipulationConfiguration current = a;
+    auto transfer = [&]() {
+      const LocalPathResult t = local.CheckTransfer(current, b.X_WO);
+      if (!t.valid) return false;
+      out.push_back(TransferStep(t));
+      current = t.configurations.back();
+      return true;
+    };
+    if (transfer_first && !transfer()) return false;
+    for (int f = 0; f < current.num_fingers(); ++f) {
+      if (!current.contacts[f] || !b.contacts[f]) continue;
+      if (SameContact(*current.contacts[f], *b.contacts[f])) continue;
+      if (TimeUp()) return false;
+      const RegraspResult r =
+          local.PlanRegrasp(current, f, *b.contacts[f], DeriveSeed(seed, ++regrasp_counter));
+      if (!r.valid) return false;
+      out.push_back(RegraspStep(current, r));
+      current = r.end;
+    }
+    if (!transfer_first && !transfer()) return false;
+    steps->insert(steps->end(), out.begin(), out.end());
+    *end = current;
+    return true;
+  }
+
+  // ---- Algorithm 1 ----------------------------------------------------------------
+
+  std::optional<ManipulationConfiguration> SampleNode() {
+    const HandModel& hand = problem.hand;
+    GsSample sample;
+    const Eigen::Vector3d lo = problem.X_WO_start.translation().cwiseMin(
+                                   problem.X_WO_goal.translation()) -
+                               Eigen::Vector3d::Constant(options.position_margin);
+    const Eigen::Vector3d hi = problem.X_WO_start.translation().cwiseMax(
+                                   problem.X_WO_goal.translation()) +
+                               Eigen::Vector3d::Constant(options.position_margin);
+    sample.X_WO.linear() = RandomRotation(&rng);
+    for (int k = 0; k < 3; ++k) sample.X_WO.translation()[k] = rng.Uniform(lo[k], hi[k]);
+    const double min_cos = std::cos(options.contact_cone_angle);
+    const Eigen::Vector3d c_W = sample.X_WO * problem.object.reference_point();
+    for (int f = 0; f < hand.num_fingers(); ++f) {
+      Eigen::Vector3d towards = (hand.X_WH() * hand.finger(f).X_HB).translation() - c_W;
+      towards.z() = 0.0;
+      if (towards.norm() < 1e-9) towards = Eigen::Vector3d::UnitX();
+      towards.normalize();
+      Contact contact;
+      contact.finger = f;
+      bool found = false;
+      for (int attempt = 0; attempt < 200 && !found; ++attempt) {
+        if (problem.object.is_star_shaped()) {
+          const Eigen::Vector3d d_W = rng.UnitVector();
+          if (d_W.dot(towards) < min_cos) continue;
+          const auto hit =
+              problem.object.RadialRayCast(sample.X_WO.linear().transpose() * d_W);
+          if (!hit) continue;
+          contact.point = *hit;
+        } else {
+          contact.point = problem.object.SampleSurface(&rng);
+          const Eigen::Vector3d d_W =
+              (sample.X_WO * contact.point.p_OS - c_W).normalized();
+          if (d_W.dot(towards) < min_cos) continue;
+        }
+        found = true;
+      }
+      if (!found) return std::nullopt;
+      sample.grasp.contacts.push_back(contact);
+    }
+    const GsProjectionResult projected = projector.Project(sample);
+    if (projected.status != SolverStatus::kSuccess) return std::nullopt;
+    ManipulationConfiguration node =
+        MakeConfiguration(hand, projected.X_WO, projected.grasp);
+    for (std::size_t j = 0; j < projected.grasp.contacts.size(); ++j) {
+      node.q[projected.grasp.contacts[j].finger] = projected.q[j];
+    }
+    if (!checker.Check(&node).valid()) return std::nullopt;
+    return node;
+  }
+
+  void Explore() {
+    std::optional<ManipulationConfiguration> sample = SampleNode();
+    if (!sample) return;
+    const int id = graph.AddNode(std::move(*sample));
+    for (int other : graph.Nearest(graph.node(id), options.neighbors + 1)) {
+      if (other == id || TimeUp()) continue;
+      if (graph.SameComponent(id, other)) continue;
+      const double distance = graph.metric().Distance(graph.node(id), graph.node(other));
+      if (distance > options.max_connection_distance) continue;
+      if (blocked.count({std::min(id, other), std::max(id, other)})) continue;
+      LocalPathResult path = local.CheckLinearPath(graph.node(other), graph.node(id));
+      if (!path.valid) continue;
+      gs_paths.push_back(std::move(path.configurations));
+      graph.AddEdge({other, id, GraphEdgeType::kGsPath, distance,
+                     static_cast<int>(gs_paths.size()) - 1});
+    }
+  }
+
+  void ConnectComponents() {
+    if (graph.num_components() < 2) return;
+    const int u = static_cast<int>(rng.UniformIndex(graph.num_nodes()));
+    for (int v : graph.Nearest(graph.node(u), 16)) {
+      if (graph.SameComponent(u, v)) continue;
+      for (bool transfer_first : {true, false}) {
+        if (TimeUp()) return;
+        std::vector<PlanStep> steps;
+        ManipulationConfiguration end;
+        if (!TransferRegrasp(graph.node(u), graph.node(v), transfer_first, &steps, &end)) {
+          continue;
+        }
+        int regrasps = 0;
+        for (const PlanStep& s : steps) regrasps += s.type == PlanStep::Type::kRegrasp;
+        sequences.push_back(std::move(steps));
+        graph.AddEdge({u, v, GraphEdgeType::kTransferRegrasp,
+                       graph.metric().Distance(graph.node(u), graph.node(v)) +
+                           options.regrasp_cost * regrasps,
+                       static_cast<int>(sequences.size()) - 1});
+        return;
+      }
+      return;  // one attempt per call: the nearest node of another component
+    }
+  }
+
+  // ---- decomposition ----------------------------------------------------------------
+
+  bool Decompose(const std::vector<ManipulationConfiguration>& configs, int i, int j,
+                 std::vector<PlanStep>* steps) {
+    ManipulationConfiguration end;
+    for (bool transfer_first : {true, false}) {
+      if (TimeUp()) return false;
+      if (TransferRegrasp(configs[i], configs[j], transfer_first, steps, &end)) return true;
+    }
+    const int n = static_cast<int>(configs.size()) - 1;
+    if (j - i <= std::max(1, static_cast<int>(n * options.min_decomposition_fraction))) {
+      return false;
+    }
+    const int mid = (i + j) / 2;
+    return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
+  }
+
+  // Rebuilds the graph without the blocked GS_n edges (union-find cannot split components).
+  void RebuildWithoutBlocked() {
+    ManipulationGraph rebuilt(options.metric);
+    for (int i = 0; i < graph.num_nodes(); ++i) rebuilt.AddNode(graph.node(i));
+    for (int e = 0; e < graph.num_edges(); ++e) {
+      const GraphEdge& edge = graph.edge(e);
+      if (edge.type == GraphEdgeType::kGsPath &&
+          blocked.count({std::min(edge.a, edge.b), std::max(edge.a, edge.b)})) {
+        continue;
+      }
+      rebuilt.AddEdge(edge);
+    }
+    graph = std::move(rebuilt);
+  }
+
+  // The steps of the A* path, or nullopt (with the failing edge blocked) if a GS_n edge
+  // cannot be decomposed.
+  std::optional<std::vector<PlanStep>> StepsOf(const std::vector<int>& path) {
+    std::vector<PlanStep> steps;
+    int at = 0;  // the start node
+    for (int e : path) {
+      const GraphEdge& edge = graph.edge(e);
+      const bool forward = edge.a == at;
+      const int next = forward ? edge.b : edge.a;
+      if (edge.type == GraphEdgeType::kTransferRegrasp) {
+        if (!forward) {
+          // Transfer-regrasp sequences are stored from a to b; plan the reverse afresh.
+          ManipulationConfiguration end;
+          bool ok = false;
+          for (bool transfer_first : {true, false}) {
+            if (TransferRegrasp(graph.node(at), graph.node(next), transfer_first, &steps,
+                                &end)) {
+              ok = true;
+              break;
+            }
+          }
+          if (!ok) return std::nullopt;
+        } else {
+          const auto& seq = sequences[edge.payload];
+          steps.insert(steps.end(), seq.begin(), seq.end());
+        }
+      } else {
+        std::vector<ManipulationConfiguration> configs = gs_paths[edge.payload];
+        if (!forward) std::reverse(configs.begin(), configs.end());
+        if (!Decompose(configs, 0, static_cast<int>(configs.size()) - 1, &steps)) {
+          blocked.insert({std::min(edge.a, edge.b), std::max(edge.a, edge.b)});
+          return std::nullopt;
+        }
+      }
+      at = next;
+    }
+    return steps;
+  }
+
+  // Merges consecutive regrasps of one finger into one relocation when that is feasible.
+  int MinimiseRegrasps(std::vector<PlanStep>* steps) {
+    int merged = 0;
+    for (std::size_t i = 0; i + 1 < steps->size();) {
+      PlanStep& a = (*steps)[i];
+      const PlanStep& b = (*steps)[i + 1];
+      if (a.type != PlanStep::Type::kRegrasp || b.type != PlanStep::Type::kRegrasp ||
+          a.finger != b.finger) {
+        ++i;
+        continue;
+      }
+      ManipulationConfiguration before;
+      before.X_WO = a.waypoints.front().X_WO;
+      before.q = a.waypoints.front().q;
+      before.contacts = a.contacts;
+      before.contacts[a.finger] = a.from;
+      const RegraspResult r = local.PlanRegrasp(before, a.finger, b.to,
+                                                DeriveSeed(seed, ++regrasp_counter));
+      if (!r.valid) {
+        ++i;
+        continue;
+      }
+      PlanStep replacement = RegraspStep(before, r);
+      // Keep the joints the next step starts from (the second regrasp's end).
+      if (SameContact(replacement.to, b.to)) {
+        a = std::move(replacement);
+        a.waypoints.back() = b.waypoints.back();
+        steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(i) + 1);
+        ++merged;
+      } else {
+        ++i;
+      }
+    }
+    return merged;
+  }
+};
+
+DmpPlanner::DmpPlanner(const Problem& problem, const DmpPlannerOptions& options,
+                       std::uint64_t seed) {
+  options.Validate();
+  impl_ = std::make_unique<Impl>(problem, options, seed);
+}
+
+DmpPlanner::~DmpPlanner() = default;
+
+PlanResult DmpPlanner::Solve(const Termination& termination) {
+  Impl& m = *impl_;
+  m.t0 = Clock::now();
+  m.termination = termination;
+  PlanResult result;
+  Plan& plan = result.plan;
+  plan.problem = m.problem.name;
+  plan.planner = "dmp";
+  plan.seed = m.seed;
+  auto finish = [&](PlannerStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    plan.stats.nodes = m.graph.num_nodes();
+    plan.stats.edges = m.graph.num_edges();
+    plan.stats.components = m.graph.num_components();
+    plan.stats.counters = m.checker.counters();
+    plan.stats.time_total = Seconds(m.t0);
+    return result;
+  };
+
+  ManipulationConfiguration start =
+      MakeConfiguration(m.problem.hand, m.problem.X_WO_start, m.problem.start_grasp);
+  ManipulationConfiguration goal =
+      MakeConfiguration(m.problem.hand, m.problem.X_WO_goal, m.problem.goal_grasp);
+  const int n = m.problem.hand.num_fingers();
+  if (start.num_grasping() != n || goal.num_grasping() != n) {
+    return finish(start.num_grasping() != n ? PlannerStatus::kInvalidStart
+                                            : PlannerStatus::kInvalidGoal,
+                  "the DMP planner explores GS_n: every finger must grasp at the start and "
+                  "the goal");
+  }
+  if (const ValidityReport r = m.checker.Check(&start); !r.valid()) {
+    return finish(PlannerStatus::kInvalidStart, "invalid start: " + r.Describe(m.problem.hand));
+  }
+  if (const ValidityReport r = m.checker.Check(&goal); !r.valid()) {
+    return finish(PlannerStatus::kInvalidGoal, "invalid goal: " + r.Describe(m.problem.hand));
+  }
+  m.graph.AddNode(start);
+  m.graph.AddNode(goal);
+
+  while (true) {
+    const Clock::time_point graph_start = Clock::now();
+    while (!m.graph.SameComponent(0, 1)) {
+      if (m.TimeUp()) {
+        plan.stats.time_graph += Seconds(graph_start);
+        const bool stopped = termination.stop != nullptr && termination.stop->load();
+        return finish(stopped ? PlannerStatus::kInterrupted : PlannerStatus::kTimeout,
+                      stopped ? "stopped" : "the time limit ran out");
+      }
+      if (m.graph.num_nodes() >= m.options.max_nodes) {
+        plan.stats.time_graph += Seconds(graph_start);
+        return finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
+      }
+      if (m.rng.Uniform01() < m.Alpha()) {
+        m.Explore();
+      } else {
+        m.ConnectComponents();
+      }
+    }
+    plan.stats.time_graph += Seconds(graph_start);
+
+    const Clock::time_point search_start = Clock::now();
+    const std::optional<std::vector<int>> path = m.graph.ShortestPath(0, 1);
+    plan.stats.time_search += Seconds(search_start);
+    DEXPLAN_DEMAND(path.has_value());
+
+    const Clock::time_point decompose_start = Clock::now();
+    std::optional<std::vector<PlanStep>> steps = m.StepsOf(*path);
+    plan.stats.time_decompose += Seconds(decompose_start);
+    if (!steps) {
+      m.RebuildWithoutBlocked();  // and build the graph further
+      continue;
+    }
+    plan.steps = std::move(*steps);
+    break;
+  }
+
+  plan.stats.regrasps_before_minimisation = plan.num_regrasps();
+  const Clock::time_point minimise_start = Clock::now();
+  m.MinimiseRegrasps(&plan.steps);
+  plan.stats.time_minimise = Seconds(minimise_start);
+  plan.stats.regrasps = plan.num_regrasps();
+  return finish(PlannerStatus::kSolved, "");
+}
+
+}  // namespace dexplan

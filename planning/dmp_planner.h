@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "core/problem.h"
+#include "planning/local_paths.h"
+#include "planning/manipulation_graph.h"
+#include "planning/plan.h"
+#include "planning/planner_status.h"
+#include "planning/validity.h"
+#include "solvers/gs_projection.h"
+
+namespace dexplan {
+
+/// When a planning query stops (whichever comes first).
+struct Termination {
+  double time_limit = 60.0;                ///< s of wall-clock time, > 0
+  const std::atomic<bool>* stop = nullptr;  ///< set to true to stop from another thread
+};
+
+/// Options of the DMP planner. Lengths in m, angles in rad.
+struct DmpPlannerOptions {
+  /// Algorithm 1's alpha (probability of explore() over connect_components()) as the graph
+  /// grows: alpha(n) = alpha_end + (alpha_start - alpha_end) * 2^(-n / alpha_half_life) for n
+  /// nodes. The seed paper recommends starting close to 1 and decreasing it as the graph
+  /// grows; these defaults do that.
+  double alpha_start = 0.95;
+  double alpha_end = 0.3;
+  double alpha_half_life = 50.0;  ///< nodes
+  /// explore(): a new node is connected by GS_n linear paths to up to this many nearest
+  /// nodes of other components ...
+  int neighbors = 8;
+  /// ... within this metric distance (NodeMetric, m). The default is wide enough that, on the
+  /// seed tasks, it is the neighbour count that limits the connections.
+  double max_connection_distance = 0.3;
+  /// Object positions are sampled uniformly in the box spanned by the start and goal
+  /// positions, grown by this margin on every side; orientations uniformly.
+  double position_margin = 0.02;
+  /// Contact directions are sampled within this angle of the direction from the object to
+  /// each finger's base (the side each finger can reach).
+  double contact_cone_angle = 1.0471975511965976;  // 60 degrees
+  /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it.
+  int max_nodes = 5000;
+  /// A* edge cost = metric distance + regrasp_cost * regrasps of the edge (m per regrasp).
+  double regrasp_cost = 0.01;
+  /// Decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
+  /// cannot be done by transfer + regrasps makes the edge fail.
+  double min_decomposition_fraction = 1.0 / 64.0;
+  NodeMetric metric;
+  ValidityOptions validity;
+  LocalPlannerOptions local;
+  GsProjectionOptions projection;
+
+  /// Throws InputError naming `where` if a field is out of range.
+  void Validate(const std::string& where = "planner") const;
+};
+
+/// Outcome of a planning query.
+struct PlanResult {
+  PlannerStatus status = PlannerStatus::kFailure;
+  std::string message;  ///< why, when not solved (e.g. the start's failing check)
+  Plan plan;            ///< the plan when solved; its statistics in any case
+};
+
+/// The dexterous manipulation planner of Saut, Sahbani, El-Khoury and Perdereau (IROS 2007):
+/// a PRM-style graph over GS_n explored with linear paths inside GS_n (explore()), whose
+/// components are joined by transfer + regrasp sequences (connect_components()), built by
+/// Algorithm 1 until start and goal share a component; then A* on the graph and the
+/// dichotomic decomposition of every GS_n edge into transfers and regrasps.
+class DmpPlanner {
+ public:
+  /// Throws InputError if the options are invalid. `problem` must outlive the planner.
+  DmpPlanner(const Problem& problem, const DmpPlannerOptions& options, std::uint64_t seed);
+  ~DmpPlanner();
+
+  /// Plans from the problem's start to its goal.
+  PlanResult Solve(const Termination& termination);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dexplan

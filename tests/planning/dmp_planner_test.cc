@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/dmp_planner.h"
+
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "core/se3.h"
+#include "tests/test_utils.h"
+
+namespace dexplan {
+namespace {
+
+using test::SeedProblem;
+
+// The plan's steps chain: each starts where the previous one ended, the first at the
+// problem's start and the last at its goal (object pose and contacts).
+void ExpectChained(const Problem& problem, const Plan& plan) {
+  ASSERT_FALSE(plan.steps.empty());
+  EXPECT_TRUE(plan.steps.front().waypoints.front().X_WO.isApprox(problem.X_WO_start, 1e-9));
+  EXPECT_TRUE(plan.steps.back().waypoints.back().X_WO.isApprox(problem.X_WO_goal, 1e-9));
+  for (std::size_t i = 0; i + 1 < plan.steps.size(); ++i) {
+    const PlanWaypoint& end = plan.steps[i].waypoints.back();
+    const PlanWaypoint& next = plan.steps[i + 1].waypoints.front();
+    EXPECT_TRUE(end.X_WO.isApprox(next.X_WO, 1e-9)) << "step " << i;
+    for (std::size_t f = 0; f < end.q.size(); ++f) {
+      EXPECT_LT((end.q[f] - next.q[f]).norm(), 1e-6) << "step " << i << " finger " << f;
+    }
+  }
+  for (const PlanStep& step : plan.steps) {
+    if (step.type == PlanStep::Type::kTransfer) {
+      // Contacts fixed in the object frame: every grasping fingertip on its contact.
+      for (const PlanWaypoint& w : step.waypoints) {
+        for (int f = 0; f < problem.hand.num_fingers(); ++f) {
+          if (!step.contacts[f]) continue;
+          EXPECT_LT((FingertipPosition(problem.hand, f, w.q[f]) - w.X_WO * step.contacts[f]->p_OS)
+                        .norm(),
+                    1e-6);
+        }
+      }
+    } else {
+      // Only the regrasping finger moves, the object is still.
+      for (const PlanWaypoint& w : step.waypoints) {
+        EXPECT_TRUE(w.X_WO.isApprox(step.waypoints.front().X_WO, 0.0));
+        for (int f = 0; f < problem.hand.num_fingers(); ++f) {
+          if (f != step.finger) {
+            EXPECT_EQ(w.q[f], step.waypoints.front().q[f]);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(DmpPlannerTest, SolvesTheSphereTask) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  DmpPlanner planner(problem, {}, 1);
+  const PlanResult result = planner.Solve({.time_limit = 60.0});
+  ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
+  ExpectChained(problem, result.plan);
+  EXPECT_GE(result.plan.stats.nodes, 2);
+  EXPECT_EQ(result.plan.stats.components >= 1, true);
+  EXPECT_EQ(result.plan.stats.regrasps, result.plan.num_regrasps());
+  EXPECT_GT(result.plan.stats.counters.ik_solves, 0);
+}
+
+TEST(DmpPlannerTest, SameSeedSamePlan) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  DmpPlanner a(problem, {}, 2), b(problem, {}, 2);
+  const PlanResult ra = a.Solve({.time_limit = 60.0});
+  const PlanResult rb = b.Solve({.time_limit = 60.0});
+  ASSERT_EQ(ra.status, PlannerStatus::kSolved) << ra.message;
+  ASSERT_EQ(rb.status, PlannerStatus::kSolved) << rb.message;
+  ASSERT_EQ(ra.plan.steps.size(), rb.plan.steps.size());
+  for (std::size_t i = 0; i < ra.plan.steps.size(); ++i) {
+    ASSERT_EQ(ra.plan.steps[i].waypoints.size(), rb.plan.steps[i].waypoints.size());
+    for (std::size_t k = 0; k < ra.plan.steps[i].waypoints.size(); ++k) {
+      EXPECT_TRUE(ra.plan.steps[i].waypoints[k].X_WO.isApprox(rb.plan.steps[i].waypoints[k].X_WO, 0.0));
+      EXPECT_EQ(ra.plan.steps[i].waypoints[k].q, rb.plan.steps[i].waypoints[k].q);
+    }
+  }
+  EXPECT_EQ(ra.plan.stats.nodes, rb.plan.stats.nodes);
+}
+
+TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
+  Problem problem = SeedProblem("sphere_reorientation");
+  problem.X_WO_start.translation().z() += 0.05;  // out of the fingers' reach
+  DmpPlanner planner(problem, {}, 1);
+  const PlanResult r = planner.Solve({.time_limit = 5.0});
+  EXPECT_EQ(r.status, PlannerStatus::kInvalidStart);
+  EXPECT_EQ(r.message.substr(0, 18), "invalid start: ik:");
+
+  Problem goal_problem = SeedProblem("sphere_reorientation");
+  goal_problem.X_WO_goal.translation().z() = 0.03;  // into the palm
+  DmpPlanner goal_planner(goal_problem, {}, 1);
+  EXPECT_EQ(goal_planner.Solve({.time_limit = 5.0}).status, PlannerStatus::kInvalidGoal);
+}
+
+TEST(DmpPlannerTest, TimeoutIsAStatusWithinTheLimit) {
+  const Problem problem = SeedProblem("pencil_inverting");
+  DmpPlanner planner(problem, {}, 1);
+  const PlanResult r = planner.Solve({.time_limit = 0.5});
+  if (r.status == PlannerStatus::kSolved) GTEST_SKIP() << "solved within 0.5 s";
+  EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+  // Within the limit plus the longest single local plan (a regrasp's RRT time limit) and
+  // some slack: the loop checks the clock between local plans.
+  EXPECT_LT(r.plan.stats.time_total, 0.5 + 0.25 + 0.5);
+}
+
+TEST(DmpPlannerOptionsTest, RejectsNonsense) {
+  DmpPlannerOptions options;
+  EXPECT_NO_THROW(options.Validate());
+  options.alpha_start = 1.5;
+  EXPECT_THROW(options.Validate(), InputError);
+  options = {};
+  options.max_nodes = 1;
+  EXPECT_THROW(options.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace dexplan
