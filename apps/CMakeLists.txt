@@ -4,6 +4,7 @@ dexplan_add_library(cli
   SOURCES
     cli.cc
     inspect_command.cc
+    plan_command.cc
     quality_command.cc
     validate_command.cc
   PUBLIC_DEPS dexplan::bench

@@ -22,6 +22,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
              "3 internal error.");
   AddInspectCommand(&app, out);
   AddQualityCommand(&app, out, err);
+  AddPlanCommand(&app, out, err);
   AddValidateCommand(&app, out, err);
 
   try {

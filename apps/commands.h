@@ -13,6 +13,9 @@ void AddInspectCommand(CLI::App* app, std::ostream& out);
 /// Registers `dexplan quality` on `app`; results go to `out`, progress and row errors to `err`.
 void AddQualityCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 
+/// Registers `dexplan plan` on `app`; the summary goes to `out`, progress lines to `err`.
+void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err);
+
 /// Registers `dexplan validate` on `app`.
 void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 

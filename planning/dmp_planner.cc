@@ -414,7 +414,13 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
 
   while (true) {
     const Clock::time_point graph_start = Clock::now();
+    double next_progress = termination.progress_interval;
     while (!m.graph.SameComponent(0, 1)) {
+      if (termination.progress && Seconds(m.t0) >= next_progress) {
+        termination.progress({Seconds(m.t0), m.graph.num_nodes(), m.graph.num_edges(),
+                              m.graph.num_components()});
+        next_progress = Seconds(m.t0) + termination.progress_interval;
+      }
       if (m.TimeUp()) {
         plan.stats.time_graph += Seconds(graph_start);
         const bool stopped = termination.stop != nullptr && termination.stop->load();

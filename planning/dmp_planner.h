@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -16,10 +17,22 @@
 
 namespace dexplan {
 
-/// When a planning query stops (whichever comes first).
+/// A snapshot of a running query, for progress displays.
+struct PlannerProgress {
+  double elapsed = 0.0;  ///< s
+  int nodes = 0;
+  int edges = 0;
+  int components = 0;
+};
+
+/// When a planning query stops (whichever comes first), and how it reports progress.
 struct Termination {
   double time_limit = 60.0;                ///< s of wall-clock time, > 0
   const std::atomic<bool>* stop = nullptr;  ///< set to true to stop from another thread
+  /// Called from the planning thread about every `progress_interval` seconds while the
+  /// graph is built (optional).
+  std::function<void(const PlannerProgress&)> progress;
+  double progress_interval = 1.0;
 };
 
 /// Options of the DMP planner. Lengths in m, angles in rad.

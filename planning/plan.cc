@@ -66,8 +66,7 @@ Json SurfacePointJson(const SurfacePoint& point) {
   return json;
 }
 
-Json ContactsJson(const std::vector<std::optional<SurfacePoint>>& contacts,
-                  const HandModel& hand) {
+Json ContactsJson(const std::vector<std::optional<SurfacePoint>>& contacts, const HandModel& hand) {
   DEXPLAN_DEMAND(static_cast<int>(contacts.size()) == hand.num_fingers());
   Json json = Json::object();
   for (int f = 0; f < hand.num_fingers(); ++f) {
@@ -191,9 +190,7 @@ class Node {
   Node Child(const std::string& key, const Json& value) const {
     return Node(value, Join(key), source_);
   }
-  std::string Join(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
+  std::string Join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
   const Json* value_;
   std::string path_;
@@ -259,9 +256,8 @@ PlanWaypoint ParseWaypoint(const Node& node, const HandModel& hand) {
   PlanWaypoint waypoint;
   waypoint.X_WO = ParsePose(node.Key("X_WO"));
   waypoint.q.resize(hand.num_fingers());
-  ForEachFinger(node.Key("q"), hand, [&](int f, const Node& q) {
-    waypoint.q[f] = q.Numbers(hand.num_joints(f));
-  });
+  ForEachFinger(node.Key("q"), hand,
+                [&](int f, const Node& q) { waypoint.q[f] = q.Numbers(hand.num_joints(f)); });
   return waypoint;
 }
 
@@ -285,13 +281,15 @@ PlanStep ParseStep(const Node& node, const HandModel& hand) {
   }
   step.contacts = ParseContacts(node.Key("contacts"), hand);
   if (step.type == PlanStep::Type::kRegrasp && step.contacts[step.finger]) {
-    node.Key("contacts").Key(hand.finger(step.finger).name.c_str())
+    node.Key("contacts")
+        .Key(hand.finger(step.finger).name.c_str())
         .Fail("expected null: the regrasping finger holds nothing during its regrasp");
   }
   const Node waypoints = node.Key("waypoints");
   const std::size_t n = waypoints.RequireArray();
   if (n < 2) waypoints.Fail(fmt::format("expected at least 2 waypoints, got {}", n));
-  for (std::size_t i = 0; i < n; ++i) step.waypoints.push_back(ParseWaypoint(waypoints.Element(i), hand));
+  for (std::size_t i = 0; i < n; ++i)
+    step.waypoints.push_back(ParseWaypoint(waypoints.Element(i), hand));
   return step;
 }
 
@@ -343,7 +341,8 @@ std::string PlanToJson(const Plan& plan, const HandModel& hand) {
     }
     s["contacts"] = ContactsJson(step.contacts, hand);
     Json waypoints = Json::array();
-    for (const PlanWaypoint& waypoint : step.waypoints) waypoints.push_back(WaypointJson(waypoint, hand));
+    for (const PlanWaypoint& waypoint : step.waypoints)
+      waypoints.push_back(WaypointJson(waypoint, hand));
     s["waypoints"] = std::move(waypoints);
     steps.push_back(std::move(s));
   }

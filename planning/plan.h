@@ -76,7 +76,8 @@ struct Plan {
 };
 
 /// Writes a plan as JSON (schema: docs/plan-format.md). Deterministic: the same plan gives
-/// the same bytes. Numbers are written with 17 significant digits (round trip exact).
+/// the same bytes. Numbers are written in the shortest form that reads back to the same
+/// double (at most 17 significant digits), so the round trip is exact.
 std::string PlanToJson(const Plan& plan, const HandModel& hand);
 
 /// Reads a plan written by PlanToJson. Throws InputError naming `source` and the JSON path of

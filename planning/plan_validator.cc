@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <optional>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -24,12 +24,14 @@ void PlanValidationOptions::Validate(const std::string& where) const {
   contact.Validate(where + ".contact");
   auto positive = [&](double value, const char* name) {
     if (!(std::isfinite(value) && value > 0.0)) {
-      throw InputError(fmt::format("{}.{}: expected a finite number > 0, got {}", where, name, value));
+      throw InputError(
+          fmt::format("{}.{}: expected a finite number > 0, got {}", where, name, value));
     }
   };
   auto non_negative = [&](double value, const char* name) {
     if (!(std::isfinite(value) && value >= 0.0)) {
-      throw InputError(fmt::format("{}.{}: expected a finite number >= 0, got {}", where, name, value));
+      throw InputError(
+          fmt::format("{}.{}: expected a finite number >= 0, got {}", where, name, value));
     }
   };
   non_negative(min_eps_l1, "min_eps_l1");
@@ -174,9 +176,10 @@ double PalmSignedDistance(const Eigen::Isometry3d& X_BoxW, const Eigen::Vector3d
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
 }
 
-// Smallest value of distance(x) - radius along segment [a, b], by sphere tracing (distance is
-// 1-Lipschitz, so no point closer than the traced values lies within one advance), stopping
-// as soon as it drops below `margin`. Advances at least `min_step`.
+// Smallest value of distance(x) - radius along segment [a, b], by sphere tracing: distance
+// is 1-Lipschitz, so no point within (clearance - margin) of a traced point is closer than
+// `margin`, and the trace advances by that much (at least `min_step`). Once below `margin`
+// (a failure), it goes on at `min_step` to report the smallest clearance along the segment.
 template <typename Distance>
 double TraceClearance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
                       double margin, double min_step, Distance distance) {
@@ -184,8 +187,7 @@ double TraceClearance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double
   double clearance = distance(a) - radius;
   double smallest = clearance;
   double t = 0.0;
-  while (clearance >= margin && t < length) {
-    // No point within (clearance - margin) of the last traced one is closer than margin.
+  while (t < length) {
     t = std::min(length, t + std::max(min_step, clearance - margin));
     clearance = distance(a + (b - a) * (t / length)) - radius;
     smallest = std::min(smallest, clearance);
@@ -203,34 +205,35 @@ struct Segment {
 class Validator {
  public:
   Validator(const Problem& problem, const Plan& plan, const PlanValidationOptions& options)
-      : problem_(problem), hand_(problem.hand), plan_(plan), options_(options),
-        object_(problem.object), data_(problem.hand),
+      : problem_(problem),
+        hand_(problem.hand),
+        plan_(plan),
+        options_(options),
+        object_(problem.object),
+        data_(problem.hand),
         scale_(WrenchScale::FromObject(problem.object)) {
     X_WBox_ = hand_.X_WH() * hand_.palm().X_HBox;
     half_ = 0.5 * hand_.palm().size;
     has_palm_ = half_.minCoeff() > 0.0;
-    // The object-check segment of every capsule with the tip stretch excluded: the part of
-    // the axis of a distal-link capsule farther than tip_length (along the axis) from the
-    // fingertip.
+    // The object-check segment of every capsule with the tip stretch excluded: a distal-link
+    // capsule is cut so that its rounded end stops tip_length before the fingertip (measured
+    // along the capsule axis from the tip's projection on it); the stretch beyond may touch
+    // the object (FingerModel::tip_length).
     body_.resize(hand_.num_fingers());
     for (int f = 0; f < hand_.num_fingers(); ++f) {
       const FingerModel& finger = hand_.finger(f);
       for (const Capsule& c : finger.capsules) {
         Segment s{c.p_La, c.p_Lb, false};
-        if (c.link == finger.num_joints() - 1 && finger.tip_length > 0.0) {
+        if (c.link == finger.num_joints() - 1) {
           const Eigen::Vector3d ab = c.p_Lb - c.p_La;
           const double len = ab.norm();
-          if (len > 0.0) {
-            const Eigen::Vector3d u = ab / len;
-            // Distance along the axis from a to the tip, minus the tip stretch.
-            const double keep = (finger.p_LT - c.p_La).dot(u) - finger.tip_length;
-            if (keep <= 0.0) {
-              s.empty = true;
-            } else if (keep < len) {
-              s.b_L = c.p_La + u * keep;
-            }
-          } else if ((finger.p_LT - c.p_La).norm() <= finger.tip_length) {
+          const Eigen::Vector3d u =
+              len > 0.0 ? Eigen::Vector3d(ab / len) : Eigen::Vector3d::UnitZ();
+          const double keep = (finger.p_LT - c.p_La).dot(u) - finger.tip_length - c.radius;
+          if (keep < 0.0) {
             s.empty = true;
+          } else if (keep < len) {
+            s.b_L = c.p_La + u * keep;
           }
         }
         body_[f].push_back(s);
@@ -251,7 +254,17 @@ class Validator {
       step_ = k;
       (step.type == PlanStep::Type::kTransfer ? report_.transfers : report_.regrasps) += 1;
       report_.waypoints += static_cast<int>(step.waypoints.size());
-      if (!CheckStructure(step)) continue;
+      if (!CheckStructure(step)) {
+        // Carry what can be read of the grasp on, so the next steps are judged against it.
+        if (static_cast<int>(step.contacts.size()) == hand_.num_fingers()) {
+          grasp = step.contacts;
+          if (step.type == PlanStep::Type::kRegrasp && step.finger >= 0 &&
+              step.finger < hand_.num_fingers()) {
+            grasp[step.finger] = step.to;
+          }
+        }
+        continue;
+      }
       CheckGraspCarried(step, grasp);
       if (k > 0 && CheckStructure(plan_.steps[k - 1], /*report=*/false)) {
         CheckContinuity(plan_.steps[k - 1].waypoints.back(), step.waypoints.front());
@@ -271,17 +284,26 @@ class Validator {
 
  private:
   // Records a failure unless the same (step, check, subject) failed already in this step;
-  // then it only counts.
+  // then it counts, and keeps the worse of the two (larger `severity`: how far a limit,
+  // contact or clearance is violated) as the reported one.
   void Fail(int step, const std::string& check, const std::string& subject,
-            const std::string& message, int waypoint = -1, int segment = -1, double s = 0.0) {
+            const std::string& message, int waypoint = -1, int segment = -1, double s = 0.0,
+            double severity = 0.0) {
     const std::string key = fmt::format("{}|{}|{}", step, check, subject);
     const auto it = seen_.find(key);
     if (it != seen_.end()) {
-      report_.failures[it->second].occurrences += 1;
+      PlanValidationFailure& failure = report_.failures[it->second];
+      const int occurrences = failure.occurrences + 1;
+      if (severity > severity_[it->second]) {
+        failure = {step, waypoint, segment, s, check, message, occurrences};
+        severity_[it->second] = severity;
+      }
+      failure.occurrences = occurrences;
       return;
     }
     seen_.emplace(key, report_.failures.size());
     report_.failures.push_back({step, waypoint, segment, s, check, message, 1});
+    severity_.push_back(severity);
   }
   const std::string& Name(int f) const { return hand_.finger(f).name; }
 
@@ -291,15 +313,26 @@ class Validator {
     if (static_cast<int>(step.contacts.size()) != n) {
       problems.push_back(fmt::format("{} contact entries for {} fingers", step.contacts.size(), n));
     }
+    for (std::size_t f = 0; f < step.contacts.size(); ++f) {
+      if (step.contacts[f] && !step.contacts[f]->p_OS.allFinite()) {
+        problems.push_back(fmt::format("contact {} is not finite", f));
+      }
+    }
+    if (step.type == PlanStep::Type::kRegrasp &&
+        !(step.from.p_OS.allFinite() && step.to.p_OS.allFinite())) {
+      problems.push_back("the regrasp's `from` or `to` is not finite");
+    }
     if (step.waypoints.size() < 2) {
       problems.push_back(fmt::format("{} waypoints (at least 2 needed)", step.waypoints.size()));
     }
     for (std::size_t i = 0; i < step.waypoints.size(); ++i) {
       const PlanWaypoint& w = step.waypoints[i];
       bool ok = static_cast<int>(w.q.size()) == n;
-      for (int f = 0; ok && f < n; ++f) ok = w.q[f].size() == hand_.num_joints(f) && w.q[f].allFinite();
+      for (int f = 0; ok && f < n; ++f)
+        ok = w.q[f].size() == hand_.num_joints(f) && w.q[f].allFinite();
       ok = ok && w.X_WO.matrix().allFinite();
-      if (!ok) problems.push_back(fmt::format("waypoint {}: joint vectors do not match the hand", i));
+      if (!ok)
+        problems.push_back(fmt::format("waypoint {}: joint vectors do not match the hand", i));
     }
     if (step.type == PlanStep::Type::kRegrasp) {
       if (step.finger < 0 || step.finger >= n) {
@@ -321,8 +354,8 @@ class Validator {
   void CheckGraspCarried(const PlanStep& step,
                          const std::vector<std::optional<SurfacePoint>>& grasp) {
     const char* check = step_ == 0 ? "start" : "grasp";
-    const std::string before =
-        step_ == 0 ? "the problem's start grasp" : fmt::format("the grasp after step {}", step_ - 1);
+    const std::string before = step_ == 0 ? "the problem's start grasp"
+                                          : fmt::format("the grasp after step {}", step_ - 1);
     for (int f = 0; f < hand_.num_fingers(); ++f) {
       const bool moving = step.type == PlanStep::Type::kRegrasp && f == step.finger;
       if (moving) {
@@ -413,7 +446,9 @@ class Validator {
     std::string names;
     for (int f = 0; f < hand_.num_fingers(); ++f) {
       if (!contacts[f]) continue;
-      points.push_back({contacts[f]->p_OS, -contacts[f]->n_O});
+      // The normal is the model's (the face closest to the point), not the plan's.
+      const ClosestPoint closest = problem_.object.FindClosestPoint(contacts[f]->p_OS);
+      points.push_back({contacts[f]->p_OS, -closest.point.n_O});
       names += (names.empty() ? "" : ", ") + Name(f);
     }
     if (names.empty()) names = "no finger";
@@ -534,25 +569,28 @@ class Validator {
     const int nf = hand_.num_fingers();
     object_.SetPose(w.X_WO);
     for (int f = 0; f < nf; ++f) UpdateFingerKinematics(hand_, f, w.q[f], &data_.fingers[f]);
-    auto fail = [&](const char* check, const std::string& subject, const std::string& message) {
-      Fail(step_, check, subject, message, waypoint, segment, s);
+    auto fail = [&](const char* check, const std::string& subject, const std::string& message,
+                    double severity) {
+      Fail(step_, check, subject, message, waypoint, segment, s, severity);
     };
     // Joint limits.
     for (int f = 0; f < nf; ++f) {
       for (int j = 0; j < hand_.num_joints(f); ++j) {
         const JointModel& joint = hand_.finger(f).joints[j];
         const double q = w.q[f][j];
-        if (q < joint.lower - options_.limit_tolerance || q > joint.upper + options_.limit_tolerance) {
+        if (q < joint.lower - options_.limit_tolerance ||
+            q > joint.upper + options_.limit_tolerance) {
           fail("joint_limits", fmt::format("{} {}", Name(f), j),
                fmt::format("{} joint {} ({}) is at {:.4f} rad, outside [{:.4f}, {:.4f}]", Name(f),
-                           j, joint.name, q, joint.lower, joint.upper));
+                           j, joint.name, q, joint.lower, joint.upper),
+               std::max(joint.lower - q, q - joint.upper));
         }
       }
     }
     // Holding fingertips on their contacts.
     const bool at_waypoint = waypoint >= 0;
-    const double tolerance = at_waypoint ? options_.waypoint_contact_tolerance
-                                         : options_.interpolated_contact_tolerance;
+    const double tolerance =
+        at_waypoint ? options_.waypoint_contact_tolerance : options_.interpolated_contact_tolerance;
     for (int f = 0; f < nf; ++f) {
       if (!step.contacts[f]) continue;
       ++report_.contact_checks;
@@ -560,23 +598,26 @@ class Validator {
       if (d > tolerance) {
         fail("contact", Name(f),
              fmt::format("{}'s fingertip is {:.3g} mm off its contact (tolerance {:.3g} mm)",
-                         Name(f), d * kMm, tolerance * kMm));
+                         Name(f), d * kMm, tolerance * kMm),
+             d);
       }
     }
     // The regrasping fingertip never inside the object.
     if (regrasp) {
       const double d = object_.SignedDistance(data_.fingers[step.finger].p_WT);
-      if (d < -options_.waypoint_contact_tolerance) {
+      // The same allowance as for the holding fingertips: interpolated joints drift.
+      if (d < -tolerance) {
         fail("penetration", Name(step.finger),
              fmt::format("{}'s fingertip is {:.3g} mm inside the object", Name(step.finger),
-                         -d * kMm));
+                         -d * kMm),
+             -d);
       }
     }
     CheckCollisions(step, fail);
   }
 
   template <typename FailFn>
-  void CheckCollisions(const PlanStep& step, FailFn& fail) {
+  void CheckCollisions(const PlanStep& step, const FailFn& fail) {
     const int nf = hand_.num_fingers();
     const double margin = options_.collision_margin;
     auto link = [&](int f, int c) {
@@ -586,9 +627,8 @@ class Validator {
       const FingerModel& finger = hand_.finger(f);
       const FingerData& data = data_.fingers[f];
       // Tip stretch excluded against the object for holding fingers and the regrasping one.
-      const bool exclude_tip =
-          step.contacts[f].has_value() ||
-          (step.type == PlanStep::Type::kRegrasp && f == step.finger);
+      const bool exclude_tip = step.contacts[f].has_value() ||
+                               (step.type == PlanStep::Type::kRegrasp && f == step.finger);
       for (int c = 0; c < static_cast<int>(finger.capsules.size()); ++c) {
         const Capsule& capsule = finger.capsules[c];
         const Eigen::Isometry3d& X_WL = data.X_WL[capsule.link];
@@ -601,12 +641,13 @@ class Validator {
           const double reach = PointSegmentDistance(object_.p_WC(), oa, ob);
           if (reach - object_.bounding_radius() - capsule.radius < margin) {
             ++report_.collision_tests;
-            const double clearance = TraceClearance(
-                oa, ob, capsule.radius, margin, options_.collision_min_step,
-                [&](const Eigen::Vector3d& p) { return object_.SignedDistance(p); });
+            const double clearance =
+                TraceClearance(oa, ob, capsule.radius, margin, options_.collision_min_step,
+                               [&](const Eigen::Vector3d& p) { return object_.SignedDistance(p); });
             if (clearance < margin) {
               fail("collision", link(f, c) + " / object",
-                   fmt::format("{} / object (clearance {:.3g} mm)", link(f, c), clearance * kMm));
+                   fmt::format("{} / object (clearance {:.3g} mm)", link(f, c), clearance * kMm),
+                   -clearance);
             }
           }
         }
@@ -619,7 +660,8 @@ class Validator {
               [&](const Eigen::Vector3d& p) { return PalmSignedDistance(X_BoxW, half_, p); });
           if (clearance < margin) {
             fail("collision", link(f, c) + " / palm",
-                 fmt::format("{} / palm (clearance {:.3g} mm)", link(f, c), clearance * kMm));
+                 fmt::format("{} / palm (clearance {:.3g} mm)", link(f, c), clearance * kMm),
+                 -clearance);
           }
         }
         // Against the links of the other fingers.
@@ -629,13 +671,13 @@ class Validator {
             const Capsule& oc = other.capsules[e];
             const Eigen::Isometry3d& X_WM = data_.fingers[g].X_WL[oc.link];
             ++report_.collision_tests;
-            const double clearance =
-                SegmentSegmentDistance(a, b, X_WM * oc.p_La, X_WM * oc.p_Lb) - capsule.radius -
-                oc.radius;
+            const double clearance = SegmentSegmentDistance(a, b, X_WM * oc.p_La, X_WM * oc.p_Lb) -
+                                     capsule.radius - oc.radius;
             if (clearance < margin) {
               fail("collision", link(f, c) + " / " + link(g, e),
                    fmt::format("{} / {} (clearance {:.3g} mm)", link(f, c), link(g, e),
-                               clearance * kMm));
+                               clearance * kMm),
+                   -clearance);
             }
           }
         }
@@ -654,12 +696,12 @@ class Validator {
         for (int corner = 0; corner < 8; ++corner) {
           const Eigen::Vector3d sign((corner & 1) ? 1 : -1, (corner & 2) ? 1 : -1,
                                      (corner & 4) ? 1 : -1);
-          clearance = std::min(clearance,
-                               object_.SignedDistance(X_WBox_ * sign.cwiseProduct(half_)));
+          clearance =
+              std::min(clearance, object_.SignedDistance(X_WBox_ * sign.cwiseProduct(half_)));
         }
         if (clearance < margin) {
           fail("collision", "object / palm",
-               fmt::format("object / palm (clearance {:.3g} mm)", clearance * kMm));
+               fmt::format("object / palm (clearance {:.3g} mm)", clearance * kMm), -clearance);
         }
       }
     }
@@ -678,6 +720,7 @@ class Validator {
   std::vector<std::vector<Segment>> body_;
   PlanValidationReport report_;
   std::map<std::string, std::size_t> seen_;
+  std::vector<double> severity_;
   int step_ = -1;
 };
 

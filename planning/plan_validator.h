@@ -35,7 +35,8 @@ struct PlanValidationOptions {
   /// (the planner's IK tolerance is 1e-6 m) ...
   double waypoint_contact_tolerance = 1e-5;
   /// ... and within this (m) between waypoints, where the joints are interpolated linearly
-  /// and the tip drifts off the contact by a second-order amount.
+  /// and the tip drifts off the contact by a second-order amount. The same two bound how
+  /// deep a regrasping fingertip may dip into the object (`penetration`).
   double interpolated_contact_tolerance = 5e-4;
   /// Contacts must lie within this (m) of the object surface.
   double surface_tolerance = 1e-6;
@@ -43,8 +44,10 @@ struct PlanValidationOptions {
   /// from step to step, the start and goal grasps.
   double contact_match_tolerance = 1e-6;
   /// Consecutive steps join, and a regrasp keeps the object pose and the other fingers'
-  /// joints, to within this (m for translations, rad for rotations and joints).
-  double continuity_tolerance = 1e-9;
+  /// joints, to within this (m for translations, rad for rotations and joints). 1e-6: a
+  /// planner that re-solves IK at a step boundary moves joints by ~1e-8 rad (measured on
+  /// DmpPlanner sphere plans), below its IK tolerance of 1e-6 m.
+  double continuity_tolerance = 1e-6;
   /// The first and last object poses match the problem's start and goal to within this
   /// (m, rad).
   double endpoint_tolerance = 1e-6;
@@ -70,8 +73,9 @@ struct PlanValidationFailure {
   /// `regrasp_ends`, `penetration`.
   std::string check;
   std::string message;
-  /// Samples of the same step where the same check failed for the same subject (the first
-  /// is the one reported).
+  /// Samples of the same step where the same check failed for the same subject; the one
+  /// reported is the worst (largest violation of a joint limit, contact tolerance or
+  /// clearance; the first for the other checks).
   int occurrences = 1;
 
   /// One line, e.g. `step 3 segment 2 s=0.25: collision: east link 2 / object (clearance

@@ -65,6 +65,7 @@ dexplan_add_tests(dexplan_bench_tests
 dexplan_add_tests(dexplan_cli_tests
   SOURCES
     apps/cli_test.cc
+    apps/plan_command_test.cc
     apps/quality_command_test.cc
     apps/validate_command_test.cc
   DEPS dexplan::cli nlohmann_json::nlohmann_json)

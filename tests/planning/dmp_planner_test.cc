@@ -5,12 +5,19 @@
 
 #include "core/errors.h"
 #include "core/se3.h"
+#include "planning/plan_validator.h"
 #include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
 using test::SeedProblem;
+
+Termination Limit(double seconds) {
+  Termination termination;
+  termination.time_limit = seconds;
+  return termination;
+}
 
 // The plan's steps chain: each starts where the previous one ended, the first at the
 // problem's start and the last at its goal (object pose and contacts).
@@ -54,20 +61,37 @@ void ExpectChained(const Problem& problem, const Plan& plan) {
 TEST(DmpPlannerTest, SolvesTheSphereTask) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner planner(problem, {}, 1);
-  const PlanResult result = planner.Solve({.time_limit = 60.0});
+  const PlanResult result = planner.Solve(Limit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   ExpectChained(problem, result.plan);
   EXPECT_GE(result.plan.stats.nodes, 2);
   EXPECT_EQ(result.plan.stats.components >= 1, true);
   EXPECT_EQ(result.plan.stats.regrasps, result.plan.num_regrasps());
   EXPECT_GT(result.plan.stats.counters.ik_solves, 0);
+  // Every plan the planner returns passes the independent validator.
+  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+}
+
+TEST(DmpPlannerTest, PlansOfSeveralSeedsPassTheValidator) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  int solved = 0;
+  for (std::uint64_t seed : {2, 4, 5}) {
+    DmpPlanner planner(problem, {}, seed);
+    const PlanResult result = planner.Solve(Limit(60.0));
+    if (result.status != PlannerStatus::kSolved) continue;
+    ++solved;
+    const PlanValidationReport report = ValidatePlan(problem, result.plan);
+    EXPECT_TRUE(report.passed) << "seed " << seed << ":\n" << report.DescribeFailures();
+  }
+  EXPECT_GE(solved, 2);
 }
 
 TEST(DmpPlannerTest, SameSeedSamePlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner a(problem, {}, 2), b(problem, {}, 2);
-  const PlanResult ra = a.Solve({.time_limit = 60.0});
-  const PlanResult rb = b.Solve({.time_limit = 60.0});
+  const PlanResult ra = a.Solve(Limit(60.0));
+  const PlanResult rb = b.Solve(Limit(60.0));
   ASSERT_EQ(ra.status, PlannerStatus::kSolved) << ra.message;
   ASSERT_EQ(rb.status, PlannerStatus::kSolved) << rb.message;
   ASSERT_EQ(ra.plan.steps.size(), rb.plan.steps.size());
@@ -85,20 +109,20 @@ TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
   Problem problem = SeedProblem("sphere_reorientation");
   problem.X_WO_start.translation().z() += 0.05;  // out of the fingers' reach
   DmpPlanner planner(problem, {}, 1);
-  const PlanResult r = planner.Solve({.time_limit = 5.0});
+  const PlanResult r = planner.Solve(Limit(5.0));
   EXPECT_EQ(r.status, PlannerStatus::kInvalidStart);
   EXPECT_EQ(r.message.substr(0, 18), "invalid start: ik:");
 
   Problem goal_problem = SeedProblem("sphere_reorientation");
   goal_problem.X_WO_goal.translation().z() = 0.03;  // into the palm
   DmpPlanner goal_planner(goal_problem, {}, 1);
-  EXPECT_EQ(goal_planner.Solve({.time_limit = 5.0}).status, PlannerStatus::kInvalidGoal);
+  EXPECT_EQ(goal_planner.Solve(Limit(5.0)).status, PlannerStatus::kInvalidGoal);
 }
 
 TEST(DmpPlannerTest, TimeoutIsAStatusWithinTheLimit) {
   const Problem problem = SeedProblem("pencil_inverting");
   DmpPlanner planner(problem, {}, 1);
-  const PlanResult r = planner.Solve({.time_limit = 0.5});
+  const PlanResult r = planner.Solve(Limit(0.5));
   if (r.status == PlannerStatus::kSolved) GTEST_SKIP() << "solved within 0.5 s";
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   // Within the limit plus the longest single local plan (a regrasp's RRT time limit) and

@@ -1,2 +1,258 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "planning/plan.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "core/problem.h"
+#include "core/se3.h"
+#include "tests/test_utils.h"
+
+namespace dexplan {
+namespace {
+
+using ::testing::HasSubstr;
+using Json = nlohmann::ordered_json;
+
+const HandModel& Hand() {
+  static const HandModel hand = test::FourFingerHand();
+  return hand;
+}
+
+SurfacePoint Point(double x, double y, double z, int face) {
+  SurfacePoint p;
+  p.p_OS = Eigen::Vector3d(x, y, z);
+  p.n_O = p.p_OS.normalized();
+  p.face = face;
+  return p;
+}
+
+PlanWaypoint Waypoint(double t) {
+  PlanWaypoint w;
+  // Numbers with many significant digits, so that an inexact round trip would show.
+  w.X_WO = MakePose(Eigen::Vector3d(0.1 * t, std::sqrt(2.0) * 1e-3 + t / 3.0, 0.085 + t / 7.0),
+                    Eigen::Vector3d(0.3 * t, -0.7 / 3.0, std::acos(-1.0) * t));
+  for (int f = 0; f < Hand().num_fingers(); ++f) {
+    FingerJointVector q(Hand().num_joints(f));
+    for (int j = 0; j < q.size(); ++j) q[j] = std::sin(1.0 + f + 0.37 * j + t) / 3.0;
+    w.q.push_back(q);
+  }
+  return w;
+}
+
+// A synthetic plan: a transfer with all four fingers, then a regrasp of north. The numbers
+// are not a physical plan (that is plan_validator_test's job), only awkward doubles.
+Plan MakePlan() {
+  Plan plan;
+  plan.problem = "sphere_reorientation";
+  plan.planner = "dmp";
+  plan.seed = 18446744073709551557ull;  // the largest 64-bit prime: needs all 64 bits
+  PlanStep transfer;
+  transfer.type = PlanStep::Type::kTransfer;
+  for (int f = 0; f < 4; ++f)
+    transfer.contacts.push_back(Point(0.1 * f + 1.0 / 3, -0.2, 0.3, 7 * f));
+  transfer.waypoints = {Waypoint(0.0), Waypoint(0.5), Waypoint(1.0)};
+  PlanStep regrasp;
+  regrasp.type = PlanStep::Type::kRegrasp;
+  regrasp.contacts = transfer.contacts;
+  regrasp.finger = 1;
+  regrasp.from = *regrasp.contacts[1];
+  regrasp.contacts[1].reset();
+  regrasp.to = Point(-0.01, 0.02 / 3.0, 1e-17, 1279);
+  regrasp.waypoints = {Waypoint(1.0), Waypoint(1.25)};
+  plan.steps = {transfer, regrasp};
+  plan.stats.time_total = 0.123456789012345678;
+  plan.stats.time_graph = 1.0 / 3.0;
+  plan.stats.time_search = 1e-300;
+  plan.stats.time_decompose = 2.5e-5;
+  plan.stats.time_minimise = 0.0;
+  plan.stats.time_smooth = 7.0;
+  plan.stats.nodes = 1234;
+  plan.stats.edges = 5678;
+  plan.stats.components = 3;
+  plan.stats.counters.ik_solves = 9876543210;
+  plan.stats.counters.fc_tests = 42;
+  plan.stats.counters.collision_checks = 1;
+  plan.stats.regrasps = 1;
+  plan.stats.regrasps_before_minimisation = 4;
+  return plan;
+}
+
+void ExpectSamePoint(const SurfacePoint& a, const SurfacePoint& b) {
+  EXPECT_EQ(a.p_OS, b.p_OS);
+  EXPECT_EQ(a.n_O, b.n_O);
+  EXPECT_EQ(a.face, b.face);
+}
+
+TEST(PlanTest, NamesAndRegraspCount) {
+  EXPECT_EQ(ToString(PlanStep::Type::kTransfer), "transfer");
+  EXPECT_EQ(ToString(PlanStep::Type::kRegrasp), "regrasp");
+  const Plan plan = MakePlan();
+  EXPECT_EQ(plan.num_regrasps(), 1);
+  EXPECT_EQ(Plan().num_regrasps(), 0);
+}
+
+TEST(PlanTest, JsonRoundTripIsBitExact) {
+  const Plan plan = MakePlan();
+  const std::string json = PlanToJson(plan, Hand());
+  const Plan back = PlanFromJson(json, Hand(), "plan.json");
+  EXPECT_EQ(back.problem, plan.problem);
+  EXPECT_EQ(back.planner, plan.planner);
+  EXPECT_EQ(back.seed, plan.seed);
+  ASSERT_EQ(back.steps.size(), plan.steps.size());
+  for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+    const PlanStep& a = plan.steps[k];
+    const PlanStep& b = back.steps[k];
+    EXPECT_EQ(a.type, b.type);
+    EXPECT_EQ(a.finger, b.finger);
+    ExpectSamePoint(a.from, b.from);
+    ExpectSamePoint(a.to, b.to);
+    ASSERT_EQ(a.contacts.size(), b.contacts.size());
+    for (std::size_t f = 0; f < a.contacts.size(); ++f) {
+      ASSERT_EQ(a.contacts[f].has_value(), b.contacts[f].has_value());
+      if (a.contacts[f]) ExpectSamePoint(*a.contacts[f], *b.contacts[f]);
+    }
+    ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+    for (std::size_t i = 0; i < a.waypoints.size(); ++i) {
+      // Bit-exact: operator== on the matrices, no tolerance.
+      EXPECT_EQ(a.waypoints[i].X_WO.matrix(), b.waypoints[i].X_WO.matrix());
+      ASSERT_EQ(a.waypoints[i].q.size(), b.waypoints[i].q.size());
+      for (std::size_t f = 0; f < a.waypoints[i].q.size(); ++f) {
+        EXPECT_EQ(a.waypoints[i].q[f], b.waypoints[i].q[f]);
+      }
+    }
+  }
+  EXPECT_EQ(back.stats.time_total, plan.stats.time_total);
+  EXPECT_EQ(back.stats.time_graph, plan.stats.time_graph);
+  EXPECT_EQ(back.stats.time_search, plan.stats.time_search);
+  EXPECT_EQ(back.stats.time_decompose, plan.stats.time_decompose);
+  EXPECT_EQ(back.stats.time_smooth, plan.stats.time_smooth);
+  EXPECT_EQ(back.stats.nodes, 1234);
+  EXPECT_EQ(back.stats.edges, 5678);
+  EXPECT_EQ(back.stats.components, 3);
+  EXPECT_EQ(back.stats.counters.ik_solves, 9876543210);
+  EXPECT_EQ(back.stats.counters.fc_tests, 42);
+  EXPECT_EQ(back.stats.counters.collision_checks, 1);
+  EXPECT_EQ(back.stats.regrasps, 1);
+  EXPECT_EQ(back.stats.regrasps_before_minimisation, 4);
+  // And writing it again gives the same bytes.
+  EXPECT_EQ(PlanToJson(back, Hand()), json);
+}
+
+TEST(PlanTest, OutputIsDeterministicAndNamesFingers) {
+  const std::string a = PlanToJson(MakePlan(), Hand());
+  const std::string b = PlanToJson(MakePlan(), Hand());
+  EXPECT_EQ(a, b);
+  const Json json = Json::parse(a);
+  EXPECT_EQ(json["format"], "dexplan-plan");
+  EXPECT_EQ(json["version"], 1);
+  EXPECT_EQ(json["hand"], "dexplan_four_finger");
+  // Fixed key order, as documented.
+  std::vector<std::string> keys;
+  for (auto it = json.begin(); it != json.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "problem", "planner", "seed",
+                                            "hand", "regrasps", "statistics", "steps"}));
+  const Json& regrasp = json["steps"][1];
+  EXPECT_EQ(regrasp["type"], "regrasp");
+  EXPECT_EQ(regrasp["finger"], "north");
+  EXPECT_TRUE(regrasp["contacts"]["north"].is_null());
+  EXPECT_EQ(regrasp["waypoints"][0]["q"]["south"].size(), 3u);
+  EXPECT_EQ(json["steps"][0]["contacts"]["west"]["face"], 14);
+}
+
+TEST(PlanTest, SaveAndLoadFiles) {
+  const auto file = std::filesystem::temp_directory_path() / "dexplan_plan_test.json";
+  const Plan plan = MakePlan();
+  SavePlan(plan, Hand(), file);
+  const Plan back = LoadPlan(file, Hand());
+  EXPECT_EQ(PlanToJson(back, Hand()), PlanToJson(plan, Hand()));
+  std::filesystem::remove(file);
+  try {
+    LoadPlan(file, Hand());
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("dexplan_plan_test.json: cannot read"));
+  }
+  EXPECT_THROW(SavePlan(plan, Hand(), "/nonexistent-dir/plan.json"), InputError);
+}
+
+// Corrupts the JSON of MakePlan() with `edit` and expects an InputError whose message is
+// exactly `plan.json: PATH: ...` with the given path and a text containing `what`.
+void ExpectBad(const std::function<void(Json&)>& edit, const std::string& path,
+               const std::string& what) {
+  Json json = Json::parse(PlanToJson(MakePlan(), Hand()));
+  edit(json);
+  try {
+    PlanFromJson(json.dump(), Hand(), "plan.json");
+    ADD_FAILURE() << "no exception for " << path;
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("plan.json: " + path + ": ")) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(what)) << e.what();
+  }
+}
+
+TEST(PlanTest, BadInputNamesTheJsonPath) {
+  ExpectBad([](Json& j) { j["steps"][1]["waypoints"][0]["q"]["east"].erase(2); },
+            "steps[1].waypoints[0].q.east", "expected 3 numbers");
+  ExpectBad([](Json& j) { j["steps"][0]["waypoints"][2]["q"]["south"][1] = "x"; },
+            "steps[0].waypoints[2].q.south", "expected 3 numbers");
+  ExpectBad([](Json& j) { j["steps"][0]["waypoints"][1]["q"].erase("west"); },
+            "steps[0].waypoints[1].q.west", "missing key");
+  ExpectBad(
+      [](Json& j) {
+        j["steps"][0]["waypoints"][1]["q"]["thumb"] = {0, 0, 0};
+      },
+      "steps[0].waypoints[1].q.thumb", "unknown finger");
+  ExpectBad([](Json& j) { j["steps"][1]["finger"] = "thumb"; }, "steps[1].finger",
+            "unknown finger 'thumb'");
+  ExpectBad([](Json& j) { j["steps"][1]["type"] = "teleport"; }, "steps[1].type",
+            "expected `transfer` or `regrasp`");
+  ExpectBad([](Json& j) { j["steps"][1]["waypoints"].erase(1); }, "steps[1].waypoints",
+            "expected at least 2 waypoints");
+  ExpectBad([](Json& j) { j["steps"][0].erase("contacts"); }, "steps[0].contacts", "missing key");
+  ExpectBad([](Json& j) { j["steps"][0]["colour"] = "red"; }, "steps[0].colour", "unknown key");
+  ExpectBad(
+      [](Json& j) {
+        j["steps"][0]["contacts"]["east"]["n_O"] = {0, 0, 2};
+      },
+      "steps[0].contacts.east.n_O", "expected a unit vector");
+  ExpectBad([](Json& j) { j["steps"][1]["to"]["face"] = 1.5; }, "steps[1].to.face",
+            "expected an integer");
+  ExpectBad([](Json& j) { j["steps"][1]["contacts"]["north"] = j["steps"][1]["from"]; },
+            "steps[1].contacts.north", "expected null");
+  ExpectBad([](Json& j) { j["steps"][0]["waypoints"][0]["X_WO"]["rotation"][1][1] = 0.5; },
+            "steps[0].waypoints[0].X_WO.rotation", "expected a rotation matrix");
+  ExpectBad([](Json& j) { j["steps"][0]["waypoints"][0]["X_WO"]["translation"][0] = nullptr; },
+            "steps[0].waypoints[0].X_WO.translation", "expected 3 numbers");
+  ExpectBad([](Json& j) { j["version"] = 2; }, "version", "expected 1");
+  ExpectBad([](Json& j) { j["format"] = "something"; }, "format", "expected 'dexplan-plan'");
+  ExpectBad([](Json& j) { j["hand"] = "shadow_hand"; }, "hand", "expected 'dexplan_four_finger'");
+  ExpectBad([](Json& j) { j["seed"] = -1; }, "seed", "expected an integer >= 0");
+  ExpectBad([](Json& j) { j["regrasps"] = 3; }, "regrasps", "expected 1");
+  ExpectBad([](Json& j) { j["statistics"]["nodes"] = -5; }, "statistics.nodes",
+            "expected an integer in [0,");
+  ExpectBad([](Json& j) { j["statistics"].erase("time_total"); }, "statistics.time_total",
+            "missing key");
+  ExpectBad([](Json& j) { j["steps"] = Json::object(); }, "steps", "expected a list");
+  ExpectBad([](Json& j) { j["steps"][0] = 3; }, "steps[0]", "expected an object");
+  ExpectBad([](Json& j) { j = Json::array(); }, "(root)", "expected an object");
+}
+
+TEST(PlanTest, NotJsonAtAll) {
+  try {
+    PlanFromJson("{\"format\": ", Hand(), "broken.json");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("broken.json: invalid JSON"));
+  }
+}
+
+}  // namespace
+}  // namespace dexplan

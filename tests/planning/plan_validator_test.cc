@@ -1,2 +1,437 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "planning/plan_validator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "core/problem.h"
+#include "core/random.h"
+#include "planning/collision.h"
+#include "planning/local_paths.h"
+#include "planning/plan.h"
+#include "tests/test_utils.h"
+
+namespace dexplan {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<PlanWaypoint> Waypoints(const std::vector<ManipulationConfiguration>& configs) {
+  std::vector<PlanWaypoint> waypoints;
+  for (const ManipulationConfiguration& c : configs) waypoints.push_back({c.X_WO, c.q});
+  return waypoints;
+}
+
+// A physical plan on the sphere problem made by the planner's local planners: a transfer,
+// a regrasp of east (40 degrees around the ball, as in local_paths_test), and a transfer,
+// with a problem whose goal is where the plan ends.
+struct SpherePlan {
+  Problem problem;
+  Plan plan;
+};
+
+SpherePlan MakeSpherePlan() {
+  SpherePlan out;
+  out.problem = test::SeedProblem("sphere_reorientation");
+  const Problem& problem = out.problem;
+  ValidityChecker checker(problem.hand, problem.object);
+  SurfacePathFactory paths(problem.object);
+  LocalPlanner planner(&checker, &paths);
+  ManipulationConfiguration start =
+      MakeConfiguration(problem.hand, problem.X_WO_start, problem.start_grasp);
+  DEXPLAN_DEMAND(checker.Check(&start).valid());
+
+  // 1. Transfer: up 3 mm and 3 degrees about y.
+  Eigen::Isometry3d X_1 = start.X_WO;
+  X_1.translation() += Eigen::Vector3d(0.001, 0.0, 0.003);
+  X_1.linear() = Eigen::AngleAxisd(3 * kDeg, Eigen::Vector3d::UnitY()) * X_1.linear();
+  const LocalPathResult t1 = planner.CheckTransfer(start, X_1);
+  DEXPLAN_DEMAND(t1.valid);
+  PlanStep step1;
+  step1.type = PlanStep::Type::kTransfer;
+  step1.contacts = start.contacts;
+  step1.waypoints = Waypoints(t1.configurations);
+
+  // 2. Regrasp east.
+  const ManipulationConfiguration& before = t1.configurations.back();
+  const int east = problem.hand.FindFinger("east");
+  const std::optional<SurfacePoint> target = problem.object.RadialRayCast(
+      Eigen::Vector3d(0.9397 * std::cos(40 * kDeg), 0.9397 * std::sin(40 * kDeg), -0.342));
+  DEXPLAN_DEMAND(target.has_value());
+  const RegraspResult r = planner.PlanRegrasp(before, east, *target, 11);
+  DEXPLAN_DEMAND(r.valid);
+  PlanStep step2;
+  step2.type = PlanStep::Type::kRegrasp;
+  step2.finger = east;
+  step2.from = *before.contacts[east];
+  step2.to = *target;
+  step2.contacts = before.contacts;
+  step2.contacts[east].reset();
+  for (const FingerJointVector& q : r.joint_path) {
+    PlanWaypoint w{before.X_WO, before.q};
+    w.q[east] = q;
+    step2.waypoints.push_back(w);
+  }
+
+  // 3. Transfer: down 2 mm, -4 degrees about x.
+  ManipulationConfiguration after = r.end;
+  after.q[east] = r.joint_path.back();
+  Eigen::Isometry3d X_3 = after.X_WO;
+  X_3.translation() += Eigen::Vector3d(0.0, 0.001, -0.002);
+  X_3.linear() = Eigen::AngleAxisd(-4 * kDeg, Eigen::Vector3d::UnitX()) * X_3.linear();
+  const LocalPathResult t3 = planner.CheckTransfer(after, X_3);
+  DEXPLAN_DEMAND(t3.valid);
+  PlanStep step3;
+  step3.type = PlanStep::Type::kTransfer;
+  step3.contacts = after.contacts;
+  step3.waypoints = Waypoints(t3.configurations);
+  // CheckTransfer re-solves the IK of its first configuration: start exactly where the
+  // regrasp ended.
+  step3.waypoints.front() = step2.waypoints.back();
+
+  out.plan.problem = problem.name;
+  out.plan.planner = "test";
+  out.plan.steps = {step1, step2, step3};
+  out.plan.stats.regrasps = 1;
+  // The problem ends where the plan ends.
+  out.problem.X_WO_goal = step3.waypoints.back().X_WO;
+  out.problem.goal_grasp.contacts.clear();
+  for (int f = 0; f < problem.hand.num_fingers(); ++f) {
+    out.problem.goal_grasp.contacts.push_back({f, *step3.contacts[f], 0.0});
+  }
+  return out;
+}
+
+class PlanValidatorTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { sphere_ = std::make_unique<SpherePlan>(MakeSpherePlan()); }
+  static void TearDownTestSuite() { sphere_.reset(); }
+
+  const Problem& problem() const { return sphere_->problem; }
+  const Plan& plan() const { return sphere_->plan; }
+  int Finger(const char* name) const { return problem().hand.FindFinger(name); }
+
+  // The failures with this check name.
+  static std::vector<PlanValidationFailure> Failures(const PlanValidationReport& report,
+                                                     const std::string& check) {
+    std::vector<PlanValidationFailure> found;
+    for (const PlanValidationFailure& f : report.failures) {
+      if (f.check == check) found.push_back(f);
+    }
+    return found;
+  }
+
+  static std::unique_ptr<SpherePlan> sphere_;
+};
+
+std::unique_ptr<SpherePlan> PlanValidatorTest::sphere_;
+
+TEST_F(PlanValidatorTest, PlanFromTheLocalPlannersPasses) {
+  const Plan p = plan();
+  ASSERT_EQ(p.steps.size(), 3u);
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+  EXPECT_TRUE(report.failures.empty());
+  EXPECT_EQ(report.steps, 3);
+  EXPECT_EQ(report.transfers, 2);
+  EXPECT_EQ(report.regrasps, 1);
+  int waypoints = 0;
+  for (const PlanStep& step : p.steps) waypoints += static_cast<int>(step.waypoints.size());
+  EXPECT_EQ(report.waypoints, waypoints);
+  // Denser than the planner: its 2 mm / 2 deg steps are cut into 0.5 mm / 0.5 deg ones.
+  EXPECT_GE(report.samples, 3 * (waypoints - 3));
+  EXPECT_EQ(report.fc_tests, 3);  // one per step: the contacts are fixed within a step
+  EXPECT_GT(report.collision_tests, report.samples);
+  EXPECT_GT(report.contact_checks, 0);
+
+  // The same after a JSON round trip.
+  const Plan back = PlanFromJson(PlanToJson(p, problem().hand), problem().hand, "plan.json");
+  EXPECT_TRUE(ValidatePlan(problem(), back).passed);
+}
+
+TEST_F(PlanValidatorTest, WaypointOffItsContactIsLocated) {
+  Plan p = plan();
+  const int north = Finger("north");
+  p.steps[0].waypoints[1].q[north][1] += 0.03;
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_FALSE(report.passed);
+  const auto failures = Failures(report, "contact");
+  ASSERT_FALSE(failures.empty()) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 0);
+  // The first sample off the contact lies between waypoints 0 and 1 (the interpolation
+  // drifts off); the waypoint itself is in the list too, or counted.
+  EXPECT_THAT(failures[0].message, HasSubstr("north's fingertip is"));
+  for (const PlanValidationFailure& f : report.failures) {
+    EXPECT_EQ(f.step, 0) << f.Describe();
+    EXPECT_TRUE(f.waypoint == 1 || f.segment == 0 || f.segment == 1) << f.Describe();
+  }
+}
+
+TEST_F(PlanValidatorTest, JointOutsideItsLimitIsLocated) {
+  Plan p = plan();
+  const int east = Finger("east");
+  PlanStep& regrasp = p.steps[1];
+  const int mid = static_cast<int>(regrasp.waypoints.size()) / 2;
+  regrasp.waypoints[mid].q[east][0] = problem().hand.finger(east).joints[0].upper + 0.01;
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_FALSE(report.passed);
+  const auto failures = Failures(report, "joint_limits");
+  ASSERT_EQ(failures.size(), 1u) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 1);
+  // The worst sample is reported (the waypoint; the interpolation leaves the limits just
+  // before it and comes back just after); the others are counted.
+  EXPECT_EQ(failures[0].waypoint, mid);
+  EXPECT_GT(failures[0].occurrences, 1);
+  EXPECT_THAT(failures[0].message, HasSubstr("east joint 0 (abduction)"));
+  EXPECT_THAT(failures[0].Describe(), HasSubstr("step 1 waypoint " + std::to_string(mid) +
+                                                ": joint_limits: east joint 0 (abduction) is at"));
+}
+
+TEST_F(PlanValidatorTest, FingerDrivenIntoTheObjectIsCaught) {
+  Plan p = plan();
+  const int east = Finger("east");
+  PlanStep& regrasp = p.steps[1];
+  // Near the end of the regrasp the fingertip is close to its new contact: flex the
+  // proximal joint further and the finger goes into the ball.
+  const int k = static_cast<int>(regrasp.waypoints.size()) - 2;
+  regrasp.waypoints[k].q[east][1] += 0.6;
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_FALSE(report.passed);
+  const auto penetration = Failures(report, "penetration");
+  ASSERT_FALSE(penetration.empty()) << report.DescribeFailures();
+  EXPECT_EQ(penetration[0].step, 1);
+  EXPECT_THAT(penetration[0].message, HasSubstr("inside the object"));
+  bool link_in_object = false;
+  for (const PlanValidationFailure& f : Failures(report, "collision")) {
+    link_in_object = link_in_object || (f.step == 1 && f.message.find("east link") == 0 &&
+                                        f.message.find("/ object") != std::string::npos);
+  }
+  EXPECT_TRUE(link_in_object) << report.DescribeFailures();
+  EXPECT_FALSE(report.Has("force_closure"));
+  EXPECT_FALSE(report.Has("continuity"));
+}
+
+TEST_F(PlanValidatorTest, FingerDrivenIntoThePalmIsCaught) {
+  Plan p = plan();
+  const int east = Finger("east");
+  PlanStep& regrasp = p.steps[1];
+  const int mid = static_cast<int>(regrasp.waypoints.size()) / 2;
+  // Proximal flexed flat over the palm, distal curled down into it; within the limits.
+  regrasp.waypoints[mid].q[east] = Eigen::Vector3d(0.0, 90 * kDeg, 135 * kDeg);
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_FALSE(report.passed);
+  EXPECT_FALSE(report.Has("joint_limits"));
+  bool palm = false;
+  for (const PlanValidationFailure& f : Failures(report, "collision")) {
+    if (f.message.find("east link 2 / palm") == 0 && f.step == 1 &&
+        (f.waypoint == mid || f.segment == mid - 1 || f.segment == mid)) {
+      palm = true;
+    }
+  }
+  EXPECT_TRUE(palm) << report.DescribeFailures();
+}
+
+TEST_F(PlanValidatorTest, TwoFingersMovingInOneRegraspAreCaught) {
+  Plan p = plan();
+  const int south = Finger("south");
+  p.steps[1].waypoints[2].q[south][2] += 0.01;
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_FALSE(report.passed);
+  const auto failures = Failures(report, "regrasp_motion");
+  ASSERT_EQ(failures.size(), 1u) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 1);
+  EXPECT_EQ(failures[0].waypoint, 2);
+  EXPECT_THAT(failures[0].message, HasSubstr("south moves"));
+  EXPECT_THAT(failures[0].message, HasSubstr("while east regrasps"));
+}
+
+TEST_F(PlanValidatorTest, RegraspEndsOffItsContactsAreCaught) {
+  Plan p = plan();
+  // The regrasp claims to land 5 degrees further round than it does.
+  p.steps[1].to = *problem().object.RadialRayCast(
+      Eigen::Vector3d(0.9397 * std::cos(45 * kDeg), 0.9397 * std::sin(45 * kDeg), -0.342));
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  const auto failures = Failures(report, "regrasp_ends");
+  ASSERT_EQ(failures.size(), 1u) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 1);
+  EXPECT_EQ(failures[0].waypoint, static_cast<int>(p.steps[1].waypoints.size()) - 1);
+  EXPECT_THAT(failures[0].message, HasSubstr("ends"));
+  // And then step 2 holds east elsewhere than the regrasp put it.
+  bool grasp = false;
+  for (const PlanValidationFailure& f : Failures(report, "grasp")) grasp |= f.step == 2;
+  EXPECT_TRUE(grasp) << report.DescribeFailures();
+}
+
+TEST_F(PlanValidatorTest, GapBetweenStepsIsCaught) {
+  Plan p = plan();
+  // Step 2 starts 1 mm away from where step 1 ended: all of it moved, so its own contacts
+  // hold, but there is a jump.
+  for (PlanWaypoint& w : p.steps[2].waypoints) w.X_WO.translation().z() += 0.001;
+  Problem problem_moved = problem();
+  problem_moved.X_WO_goal.translation().z() += 0.001;
+  const PlanValidationReport report = ValidatePlan(problem_moved, p);
+  const auto failures = Failures(report, "continuity");
+  ASSERT_FALSE(failures.empty()) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 2);
+  EXPECT_EQ(failures[0].waypoint, 0);
+  EXPECT_THAT(failures[0].message, HasSubstr("jumps by 1 mm"));
+  EXPECT_FALSE(report.Has("goal"));
+}
+
+TEST_F(PlanValidatorTest, WrongStartOrGoalIsCaught) {
+  Problem wrong = problem();
+  wrong.X_WO_start.translation().x() += 0.002;
+  wrong.X_WO_goal.linear() =
+      Eigen::AngleAxisd(1 * kDeg, Eigen::Vector3d::UnitZ()) * wrong.X_WO_goal.linear();
+  PlanValidationReport report = ValidatePlan(wrong, plan());
+  ASSERT_EQ(Failures(report, "start").size(), 1u) << report.DescribeFailures();
+  EXPECT_EQ(Failures(report, "start")[0].step, 0);
+  EXPECT_THAT(Failures(report, "start")[0].message, HasSubstr("2 mm"));
+  ASSERT_EQ(Failures(report, "goal").size(), 1u) << report.DescribeFailures();
+  EXPECT_EQ(Failures(report, "goal")[0].step, 2);
+  EXPECT_THAT(Failures(report, "goal")[0].message, HasSubstr("1 deg"));
+
+  // A goal grasp with west elsewhere, and a start grasp with north free.
+  wrong = problem();
+  const int west = Finger("west"), north = Finger("north");
+  wrong.goal_grasp.contacts[west].point =
+      *problem().object.RadialRayCast(Eigen::Vector3d(-1, 0.1, 0));
+  wrong.start_grasp.contacts.erase(wrong.start_grasp.contacts.begin() + north);
+  report = ValidatePlan(wrong, plan());
+  ASSERT_EQ(Failures(report, "goal").size(), 1u) << report.DescribeFailures();
+  EXPECT_THAT(Failures(report, "goal")[0].message, HasSubstr("west ends"));
+  ASSERT_EQ(Failures(report, "start").size(), 1u) << report.DescribeFailures();
+  EXPECT_THAT(Failures(report, "start")[0].message,
+              HasSubstr("north holds in this step but is free"));
+}
+
+TEST_F(PlanValidatorTest, GraspThatIsNotForceClosureIsCaught) {
+  Plan p = plan();
+  // During the regrasp, only west and south hold (north let go as well): two opposite
+  // point contacts can't resist a torque about the line between them.
+  const int north = Finger("north");
+  p.steps[1].contacts[north].reset();
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  const auto failures = Failures(report, "force_closure");
+  ASSERT_EQ(failures.size(), 1u) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 1);
+  EXPECT_THAT(failures[0].message,
+              HasSubstr("the holding contacts (west, south) are not force closure"));
+}
+
+TEST_F(PlanValidatorTest, EveryFailureIsReportedNotOnlyTheFirst) {
+  Plan p = plan();
+  p.steps[1].waypoints[2].q[Finger("south")][2] += 0.01;
+  p.steps[2].waypoints.back().q[Finger("west")][0] = -1.0;  // below -30 deg
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  EXPECT_TRUE(report.Has("regrasp_motion"));
+  EXPECT_TRUE(report.Has("joint_limits"));
+  EXPECT_TRUE(report.Has("contact"));
+  const std::string text = report.DescribeFailures();
+  EXPECT_THAT(text, HasSubstr("step 1 waypoint 2: regrasp_motion: south moves"));
+  EXPECT_THAT(text, HasSubstr(": joint_limits: west joint 0 (abduction)"));
+  EXPECT_EQ(Failures(report, "joint_limits")[0].step, 2);
+}
+
+TEST_F(PlanValidatorTest, MalformedPlansAreReportedNotCrashed) {
+  Plan p = plan();
+  p.steps[0].waypoints[1].q.pop_back();
+  p.steps[2].waypoints.resize(1);
+  const PlanValidationReport report = ValidatePlan(problem(), p);
+  const auto failures = Failures(report, "structure");
+  ASSERT_EQ(failures.size(), 2u) << report.DescribeFailures();
+  EXPECT_EQ(failures[0].step, 0);
+  EXPECT_EQ(failures[1].step, 2);
+  EXPECT_FALSE(ValidatePlan(problem(), Plan()).passed);
+}
+
+TEST_F(PlanValidatorTest, ClearanceIsMeasured) {
+  // The seed hand's proximal capsules (radius 9 mm) start 15 mm above the palm, so they keep
+  // exactly 6 mm from it; the distal links keep about 4 mm from the ball outside the tip
+  // stretch (after the regrasp). A demanded clearance margin of 3 mm passes, one of 6.5 mm
+  // fails on the palm with the smallest clearance measured.
+  PlanValidationOptions options;
+  options.collision_margin = 0.003;
+  PlanValidationReport report = ValidatePlan(problem(), plan(), options);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+  options.collision_margin = 0.0065;
+  report = ValidatePlan(problem(), plan(), options);
+  EXPECT_FALSE(report.passed);
+  EXPECT_THAT(report.DescribeFailures(),
+              HasSubstr("step 0 waypoint 0: collision: east link 1 / palm (clearance 6 mm)"));
+  for (const PlanValidationFailure& f : report.failures) {
+    EXPECT_EQ(f.check, "collision") << f.Describe();
+  }
+}
+
+TEST_F(PlanValidatorTest, CollisionVerdictsAgreeWithFcl) {
+  // The validator's own geometry against the planner's FCL world, on random joint
+  // configurations near the start grasp (each joint within 0.4 rad of it), the ball at its
+  // start pose: with free fingers (whole capsules checked) and with grasping ones (tip
+  // stretch excluded against the object). Where FCL finds a clearance or penetration of
+  // more than 0.5 mm, the two must agree.
+  const HandModel& hand = problem().hand;
+  CollisionWorld world(hand, problem().object);
+  world.SetObjectPose(problem().X_WO_start);
+  HandData data(hand);
+  const std::vector<FingerJointVector> q_start = plan().steps[0].waypoints[0].q;
+  for (const bool grasping : {false, true}) {
+    SCOPED_TRACE(grasping ? "grasping" : "free");
+    RandomGenerator rng(7);
+    int agreed = 0, colliding = 0, compared = 0;
+    for (int trial = 0; trial < 150; ++trial) {
+      PlanWaypoint w{problem().X_WO_start, {}};
+      for (int f = 0; f < hand.num_fingers(); ++f) {
+        FingerJointVector q(hand.num_joints(f));
+        for (int j = 0; j < q.size(); ++j) {
+          const JointModel& joint = hand.finger(f).joints[j];
+          q[j] = std::clamp(q_start[f][j] + rng.Uniform(-0.4, 0.4), joint.lower, joint.upper);
+        }
+        w.q.push_back(q);
+        UpdateFingerKinematics(hand, f, q, &data.fingers[f]);
+        world.SetFinger(f, data.fingers[f], grasping);
+      }
+      const DistanceReport distance = world.MinimumDistance();
+      if (std::abs(distance.distance) < 5e-4) continue;
+      ++compared;
+      const bool fcl = world.CheckCollision().in_collision;
+      PlanStep step;
+      step.contacts = plan().steps[0].contacts;
+      if (!grasping) step.contacts.assign(hand.num_fingers(), std::nullopt);
+      step.waypoints = {w, w};
+      Plan p;
+      p.steps = {step};
+      const bool ours = ValidatePlan(problem(), p).Has("collision");
+      agreed += fcl == ours ? 1 : 0;
+      colliding += fcl ? 1 : 0;
+    }
+    EXPECT_GT(compared, 100);
+    EXPECT_GT(colliding, 8);  // both verdicts occur
+    EXPECT_LT(colliding, compared - 8);
+    EXPECT_EQ(agreed, compared);
+  }
+}
+
+TEST(PlanValidationOptionsTest, RejectsNonsense) {
+  PlanValidationOptions options;
+  EXPECT_NO_THROW(options.Validate());
+  options.translation_step = 0.0;
+  EXPECT_THROW(options.Validate(), InputError);
+  options = {};
+  options.max_samples_per_segment = 0;
+  EXPECT_THROW(options.Validate(), InputError);
+  options = {};
+  options.waypoint_contact_tolerance = std::nan("");
+  EXPECT_THROW(options.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace dexplan

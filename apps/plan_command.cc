@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `dexplan plan PROBLEM.yaml`: plans a problem with the DMP planner and writes the plan.
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "apps/cli.h"
+#include "apps/commands.h"
+#include "core/errors.h"
+#include "core/problem.h"
+#include "planning/dmp_planner.h"
+#include "planning/plan.h"
+
+namespace dexplan::cli {
+namespace {
+
+struct PlanArgs {
+  std::string problem;
+  std::uint64_t seed = 1;
+  double time_limit = 60.0;
+  std::string out;
+  bool quiet = false;
+};
+
+}  // namespace
+
+void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "plan", "Plan a problem with the DMP planner (seed paper, Algorithm 1) and write the plan.");
+  cmd->add_option("problem", args->problem, "Problem YAML file (docs/problem-format.md)")
+      ->required();
+  cmd->add_option("--seed", args->seed, "Seed of every random choice (same seed, same plan)")
+      ->capture_default_str();
+  cmd->add_option("--time-limit", args->time_limit, "Wall-clock limit in seconds")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Write the plan as JSON here (docs/plan-format.md)");
+  cmd->add_flag("--quiet", args->quiet, "No progress lines");
+  cmd->callback([args, &out, &err] {
+    if (!(args->time_limit > 0.0) || !std::isfinite(args->time_limit)) {
+      throw InputError(fmt::format("--time-limit: expected a positive number of seconds, got {}",
+                                   args->time_limit));
+    }
+    const Problem problem = LoadProblem(args->problem);
+    DmpPlanner planner(problem, DmpPlannerOptions{}, args->seed);
+    Termination termination;
+    termination.time_limit = args->time_limit;
+    if (!args->quiet) {
+      termination.progress = [&err](const PlannerProgress& p) {
+        err << fmt::format("[{:6.1f} s] nodes {}, edges {}, components {}\n", p.elapsed,
+                           p.nodes, p.edges, p.components);
+      };
+    }
+    const PlanResult result = planner.Solve(termination);
+    const PlanStatistics& s = result.plan.stats;
+    out << fmt::format("status      {}{}\n", ToString(result.status),
+                       result.message.empty() ? "" : " (" + result.message + ")");
+    out << fmt::format("time        {:.3f} s (graph {:.3f}, search {:.3f}, decompose {:.3f}, "
+                       "minimise {:.3f})\n",
+                       s.time_total, s.time_graph, s.time_search, s.time_decompose,
+                       s.time_minimise);
+    out << fmt::format("graph       {} nodes, {} edges, {} components\n", s.nodes, s.edges,
+                       s.components);
+    out << fmt::format("work        {} IK solves, {} force-closure tests, {} collision checks\n",
+                       s.counters.ik_solves, s.counters.fc_tests, s.counters.collision_checks);
+    if (result.status != PlannerStatus::kSolved) {
+      throw CommandFailure(fmt::format("no plan: {}", ToString(result.status)));
+    }
+    out << fmt::format("plan        {} steps, {} regrasps ({} before minimisation)\n",
+                       result.plan.steps.size(), s.regrasps, s.regrasps_before_minimisation);
+    if (!args->out.empty()) {
+      SavePlan(result.plan, problem.hand, args->out);
+      out << fmt::format("written     {}\n", args->out);
+    }
+  });
+}
+
+}  // namespace dexplan::cli

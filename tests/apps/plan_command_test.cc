@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "apps/cli.h"
+#include "tests/apps/cli_test_utils.h"
+
+namespace dexplan::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using test::CliResult;
+using test::RunCli;
+
+const std::string kSphere = DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml";
+
+TEST(PlanCommandTest, PlansTheSphereWritesThePlanAndItValidates) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "dexplan_plan_command_test.json";
+  std::filesystem::remove(out);
+  const CliResult plan = RunCli({"plan", kSphere, "--seed", "3", "--time-limit", "60",
+                                 "--out", out.string(), "--quiet"});
+  ASSERT_EQ(plan.code, kExitSuccess) << plan.out << plan.err;
+  EXPECT_THAT(plan.out, HasSubstr("status      solved"));
+  EXPECT_THAT(plan.out, HasSubstr("regrasps"));
+  EXPECT_EQ(plan.err, "");  // --quiet: no progress lines
+  ASSERT_TRUE(std::filesystem::exists(out));
+  const CliResult validate = RunCli({"validate", out.string(), "--problem", kSphere});
+  EXPECT_EQ(validate.code, kExitSuccess) << validate.out << validate.err;
+  EXPECT_THAT(validate.out, HasSubstr("PASSED"));
+  std::filesystem::remove(out);
+}
+
+TEST(PlanCommandTest, NotSolvedInTimeExitsOne) {
+  const CliResult r = RunCli({"plan", DEXPLAN_SOURCE_DIR "/configs/problems/pencil_inverting.yaml",
+                              "--time-limit", "0.2", "--quiet"});
+  if (r.code == kExitSuccess) GTEST_SKIP() << "solved within 0.2 s";
+  EXPECT_EQ(r.code, kExitFailure);
+  EXPECT_THAT(r.out, HasSubstr("status      timeout"));
+  EXPECT_THAT(r.err, HasSubstr("no plan: timeout"));
+}
+
+TEST(PlanCommandTest, BadInputExitsTwo) {
+  EXPECT_EQ(RunCli({"plan", kSphere, "--time-limit", "0"}).code, kExitBadInput);
+  EXPECT_EQ(RunCli({"plan", kSphere, "--time-limit", "abc"}).code, kExitBadInput);
+  EXPECT_EQ(RunCli({"plan", "/nonexistent.yaml"}).code, kExitBadInput);
+  EXPECT_EQ(RunCli({"plan"}).code, kExitBadInput);
+}
+
+}  // namespace
+}  // namespace dexplan::cli
