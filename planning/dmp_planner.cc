@@ -327,6 +327,74 @@ struct DmpPlanner::Impl {
     return steps;
   }
 
+  // The configuration a step starts from.
+  static ManipulationConfiguration StartOf(const PlanStep& step) {
+    ManipulationConfiguration c;
+    c.X_WO = step.waypoints.front().X_WO;
+    c.q = step.waypoints.front().q;
+    c.contacts = step.contacts;
+    if (step.type == PlanStep::Type::kRegrasp) c.contacts[step.finger] = step.from;
+    return c;
+  }
+
+  // Re-plans steps [first, last) from `current` with their own targets (a transfer's end
+  // pose, a regrasp's finger and new contact); appends to *out. False if one fails.
+  bool Replay(const std::vector<PlanStep>& steps, std::size_t first, std::size_t last,
+              ManipulationConfiguration current, std::vector<PlanStep>* out) {
+    for (std::size_t i = first; i < last; ++i) {
+      if (TimeUp()) return false;
+      const PlanStep& step = steps[i];
+      if (step.type == PlanStep::Type::kTransfer) {
+        const LocalPathResult t = local.CheckTransfer(current, step.waypoints.back().X_WO);
+        if (!t.valid) return false;
+        out->push_back(TransferStep(t));
+        current = t.configurations.back();
+      } else {
+        const RegraspResult r = local.PlanRegrasp(current, step.finger, step.to,
+                                                  DeriveSeed(seed, ++regrasp_counter));
+        if (!r.valid) return false;
+        out->push_back(RegraspStep(current, r));
+        current = r.end;
+      }
+    }
+    return true;
+  }
+
+  // Removes relocations that are not needed: a regrasp of finger f followed later by another
+  // regrasp of f is dropped when the steps in between, re-planned with f still on its old
+  // contact, and the later regrasp (now from the old contact) all remain valid.
+  int RemoveRedundantRegrasps(std::vector<PlanStep>* steps) {
+    int removed = 0;
+    for (std::size_t k = 0; k < steps->size();) {
+      const PlanStep& first = (*steps)[k];
+      std::size_t m = k + 1;
+      while (m < steps->size() && !((*steps)[m].type == PlanStep::Type::kRegrasp &&
+                                    (*steps)[m].finger == first.finger)) {
+        ++m;
+      }
+      if (first.type != PlanStep::Type::kRegrasp || m >= steps->size() || TimeUp()) {
+        ++k;
+        continue;
+      }
+      std::vector<PlanStep> replayed;
+      if (Replay(*steps, k + 1, m + 1, StartOf(first), &replayed) &&
+          // The next step starts where the replay ends: the same pose and contacts, and the
+          // same joints up to the IK tolerance (IK of a non-redundant finger is unique).
+          (m + 1 >= steps->size() ||
+           (replayed.back().waypoints.back().X_WO.isApprox(
+               (*steps)[m + 1].waypoints.front().X_WO, 1e-12)))) {
+        steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(k),
+                     steps->begin() + static_cast<std::ptrdiff_t>(m) + 1);
+        steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(k), replayed.begin(),
+                      replayed.end());
+        ++removed;
+        continue;  // the same position now holds the next step
+      }
+      ++k;
+    }
+    return removed;
+  }
+
   // Merges consecutive regrasps of one finger into one relocation when that is feasible.
   int MinimiseRegrasps(std::vector<PlanStep>* steps) {
     int merged = 0;
@@ -458,6 +526,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   plan.stats.regrasps_before_minimisation = plan.num_regrasps();
   const Clock::time_point minimise_start = Clock::now();
   m.MinimiseRegrasps(&plan.steps);
+  m.RemoveRedundantRegrasps(&plan.steps);
   plan.stats.time_minimise = Seconds(minimise_start);
   plan.stats.regrasps = plan.num_regrasps();
   return finish(PlannerStatus::kSolved, "");

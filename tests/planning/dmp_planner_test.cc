@@ -67,6 +67,7 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_GE(result.plan.stats.nodes, 2);
   EXPECT_EQ(result.plan.stats.components >= 1, true);
   EXPECT_EQ(result.plan.stats.regrasps, result.plan.num_regrasps());
+  EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
   EXPECT_GT(result.plan.stats.counters.ik_solves, 0);
   // Every plan the planner returns passes the independent validator.
   const PlanValidationReport report = ValidatePlan(problem, result.plan);
