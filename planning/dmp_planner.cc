@@ -85,7 +85,9 @@ struct DmpPlanner::Impl {
   ManipulationGraph graph;
   std::vector<std::vector<ManipulationConfiguration>> gs_paths;  // payloads of GS_n edges
   std::vector<std::vector<PlanStep>> sequences;  // payloads of transfer-regrasp edges
-  std::set<std::pair<int, int>> blocked;          // GS_n edges whose decomposition failed
+  // Node pairs whose edge could not be turned into elementary motions (a GS_n edge that
+  // cannot be decomposed, a transfer-regrasp edge that cannot be re-planned backwards).
+  std::set<std::pair<int, int>> blocked;
   std::uint64_t regrasp_counter = 0;
   Clock::time_point t0;
   Termination termination;
@@ -273,16 +275,17 @@ struct DmpPlanner::Impl {
     return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
   }
 
-  // Rebuilds the graph without the blocked GS_n edges (union-find cannot split components).
+  void Block(const GraphEdge& edge) {
+    blocked.insert({std::min(edge.a, edge.b), std::max(edge.a, edge.b)});
+  }
+
+  // Rebuilds the graph without the blocked edges (union-find cannot split components).
   void RebuildWithoutBlocked() {
     ManipulationGraph rebuilt(options.metric);
     for (int i = 0; i < graph.num_nodes(); ++i) rebuilt.AddNode(graph.node(i));
     for (int e = 0; e < graph.num_edges(); ++e) {
       const GraphEdge& edge = graph.edge(e);
-      if (edge.type == GraphEdgeType::kGsPath &&
-          blocked.count({std::min(edge.a, edge.b), std::max(edge.a, edge.b)})) {
-        continue;
-      }
+      if (blocked.count({std::min(edge.a, edge.b), std::max(edge.a, edge.b)})) continue;
       rebuilt.AddEdge(edge);
     }
     graph = std::move(rebuilt);
@@ -309,7 +312,10 @@ struct DmpPlanner::Impl {
               break;
             }
           }
-          if (!ok) return std::nullopt;
+          if (!ok) {
+            Block(edge);
+            return std::nullopt;
+          }
         } else {
           const auto& seq = sequences[edge.payload];
           steps.insert(steps.end(), seq.begin(), seq.end());
@@ -318,7 +324,7 @@ struct DmpPlanner::Impl {
         std::vector<ManipulationConfiguration> configs = gs_paths[edge.payload];
         if (!forward) std::reverse(configs.begin(), configs.end());
         if (!Decompose(configs, 0, static_cast<int>(configs.size()) - 1, &steps)) {
-          blocked.insert({std::min(edge.a, edge.b), std::max(edge.a, edge.b)});
+          Block(edge);
           return std::nullopt;
         }
       }
@@ -481,6 +487,12 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   m.graph.AddNode(goal);
 
   while (true) {
+    // Every failed decomposition blocks an edge, so this loop ends; the clock bounds it.
+    if (m.TimeUp()) {
+      const bool stopped = termination.stop != nullptr && termination.stop->load();
+      return finish(stopped ? PlannerStatus::kInterrupted : PlannerStatus::kTimeout,
+                    stopped ? "stopped" : "the time limit ran out");
+    }
     const Clock::time_point graph_start = Clock::now();
     double next_progress = termination.progress_interval;
     while (!m.graph.SameComponent(0, 1)) {
