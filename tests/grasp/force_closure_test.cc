@@ -48,24 +48,12 @@ namespace dexplan {
 namespace {
 
 using grasp_cases::Antipodal;
+using grasp_cases::PointModel;
+using grasp_cases::SoftModel;
 using grasp_cases::RandomSphereGrasp;
 using grasp_cases::Tetrahedron;
 using grasp_cases::ThreeOnEquator;
 using grasp_cases::UnitScale;
-
-ContactModelOptions PointModel(double mu, int edges = 8) {
-  ContactModelOptions model;
-  model.mu = mu;
-  model.cone_edges = edges;
-  return model;
-}
-
-ContactModelOptions SoftModel(double mu, double gamma) {
-  ContactModelOptions model = PointModel(mu);
-  model.type = ContactType::kSoftFinger;
-  model.torsional_friction = gamma;
-  return model;
-}
 
 ForceClosureResult RunTest(const std::vector<PointContact>& contacts,
                         const ContactModelOptions& model) {

@@ -44,6 +44,22 @@ inline std::vector<PointContact> Tetrahedron() {
 
 inline WrenchScale UnitScale() { return WrenchScale{}; }
 
+// Point contact with friction, `edges` cone edges.
+inline ContactModelOptions PointModel(double mu, int edges = 8) {
+  ContactModelOptions model;
+  model.mu = mu;
+  model.cone_edges = edges;
+  return model;
+}
+
+// Soft finger with torsional friction coefficient gamma.
+inline ContactModelOptions SoftModel(double mu, double gamma) {
+  ContactModelOptions model = PointModel(mu);
+  model.type = ContactType::kSoftFinger;
+  model.torsional_friction = gamma;
+  return model;
+}
+
 /// k random contacts on the unit sphere; each inward normal is tilted from -p by up to
 /// `max_tilt` (rad) so that grasps range from clearly force closure to clearly not.
 inline std::vector<PointContact> RandomSphereGrasp(RandomGenerator* rng, int k, double max_tilt) {

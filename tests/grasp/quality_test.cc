@@ -16,23 +16,11 @@ namespace dexplan {
 namespace {
 
 using grasp_cases::Antipodal;
+using grasp_cases::PointModel;
+using grasp_cases::SoftModel;
 using grasp_cases::Tetrahedron;
 using grasp_cases::ThreeOnEquator;
 using grasp_cases::UnitScale;
-
-ContactModelOptions PointModel(double mu, int edges = 8) {
-  ContactModelOptions model;
-  model.mu = mu;
-  model.cone_edges = edges;
-  return model;
-}
-
-ContactModelOptions SoftModel(double mu, double gamma) {
-  ContactModelOptions model = PointModel(mu);
-  model.type = ContactType::kSoftFinger;
-  model.torsional_friction = gamma;
-  return model;
-}
 
 TEST(QualityTest, ThreeContactsOnTheEquator) {
   const QualityResult q = EvaluateGraspQuality(ThreeOnEquator(), PointModel(0.8), UnitScale());
