@@ -252,38 +252,31 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
 
   // Lift-off, then the landing computed backwards from the new contact (so it ends exactly
   // there), each at the full lift height or, failing that, half of it.
-  std::vector<FingerJointVector> lift, land;
-  ManipulationConfiguration lifted = held, landing = held;
-  bool lifted_ok = false, landing_ok = false;
-  for (double h : {options_.lift_height, 0.5 * options_.lift_height}) {
-    lift.clear();
-    lifted = held;
-    lifted.q[finger] = a.q[finger];
-    if (FingertipLine(&lifted, finger, p_from, p_from + h * n_from, &lift, &result.reason)) {
-      lifted_ok = true;
-      break;
+  // A fingertip line from a contact along its normal, at the full lift height or half of it.
+  auto off_the_surface = [&](const FingerJointVector& q_on, const Eigen::Vector3d& p,
+                             const Eigen::Vector3d& n, std::vector<FingerJointVector>* path) {
+    for (double h : {options_.lift_height, 0.5 * options_.lift_height}) {
+      path->clear();
+      ManipulationConfiguration moving = held;
+      moving.q[finger] = q_on;
+      if (FingertipLine(&moving, finger, p, p + h * n, path, &result.reason)) return true;
     }
-  }
-  if (!lifted_ok) {
+    return false;
+  };
+  std::vector<FingerJointVector> lift, land;
+  if (!off_the_surface(a.q[finger], p_from, n_from, &lift)) {
     return finish("the fingertip cannot lift off its contact: " +
                   result.reason.Describe(checker_->hand()));
   }
   // Warm-start the landing from the configuration that solves the new contact itself.
+  ManipulationConfiguration landing = held;
   landing.q[finger] = a.q[finger];
   result.reason = checker_->SolveFingertip(&landing, finger, p_to);
   if (!result.reason.valid()) {
     return finish("the new contact is out of reach: " + result.reason.Describe(checker_->hand()));
   }
   const FingerJointVector q_at_new = landing.q[finger];
-  for (double h : {options_.lift_height, 0.5 * options_.lift_height}) {
-    land.clear();
-    landing.q[finger] = q_at_new;
-    if (FingertipLine(&landing, finger, p_to, p_to + h * n_to, &land, &result.reason)) {
-      landing_ok = true;
-      break;
-    }
-  }
-  if (!landing_ok) {
+  if (!off_the_surface(q_at_new, p_to, n_to, &land)) {
     return finish("the fingertip cannot reach above its new contact: " +
                   result.reason.Describe(checker_->hand()));
   }

@@ -37,6 +37,24 @@ inline FingerJointVector RandomInLimits(const HandModel& hand, int finger,
   return q;
 }
 
+/// A one-finger hand whose finger is seed finger `base_finger` with its distal link split in
+/// two by an extra flexion joint: 4 joints, redundant for a fingertip position target.
+inline HandModel RedundantHand(int base_finger) {
+  const HandModel seed = FourFingerHand();
+  FingerModel finger = seed.finger(base_finger);
+  finger.name = "redundant";
+  finger.joints[2].name = "middle";
+  finger.joints[2].lower = 0.0;
+  finger.joints[2].upper = 90.0 * std::numbers::pi / 180.0;
+  JointModel distal = finger.joints[2];
+  distal.name = "distal";
+  distal.X_PJ = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.025));
+  finger.joints.push_back(distal);
+  finger.capsules.clear();
+  finger.p_LT = Eigen::Vector3d(0.0, 0.0, 0.02);
+  return HandModel("redundant_hand", seed.X_WH(), seed.palm(), {finger}, "test");
+}
+
 /// The message of the InputError `fn` throws, or a test failure and "".
 inline std::string InputErrorMessage(const std::function<void()>& fn) {
   try {

@@ -18,6 +18,7 @@
 namespace dexplan {
 namespace {
 
+using test::RedundantHand;
 using test::FourFingerHand;
 using test::RandomInLimits;
 using test::InputErrorMessage;
@@ -25,24 +26,6 @@ using test::InputErrorMessage;
 using ::testing::HasSubstr;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-// A one-finger hand with a 4-joint (redundant for a position target) finger: the seed
-// finger with its distal link split in two by an extra flexion joint.
-HandModel RedundantHand() {
-  const HandModel seed = FourFingerHand();
-  FingerModel finger = seed.finger(2);
-  finger.name = "redundant";
-  finger.joints[2].name = "middle";
-  finger.joints[2].lower = 0.0;
-  finger.joints[2].upper = 90.0 * kDeg;
-  JointModel distal = finger.joints[2];
-  distal.name = "distal";
-  distal.X_PJ = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.025));
-  finger.joints.push_back(distal);
-  finger.capsules.clear();
-  finger.p_LT = Eigen::Vector3d(0.0, 0.0, 0.02);
-  return HandModel("redundant_hand", seed.X_WH(), seed.palm(), {finger}, "test");
-}
 
 TEST(FingerIkOptionsTest, DefaultsAreValid) { EXPECT_NO_THROW(FingerIkOptions{}.Validate()); }
 
@@ -201,7 +184,7 @@ TEST(FastFingerIkTest, NonFiniteTargetIsANumericalFailure) {
 }
 
 TEST(FastFingerIkTest, RedundantFingerReachesTargetsWithinLimits) {
-  const HandModel hand = RedundantHand();
+  const HandModel hand = RedundantHand(2);
   ASSERT_EQ(hand.num_joints(0), 4);
   FastFingerIk ik(hand, 0);
   RandomGenerator rng(4004);
@@ -221,7 +204,7 @@ TEST(FastFingerIkTest, RedundantFingerReachesTargetsWithinLimits) {
 
 // With q_ref itself a solution, the redundant solver returns q_ref (zero objective).
 TEST(FastFingerIkTest, RedundantFingerKeepsAReferenceThatIsASolution) {
-  const HandModel hand = RedundantHand();
+  const HandModel hand = RedundantHand(2);
   FastFingerIk ik(hand, 0);
   RandomGenerator rng(4005);
   const FingerJointVector q_ref = RandomInLimits(hand, 0, &rng);

@@ -15,32 +15,18 @@
 namespace dexplan {
 namespace {
 
+using test::RedundantHand;
 using test::FourFingerHand;
 using test::RandomInLimits;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-// The seed finger with its distal link split by an extra flexion joint (4 joints).
-HandModel RedundantHand() {
-  const HandModel seed = FourFingerHand();
-  FingerModel finger = seed.finger(0);
-  finger.name = "redundant";
-  finger.joints[2].upper = 90.0 * kDeg;
-  JointModel distal = finger.joints[2];
-  distal.name = "distal";
-  distal.X_PJ = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.025));
-  finger.joints.push_back(distal);
-  finger.capsules.clear();
-  finger.p_LT = Eigen::Vector3d(0.0, 0.0, 0.02);
-  return HandModel("redundant_hand", seed.X_WH(), seed.palm(), {finger}, "test");
-}
 
 class FingerIkNlpDerivativesTest : public ::testing::TestWithParam<bool> {};
 
 // Gradient, constraint Jacobian and Lagrangian Hessian against central differences, on the
 // seed finger and on a 4-joint finger.
 TEST_P(FingerIkNlpDerivativesTest, MatchCentralDifferences) {
-  const HandModel hand = GetParam() ? RedundantHand() : FourFingerHand();
+  const HandModel hand = GetParam() ? RedundantHand(0) : FourFingerHand();
   const int finger = 0;
   FingerIkNlp nlp(hand, finger);
   const int n = nlp.num_variables();
@@ -138,7 +124,7 @@ TEST(IpoptFingerIkTest, AgreesWithTheFastBackend) {
 // On a redundant finger the Ipopt backend minimises |q − q_ref|² exactly: its objective is
 // no larger than the fast backend's (a local approximation), and both are feasible.
 TEST(IpoptFingerIkTest, RedundantFingerObjectiveIsNoWorseThanTheFastBackend) {
-  const HandModel hand = RedundantHand();
+  const HandModel hand = RedundantHand(0);
   IpoptFingerIk ipopt(hand, 0);
   FastFingerIk fast(hand, 0);
   FingerIkNlp nlp(hand, 0);
