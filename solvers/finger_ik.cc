@@ -154,6 +154,11 @@ void FingerIkOptions::Validate() const {
         descent_damping));
   }
   RequirePositive(ipopt_max_iterations, "ipopt_max_iterations", 1);
+  if (!(fallback_max_residual >= 0.0)) {
+    throw InputError(fmt::format(
+        "FingerIkOptions: fallback_max_residual: expected a distance >= 0 (m), got {}",
+        fallback_max_residual));
+  }
 }
 
 FingerIkSolver::FingerIkSolver(const HandModel& hand, int finger, const FingerIkOptions& options)
@@ -343,7 +348,8 @@ FingerIkResult CombinedFingerIk::Solve(const Eigen::Vector3d& p_WT_target,
                                        const FingerJointVector& q_ref) {
   FingerIkResult fast = fast_.Solve(p_WT_target, q_ref);
   if (fast.status == SolverStatus::kSuccess ||
-      fast.status == SolverStatus::kNumericalFailure) {
+      fast.status == SolverStatus::kNumericalFailure ||
+      !(fast.residual <= options_.fallback_max_residual)) {
     return fast;
   }
   if (ipopt_ == nullptr) {

@@ -36,6 +36,13 @@ struct FingerIkOptions {
   /// Ipopt backend: warm-start a solve from the previous solve's primal-dual point
   /// (`warm_start_init_point yes`, small `mu_init`) when that solve succeeded.
   bool ipopt_warm_start = true;
+  /// CombinedFingerIk: run the Ipopt fallback only when the fast backend's closest
+  /// configuration leaves the fingertip within this distance (m) of the target (a near
+  /// miss). Further away the fast backend's descent passes have already found the closest
+  /// reachable point and Ipopt cannot do better: on the seed tasks' planning runs the
+  /// fallback rescued none of ~2200 failed fast solves (docs/BENCHMARKS.md, "IK fallback"),
+  /// while each cost a full Ipopt solve. Infinity always runs the fallback.
+  double fallback_max_residual = 1e-4;
 
   /// Throws InputError naming the bad field if a value is non-positive or non-finite, or
   /// `max_damping` < `initial_damping`.
@@ -127,10 +134,10 @@ class FastFingerIk final : public FingerIkSolver {
 class IpoptFingerIk;
 
 /// The solver later callers use: FastFingerIk first, and IpoptFingerIk (created on first
-/// need) when the fast backend does not succeed. Returns the Ipopt result if it succeeds,
-/// otherwise the closer of the two results with the fast backend's status. An unreachable
-/// target therefore costs both solves (~0.2 ms + ~4 ms on the seed hand, docs/BENCHMARKS.md):
-/// inner loops that test reachability of many random targets should use FastFingerIk. Not
+/// need) when the fast backend does not succeed but comes within
+/// `fallback_max_residual` of the target. Returns the Ipopt result if it succeeds,
+/// otherwise the closer of the two results with the fast backend's status. A near miss
+/// therefore costs both solves (~0.2 ms + ~4 ms on the seed hand, docs/BENCHMARKS.md). Not
 /// thread-safe (Ipopt 3.11 + MUMPS is not, DESIGN.md §5).
 class CombinedFingerIk final : public FingerIkSolver {
  public:

@@ -228,7 +228,9 @@ TEST(CombinedFingerIkTest, SolvesWhatTheFastBackendSolvesWithoutFallback) {
 
 TEST(CombinedFingerIkTest, UnreachableTargetTriesTheFallbackAndStaysInfeasible) {
   const HandModel hand = FourFingerHand();
-  CombinedFingerIk ik(hand, 3);
+  FingerIkOptions options;
+  options.fallback_max_residual = std::numeric_limits<double>::infinity();
+  CombinedFingerIk ik(hand, 3, options);
   const Eigen::Vector3d p_WB = (hand.X_WH() * hand.finger(3).X_HB).translation();
   const FingerIkResult result =
       ik.Solve(p_WB + Eigen::Vector3d(0, 0, 0.2), hand.MidConfiguration(3));
@@ -236,6 +238,23 @@ TEST(CombinedFingerIkTest, UnreachableTargetTriesTheFallbackAndStaysInfeasible) 
   EXPECT_TRUE(result.used_fallback);
   EXPECT_NEAR(result.residual, 0.095, 1e-6);
   EXPECT_TRUE(hand.WithinLimits(3, result.q));
+}
+
+TEST(CombinedFingerIkTest, FarMissSkipsTheFallback) {
+  const HandModel hand = FourFingerHand();
+  CombinedFingerIk ik(hand, 3);  // default: fallback only within 0.1 mm of the target
+  const Eigen::Vector3d p_WB = (hand.X_WH() * hand.finger(3).X_HB).translation();
+  const FingerIkResult result =
+      ik.Solve(p_WB + Eigen::Vector3d(0, 0, 0.2), hand.MidConfiguration(3));
+  EXPECT_EQ(result.status, SolverStatus::kInfeasible);
+  EXPECT_FALSE(result.used_fallback);
+  EXPECT_NEAR(result.residual, 0.095, 1e-6);
+}
+
+TEST(FingerIkOptionsTest, RejectsNegativeFallbackResidual) {
+  FingerIkOptions options;
+  options.fallback_max_residual = -1.0;
+  EXPECT_THROW(options.Validate(), InputError);
 }
 
 }  // namespace
