@@ -83,9 +83,20 @@ set_tests_properties(dexplan_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
 add_test(NAME kinematics_example
          COMMAND kinematics_example ${PROJECT_SOURCE_DIR}/configs/problems/box_reorientation.yaml)
 set_tests_properties(kinematics_example PROPERTIES PASS_REGULAR_EXPRESSION "radial point along")
+# The planner example: plan the sphere (fixed seed), validate the plan; exit code 0 only when
+# solved and valid.
+add_test(NAME plan_example_sphere
+         COMMAND plan_example ${PROJECT_SOURCE_DIR}/configs/problems/sphere_reorientation.yaml 1)
+set_tests_properties(plan_example_sphere PROPERTIES TIMEOUT 120)
+# A missing problem file is bad input: exactly exit code 2, and the message names the file.
+add_test(NAME plan_example_missing_file_exit_code
+         COMMAND sh -c "out=$(\"$0\" \"$1\" 2>&1); code=$?; echo \"$out\"; \
+                        test $code -eq 2 && echo \"$out\" | grep -q -F \"$1\""
+                 $<TARGET_FILE:plan_example> ${PROJECT_SOURCE_DIR}/tests/data/problems/missing.yaml)
 # cmake --install, then a separate project builds against the installed package.
 add_test(NAME install_and_find_package
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(install_and_find_package PROPERTIES PASS_REGULAR_EXPRESSION "radial point along"
-                     TIMEOUT 300)
+# The script fails on the first failed step; its last line says it got to the end.
+set_tests_properties(install_and_find_package PROPERTIES
+                     PASS_REGULAR_EXPRESSION "install_test: passed" TIMEOUT 300)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Installs the build tree into a temporary prefix, builds examples/consumer against it with
-# find_package(dexplan), and runs the result. Usage: install_test.sh BUILD_DIR SOURCE_DIR
+# find_package(dexplan), and runs its kinematics and planner examples; prints
+# "install_test: passed" last. Usage: install_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
 src=$2
@@ -14,4 +15,11 @@ test -f "$work/prefix/lib/cmake/dexplan/dexplanConfig.cmake"
 cmake -S "$src/examples/consumer" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
 cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
-"$work/build/kinematics_example" "$src/configs/problems/sphere_reorientation.yaml"
+kinematics=$("$work/build/kinematics_example" "$src/configs/problems/sphere_reorientation.yaml")
+echo "$kinematics"
+grep -q "radial point along" <<< "$kinematics"
+# The planner through the installed package: plan the sphere (fixed seed), validate, write.
+"$work/build/plan_example" "$src/configs/problems/sphere_reorientation.yaml" 1 \
+  "$work/plan.json" || { echo "plan_example exited with code $?, expected 0"; exit 1; }
+test -s "$work/plan.json"
+echo "install_test: passed"

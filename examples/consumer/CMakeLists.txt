@@ -10,3 +10,6 @@ find_package(dexplan REQUIRED)
 
 add_executable(kinematics_example ../kinematics_example.cc)
 target_link_libraries(kinematics_example PRIVATE dexplan::planning)
+
+add_executable(plan_example ../plan_example.cc)
+target_link_libraries(plan_example PRIVATE dexplan::planning)
