@@ -58,12 +58,12 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     const PlanStatistics& s = result.plan.stats;
     out << fmt::format("status      {}{}\n", ToString(result.status),
                        result.message.empty() ? "" : " (" + result.message + ")");
-    out << fmt::format("time        {:.3f} s (graph {:.3f}, search {:.3f}, decompose {:.3f}, "
-                       "minimise {:.3f})\n",
-                       s.time_total, s.time_graph, s.time_search, s.time_decompose,
-                       s.time_minimise);
-    out << fmt::format("graph       {} nodes, {} edges, {} components\n", s.nodes, s.edges,
-                       s.components);
+    out << fmt::format("time        {:.3f} s (graph {:.3f} of which sampling {:.3f}, search {:.3f}, "
+                       "decompose {:.3f}, minimise {:.3f}, smooth {:.3f})\n",
+                       s.time_total, s.time_graph, s.time_sampling, s.time_search,
+                       s.time_decompose, s.time_minimise, s.time_smooth);
+    out << fmt::format("graph       {} nodes, {} edges, {} components ({} samples tried)\n",
+                       s.nodes, s.edges, s.components, s.samples);
     out << fmt::format("work        {} IK solves, {} force-closure tests, {} collision checks\n",
                        s.counters.ik_solves, s.counters.fc_tests, s.counters.collision_checks);
     if (result.status != PlannerStatus::kSolved) {

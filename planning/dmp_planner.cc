@@ -40,6 +40,9 @@ void DmpPlannerOptions::Validate(const std::string& where) const {
     throw InputError(fmt::format("{}: regrasp_cost: expected a number >= 0", where));
   }
   if (neighbors < 1) throw InputError(fmt::format("{}: neighbors: expected >= 1", where));
+  if (connect_neighbors < 1) {
+    throw InputError(fmt::format("{}: connect_neighbors: expected >= 1", where));
+  }
   if (max_nodes < 2) throw InputError(fmt::format("{}: max_nodes: expected >= 2", where));
   validity.Validate(where + ".validity");
   local.Validate(where + ".local");
@@ -89,6 +92,8 @@ struct DmpPlanner::Impl {
   // cannot be decomposed, a transfer-regrasp edge that cannot be re-planned backwards).
   std::set<std::pair<int, int>> blocked;
   std::uint64_t regrasp_counter = 0;
+  int samples = 0;
+  double time_sampling = 0.0;
   Clock::time_point t0;
   Termination termination;
 
@@ -130,36 +135,72 @@ struct DmpPlanner::Impl {
     return step;
   }
 
+  // Elementary motions from one configuration towards another, as far as they got.
+  struct Sequence {
+    bool complete = false;         // reached the target configuration
+    std::vector<PlanStep> steps;   // the motions that succeeded, in order
+    ManipulationConfiguration end; // the configuration they reach (valid, in GS_n)
+  };
+
   // Transfer from a's pose to b's with a's contacts, then relocate every finger whose
-  // contact differs to b's (or the relocations first, at a's pose). On success appends the
-  // steps and sets *end to the configuration reached (b's pose and contacts).
-  bool TransferRegrasp(const ManipulationConfiguration& a, const ManipulationConfiguration& b,
-                       bool transfer_first, std::vector<PlanStep>* steps,
-                       ManipulationConfiguration* end) {
-    std::vector<PlanStep> out;
-    ManipulationConfiguration current = a;
+  // contact differs to b's (or the relocations first, at a's pose). When a motion fails the
+  // sequence stops there, incomplete.
+  Sequence TransferRegrasp(const ManipulationConfiguration& a, const ManipulationConfiguration& b,
+                           bool transfer_first) {
+    Sequence out;
+    out.end = a;
+    ManipulationConfiguration& current = out.end;
     auto transfer = [&]() {
       const LocalPathResult t = local.CheckTransfer(current, b.X_WO);
       if (!t.valid) return false;
-      out.push_back(TransferStep(t));
+      out.steps.push_back(TransferStep(t));
       current = t.configurations.back();
       return true;
     };
-    if (transfer_first && !transfer()) return false;
+    if (transfer_first && !transfer()) return out;
+    // Relocate the fingers whose contacts differ, in the first order that works: at each
+    // turn the lowest-numbered pending finger whose regrasp succeeds moves (the others'
+    // contacts, old or new, may be what keeps the grasp force closure).
+    std::vector<int> pending;
     for (int f = 0; f < current.num_fingers(); ++f) {
       if (!current.contacts[f] || !b.contacts[f]) continue;
-      if (SameContact(*current.contacts[f], *b.contacts[f])) continue;
-      if (TimeUp()) return false;
-      const RegraspResult r =
-          local.PlanRegrasp(current, f, *b.contacts[f], DeriveSeed(seed, ++regrasp_counter));
-      if (!r.valid) return false;
-      out.push_back(RegraspStep(current, r));
-      current = r.end;
+      if (!SameContact(*current.contacts[f], *b.contacts[f])) pending.push_back(f);
     }
-    if (!transfer_first && !transfer()) return false;
-    steps->insert(steps->end(), out.begin(), out.end());
-    *end = current;
-    return true;
+    while (!pending.empty()) {
+      bool moved = false;
+      for (std::size_t k = 0; k < pending.size() && !moved; ++k) {
+        if (TimeUp()) return out;
+        const int f = pending[k];
+        const RegraspResult r =
+            local.PlanRegrasp(current, f, *b.contacts[f], DeriveSeed(seed, ++regrasp_counter));
+        if (!r.valid) continue;
+        out.steps.push_back(RegraspStep(current, r));
+        current = r.end;
+        pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(k));
+        moved = true;
+      }
+      if (!moved) return out;
+    }
+    if (!transfer_first && !transfer()) return out;
+    out.complete = true;
+    return out;
+  }
+
+  // Both orders of TransferRegrasp; the first complete one, else the longer partial one
+  // (the transfer-first one on a tie).
+  Sequence TransferRegraspEitherOrder(const ManipulationConfiguration& a,
+                                      const ManipulationConfiguration& b) {
+    Sequence first = TransferRegrasp(a, b, true);
+    if (first.complete || TimeUp()) return first;
+    Sequence second = TransferRegrasp(a, b, false);
+    if (second.complete || second.steps.size() > first.steps.size()) return second;
+    return first;
+  }
+
+  static int CountRegrasps(const std::vector<PlanStep>& steps) {
+    int regrasps = 0;
+    for (const PlanStep& s : steps) regrasps += s.type == PlanStep::Type::kRegrasp;
+    return regrasps;
   }
 
   // ---- Algorithm 1 ----------------------------------------------------------------
@@ -199,6 +240,9 @@ struct DmpPlanner::Impl {
               (sample.X_WO * contact.point.p_OS - c_W).normalized();
           if (d_W.dot(towards) < min_cos) continue;
         }
+        // The surface must face the finger too, or its distal link cannot approach it from
+        // outside (the validity check's approach test).
+        if ((sample.X_WO.linear() * contact.point.n_O).dot(towards) < min_cos) continue;
         found = true;
       }
       if (!found) return std::nullopt;
@@ -216,10 +260,19 @@ struct DmpPlanner::Impl {
   }
 
   void Explore() {
+    const Clock::time_point sampling_start = Clock::now();
     std::optional<ManipulationConfiguration> sample = SampleNode();
+    ++samples;
+    time_sampling += Seconds(sampling_start);
     if (!sample) return;
     const int id = graph.AddNode(std::move(*sample));
-    for (int other : graph.Nearest(graph.node(id), options.neighbors + 1)) {
+    ConnectByLinearPaths(id, graph.Nearest(graph.node(id), options.neighbors + 1));
+  }
+
+  // Joins node `id` by GS_n linear paths to those `candidates` that lie in other
+  // components (re-checked after every new edge) within max_connection_distance.
+  void ConnectByLinearPaths(int id, const std::vector<int>& candidates) {
+    for (int other : candidates) {
       if (other == id || TimeUp()) continue;
       if (graph.SameComponent(id, other)) continue;
       const double distance = graph.metric().Distance(graph.node(id), graph.node(other));
@@ -233,28 +286,51 @@ struct DmpPlanner::Impl {
     }
   }
 
+  // Adds a transfer-regrasp edge from u to v (a new node when v < 0) with these steps.
+  int AddSequenceEdge(int u, int v, std::vector<PlanStep> steps) {
+    const int regrasps = CountRegrasps(steps);
+    sequences.push_back(std::move(steps));
+    graph.AddEdge({u, v, GraphEdgeType::kTransferRegrasp,
+                   graph.metric().Distance(graph.node(u), graph.node(v)) +
+                       options.regrasp_cost * regrasps,
+                   static_cast<int>(sequences.size()) - 1});
+    return v;
+  }
+
+  // connect_components(): picks a component (the start's or the goal's half of the time,
+  // otherwise one uniformly among all), a random node u of it, and tries to join u to its
+  // nearest nodes in other components by transfer + regrasps, both orders.
   void ConnectComponents() {
     if (graph.num_components() < 2) return;
-    const int u = static_cast<int>(rng.UniformIndex(graph.num_nodes()));
-    for (int v : graph.Nearest(graph.node(u), 16)) {
-      if (graph.SameComponent(u, v)) continue;
-      for (bool transfer_first : {true, false}) {
-        if (TimeUp()) return;
-        std::vector<PlanStep> steps;
-        ManipulationConfiguration end;
-        if (!TransferRegrasp(graph.node(u), graph.node(v), transfer_first, &steps, &end)) {
-          continue;
-        }
-        int regrasps = 0;
-        for (const PlanStep& s : steps) regrasps += s.type == PlanStep::Type::kRegrasp;
-        sequences.push_back(std::move(steps));
-        graph.AddEdge({u, v, GraphEdgeType::kTransferRegrasp,
-                       graph.metric().Distance(graph.node(u), graph.node(v)) +
-                           options.regrasp_cost * regrasps,
-                       static_cast<int>(sequences.size()) - 1});
+    const double r = rng.Uniform01();
+    int component;
+    if (r < 0.25) {
+      component = graph.Component(0);
+    } else if (r < 0.5) {
+      component = graph.Component(1);
+    } else {
+      const std::vector<int> components = graph.Components();
+      component = components[rng.UniformIndex(components.size())];
+    }
+    const std::vector<int> members = graph.Members(component);
+    const int u = members[rng.UniformIndex(members.size())];
+    for (int v : graph.NearestOutside(u, options.connect_neighbors)) {
+      if (TimeUp()) return;
+      if (blocked.count({std::min(u, v), std::max(u, v)})) continue;
+      Sequence sequence = TransferRegraspEitherOrder(graph.node(u), graph.node(v));
+      if (sequence.complete) {
+        AddSequenceEdge(u, v, std::move(sequence.steps));
         return;
       }
-      return;  // one attempt per call: the nearest node of another component
+      if (options.keep_partial_connections && !sequence.steps.empty() && !TimeUp() &&
+          graph.metric().Distance(graph.node(u), sequence.end) > 1e-9) {
+        // The motions that succeeded reach a valid GS_n configuration nearer v: keep it as
+        // a node of u's component and try to join it to the others by GS_n paths.
+        const int w = graph.AddNode(sequence.end);
+        AddSequenceEdge(u, w, std::move(sequence.steps));
+        ConnectByLinearPaths(w, graph.NearestOutside(w, options.neighbors));
+        return;
+      }
     }
   }
 
@@ -262,10 +338,11 @@ struct DmpPlanner::Impl {
 
   bool Decompose(const std::vector<ManipulationConfiguration>& configs, int i, int j,
                  std::vector<PlanStep>* steps) {
-    ManipulationConfiguration end;
-    for (bool transfer_first : {true, false}) {
-      if (TimeUp()) return false;
-      if (TransferRegrasp(configs[i], configs[j], transfer_first, steps, &end)) return true;
+    if (TimeUp()) return false;
+    Sequence sequence = TransferRegraspEitherOrder(configs[i], configs[j]);
+    if (sequence.complete) {
+      steps->insert(steps->end(), sequence.steps.begin(), sequence.steps.end());
+      return true;
     }
     const int n = static_cast<int>(configs.size()) - 1;
     if (j - i <= std::max(1, static_cast<int>(n * options.min_decomposition_fraction))) {
@@ -275,20 +352,12 @@ struct DmpPlanner::Impl {
     return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
   }
 
-  void Block(const GraphEdge& edge) {
+  // Removes an edge that could not be turned into elementary motions, and keeps its ends
+  // from being joined again the same way.
+  void Block(int e) {
+    const GraphEdge& edge = graph.edge(e);
     blocked.insert({std::min(edge.a, edge.b), std::max(edge.a, edge.b)});
-  }
-
-  // Rebuilds the graph without the blocked edges (union-find cannot split components).
-  void RebuildWithoutBlocked() {
-    ManipulationGraph rebuilt(options.metric);
-    for (int i = 0; i < graph.num_nodes(); ++i) rebuilt.AddNode(graph.node(i));
-    for (int e = 0; e < graph.num_edges(); ++e) {
-      const GraphEdge& edge = graph.edge(e);
-      if (blocked.count({std::min(edge.a, edge.b), std::max(edge.a, edge.b)})) continue;
-      rebuilt.AddEdge(edge);
-    }
-    graph = std::move(rebuilt);
+    graph.RemoveEdge(e);
   }
 
   // The steps of the A* path, or nullopt (with the failing edge blocked) if a GS_n edge
@@ -303,17 +372,11 @@ struct DmpPlanner::Impl {
       if (edge.type == GraphEdgeType::kTransferRegrasp) {
         if (!forward) {
           // Transfer-regrasp sequences are stored from a to b; plan the reverse afresh.
-          ManipulationConfiguration end;
-          bool ok = false;
-          for (bool transfer_first : {true, false}) {
-            if (TransferRegrasp(graph.node(at), graph.node(next), transfer_first, &steps,
-                                &end)) {
-              ok = true;
-              break;
-            }
-          }
+          Sequence sequence = TransferRegraspEitherOrder(graph.node(at), graph.node(next));
+          const bool ok = sequence.complete;
+          if (ok) steps.insert(steps.end(), sequence.steps.begin(), sequence.steps.end());
           if (!ok) {
-            Block(edge);
+            Block(e);
             return std::nullopt;
           }
         } else {
@@ -324,7 +387,7 @@ struct DmpPlanner::Impl {
         std::vector<ManipulationConfiguration> configs = gs_paths[edge.payload];
         if (!forward) std::reverse(configs.begin(), configs.end());
         if (!Decompose(configs, 0, static_cast<int>(configs.size()) - 1, &steps)) {
-          Block(edge);
+          Block(e);
           return std::nullopt;
         }
       }
@@ -461,6 +524,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     plan.stats.nodes = m.graph.num_nodes();
     plan.stats.edges = m.graph.num_edges();
     plan.stats.components = m.graph.num_components();
+    plan.stats.samples = m.samples;
+    plan.stats.time_sampling = m.time_sampling;
     plan.stats.counters = m.checker.counters();
     plan.stats.time_total = Seconds(m.t0);
     return result;
@@ -528,8 +593,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     std::optional<std::vector<PlanStep>> steps = m.StepsOf(*path);
     plan.stats.time_decompose += Seconds(decompose_start);
     if (!steps) {
-      m.RebuildWithoutBlocked();  // and build the graph further
-      continue;
+      continue;  // the failing edge is gone: build the graph further
     }
     plan.steps = std::move(*steps);
     break;

@@ -50,11 +50,20 @@ struct DmpPlannerOptions {
   /// ... within this metric distance (NodeMetric, m). The default is wide enough that, on the
   /// seed tasks, it is the neighbour count that limits the connections.
   double max_connection_distance = 0.3;
+  /// connect_components(): a node is tried against this many nearest nodes of other
+  /// components.
+  int connect_neighbors = 3;
+  /// connect_components(): when a transfer-regrasp sequence towards another component fails
+  /// part-way, keep the configuration its successful motions reached as a new node (it is
+  /// in GS_n and nearer the other component) and try GS_n paths from it. An extension of the
+  /// seed paper's connect_components() (docs/planning.md); false gives the paper's.
+  bool keep_partial_connections = true;
   /// Object positions are sampled uniformly in the box spanned by the start and goal
   /// positions, grown by this margin on every side; orientations uniformly.
   double position_margin = 0.02;
-  /// Contact directions are sampled within this angle of the direction from the object to
-  /// each finger's base (the side each finger can reach).
+  /// Contact directions, and the outward surface normals there, are sampled within this
+  /// angle of the horizontal direction from the object to each finger's base (the side each
+  /// finger can reach and approach from outside).
   double contact_cone_angle = 1.0471975511965976;  // 60 degrees
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it.
   int max_nodes = 5000;

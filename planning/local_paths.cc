@@ -282,6 +282,17 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   }
   std::reverse(land.begin(), land.end());
 
+  // The configuration after the regrasp must be valid as a whole (checked before the free
+  // motion, which costs more).
+  ManipulationConfiguration end = a;
+  end.contacts[finger] = new_contact;
+  end.q[finger] = q_at_new;
+  result.reason = checker_->Check(&end);
+  if (!result.reason.valid()) {
+    return finish("the configuration after the regrasp is invalid: " +
+                  result.reason.Describe(checker_->hand()));
+  }
+
   // The free motion between the two, with the other fingers and the object in place.
   checker_->PlaceInWorld(held);
   const FingerMotionResult motion =
@@ -293,15 +304,6 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
     return finish("no collision-free finger motion: " + motion.message);
   }
 
-  // The configuration after the regrasp must be valid as a whole.
-  ManipulationConfiguration end = a;
-  end.contacts[finger] = new_contact;
-  end.q[finger] = q_at_new;
-  result.reason = checker_->Check(&end);
-  if (!result.reason.valid()) {
-    return finish("the configuration after the regrasp is invalid: " +
-                  result.reason.Describe(checker_->hand()));
-  }
   result.joint_path = std::move(lift);
   result.lift_end = static_cast<int>(result.joint_path.size()) - 1;
   result.joint_path.insert(result.joint_path.end(), motion.path.begin() + 1,

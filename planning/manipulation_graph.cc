@@ -57,6 +57,7 @@ ManipulationGraph& ManipulationGraph::operator=(ManipulationGraph&& other) noexc
   metric_ = other.metric_;
   nodes_ = std::move(other.nodes_);
   edges_ = std::move(other.edges_);
+  removed_ = std::move(other.removed_);
   adjacency_ = std::move(other.adjacency_);
   parent_ = std::move(other.parent_);
   size_ = std::move(other.size_);
@@ -93,16 +94,34 @@ int ManipulationGraph::AddEdge(const GraphEdge& edge) {
   DEXPLAN_DEMAND(edge.cost >= 0.0);
   const int id = num_edges();
   edges_.push_back(edge);
+  removed_.push_back(0);
   adjacency_[edge.a].push_back(id);
   if (edge.b != edge.a) adjacency_[edge.b].push_back(id);
-  int ra = Component(edge.a), rb = Component(edge.b);
-  if (ra != rb) {
-    if (size_[ra] < size_[rb]) std::swap(ra, rb);
-    parent_[rb] = ra;
-    size_[ra] += size_[rb];
-    --num_components_;
-  }
+  Union(edge.a, edge.b);
   return id;
+}
+
+void ManipulationGraph::Union(int a, int b) {
+  int ra = Component(a), rb = Component(b);
+  if (ra == rb) return;
+  if (size_[ra] < size_[rb]) std::swap(ra, rb);
+  parent_[rb] = ra;
+  size_[ra] += size_[rb];
+  --num_components_;
+}
+
+void ManipulationGraph::RemoveEdge(int id) {
+  DEXPLAN_DEMAND(id >= 0 && id < num_edges());
+  if (removed_[id]) return;
+  removed_[id] = 1;
+  for (int i = 0; i < num_nodes(); ++i) {
+    parent_[i] = i;
+    size_[i] = 1;
+  }
+  num_components_ = num_nodes();
+  for (int e = 0; e < num_edges(); ++e) {
+    if (!removed_[e]) Union(edges_[e].a, edges_[e].b);
+  }
 }
 
 std::vector<int> ManipulationGraph::Components() {
@@ -120,6 +139,30 @@ std::vector<int> ManipulationGraph::Nearest(const ManipulationConfiguration& con
   index_->query = &config;
   index_->gnat.nearestK(-1, static_cast<std::size_t>(k), out);
   index_->query = nullptr;
+  return out;
+}
+
+std::vector<int> ManipulationGraph::NearestOutside(int node, int k) {
+  DEXPLAN_DEMAND(node >= 0 && node < num_nodes());
+  const int own = Component(node);
+  std::vector<std::pair<double, int>> candidates;
+  for (int i = 0; i < num_nodes(); ++i) {
+    if (Component(i) == own) continue;
+    candidates.emplace_back(metric_.Distance(nodes_[node], nodes_[i]), i);
+  }
+  const std::size_t count = std::min(candidates.size(), static_cast<std::size_t>(std::max(k, 0)));
+  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count),
+                    candidates.end());
+  std::vector<int> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(candidates[i].second);
+  return out;
+}
+
+std::vector<int> ManipulationGraph::Members(int component) {
+  std::vector<int> out;
+  for (int i = 0; i < num_nodes(); ++i) {
+    if (Component(i) == component) out.push_back(i);
+  }
   return out;
 }
 
@@ -141,8 +184,12 @@ std::optional<std::vector<int>> ManipulationGraph::ShortestPath(int start, int g
     closed[u] = 1;
     if (u == goal) break;
     for (int e : adjacency_[u]) {
+      if (removed_[e]) continue;
       const GraphEdge& edge = edges_[e];
       const int v = edge.a == u ? edge.b : edge.a;
+      // A closed node keeps its parent: with zero-cost edges, a tie could otherwise point
+      // parents around a cycle.
+      if (closed[v]) continue;
       const double candidate = g[u] + edge.cost;
       // Ties go to the lower edge id, so the result does not depend on heap order.
       if (candidate < g[v] || (candidate == g[v] && via[v] > e)) {

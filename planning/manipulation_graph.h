@@ -55,13 +55,19 @@ class ManipulationGraph {
   int AddNode(ManipulationConfiguration config);
   /// Adds an edge and merges the components of its ends; returns its id.
   int AddEdge(const GraphEdge& edge);
+  /// Removes edge `id` from the graph (its id stays taken; A* no longer uses it) and
+  /// recomputes the components over the remaining edges, O(nodes + edges): union-find
+  /// cannot split a component. The nearest-neighbour index is untouched.
+  void RemoveEdge(int id);
+  bool removed(int edge) const { return removed_.at(edge) != 0; }
 
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
+  /// Edges ever added (removed ones included).
   int num_edges() const { return static_cast<int>(edges_.size()); }
   int num_components() const { return num_components_; }
   const ManipulationConfiguration& node(int id) const { return nodes_.at(id); }
   const GraphEdge& edge(int id) const { return edges_.at(id); }
-  /// Edge ids at a node.
+  /// Edge ids at a node (removed ones included: check removed()).
   const std::vector<int>& edges_at(int node) const { return adjacency_.at(node); }
   const NodeMetric& metric() const { return metric_; }
 
@@ -73,6 +79,12 @@ class ManipulationGraph {
 
   /// The k nodes nearest to `config` under the metric, nearest first.
   std::vector<int> Nearest(const ManipulationConfiguration& config, int k) const;
+  /// The k nodes nearest to node `node` that are not in its component, nearest first (ties:
+  /// lower id first). A linear scan: OMPL's nearest-neighbour structures have no filtered
+  /// query, and one scan of a few thousand nodes costs well under a millisecond.
+  std::vector<int> NearestOutside(int node, int k);
+  /// The nodes of the component with representative `component`, ascending.
+  std::vector<int> Members(int component);
 
   /// A* from `start` to `goal` with edge costs and the metric's pose distance to the goal as
   /// heuristic (admissible: every edge costs at least the pose distance of its ends).
@@ -84,12 +96,15 @@ class ManipulationGraph {
   NodeMetric metric_;
   std::vector<ManipulationConfiguration> nodes_;
   std::vector<GraphEdge> edges_;
+  std::vector<char> removed_;
   std::vector<std::vector<int>> adjacency_;
   std::vector<int> parent_;
   std::vector<int> size_;
   int num_components_ = 0;
   struct Index;
   std::unique_ptr<Index> index_;
+
+  void Union(int a, int b);
 };
 
 }  // namespace dexplan

@@ -89,6 +89,7 @@ Json StatisticsJson(const PlanStatistics& stats) {
   Json json = Json::object();
   json["time_total"] = stats.time_total;
   json["time_graph"] = stats.time_graph;
+  json["time_sampling"] = stats.time_sampling;
   json["time_search"] = stats.time_search;
   json["time_decompose"] = stats.time_decompose;
   json["time_minimise"] = stats.time_minimise;
@@ -96,6 +97,7 @@ Json StatisticsJson(const PlanStatistics& stats) {
   json["nodes"] = stats.nodes;
   json["edges"] = stats.edges;
   json["components"] = stats.components;
+  json["samples"] = stats.samples;
   json["ik_solves"] = stats.counters.ik_solves;
   json["fc_tests"] = stats.counters.fc_tests;
   json["collision_checks"] = stats.counters.collision_checks;
@@ -294,12 +296,14 @@ PlanStep ParseStep(const Node& node, const HandModel& hand) {
 }
 
 PlanStatistics ParseStatistics(const Node& node) {
-  node.CheckKeys({"time_total", "time_graph", "time_search", "time_decompose", "time_minimise",
-                  "time_smooth", "nodes", "edges", "components", "ik_solves", "fc_tests",
-                  "collision_checks", "regrasps", "regrasps_before_minimisation"});
+  node.CheckKeys({"time_total", "time_graph", "time_sampling", "time_search", "time_decompose",
+                  "time_minimise", "time_smooth", "nodes", "edges", "components", "samples",
+                  "ik_solves", "fc_tests", "collision_checks", "regrasps",
+                  "regrasps_before_minimisation"});
   PlanStatistics stats;
   stats.time_total = node.Key("time_total").Number();
   stats.time_graph = node.Key("time_graph").Number();
+  stats.time_sampling = node.Key("time_sampling").Number();
   stats.time_search = node.Key("time_search").Number();
   stats.time_decompose = node.Key("time_decompose").Number();
   stats.time_minimise = node.Key("time_minimise").Number();
@@ -308,6 +312,7 @@ PlanStatistics ParseStatistics(const Node& node) {
   stats.nodes = static_cast<int>(node.Key("nodes").Integer(0, kIntMax));
   stats.edges = static_cast<int>(node.Key("edges").Integer(0, kIntMax));
   stats.components = static_cast<int>(node.Key("components").Integer(0, kIntMax));
+  stats.samples = static_cast<int>(node.Key("samples").Integer(0, kIntMax));
   stats.counters.ik_solves = node.Key("ik_solves").Integer(0);
   stats.counters.fc_tests = node.Key("fc_tests").Integer(0);
   stats.counters.collision_checks = node.Key("collision_checks").Integer(0);

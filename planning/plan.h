@@ -51,6 +51,7 @@ std::string_view ToString(PlanStep::Type type);
 struct PlanStatistics {
   double time_total = 0.0;
   double time_graph = 0.0;      ///< Algorithm 1 (graph construction)
+  double time_sampling = 0.0;   ///< part of time_graph: sampling and projecting new nodes
   double time_search = 0.0;     ///< A* on the graph
   double time_decompose = 0.0;  ///< GS_n edges into transfer/regrasp sequences
   double time_minimise = 0.0;   ///< regrasp minimisation
@@ -58,6 +59,7 @@ struct PlanStatistics {
   int nodes = 0;
   int edges = 0;
   int components = 0;
+  int samples = 0;              ///< explore() samples tried (nodes = accepted ones + 2)
   PlanningCounters counters;    ///< IK solves, force-closure tests, collision checks
   int regrasps = 0;                     ///< regrasps in the final plan
   int regrasps_before_minimisation = 0;

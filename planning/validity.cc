@@ -77,7 +77,11 @@ ValidityChecker::ValidityChecker(const HandModel& hand, const ObjectModel& objec
       data_(hand) {
   options_.Validate("validity");
   for (int f = 0; f < hand.num_fingers(); ++f) {
-    if (options_.ik_fallback) {
+    const bool fallback =
+        options_.ik_fallback == ValidityOptions::IkFallback::kAlways ||
+        (options_.ik_fallback == ValidityOptions::IkFallback::kRedundantFingers &&
+         hand.num_joints(f) > 3);
+    if (fallback) {
       ik_.push_back(std::make_unique<CombinedFingerIk>(hand, f, options_.ik));
     } else {
       ik_.push_back(std::make_unique<FastFingerIk>(hand, f, options_.ik));

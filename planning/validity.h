@@ -25,8 +25,13 @@ struct ValidityOptions {
   FingerIkOptions ik;
   /// Largest accepted fingertip-to-contact distance (m) after IK.
   double ik_tolerance = 1e-6;
-  /// Use the Ipopt fallback when the fast IK fails (slower, more robust).
-  bool ik_fallback = true;
+  /// Which fingers' IK falls back to Ipopt (CombinedFingerIk) when the fast solver fails.
+  /// A finger with at most 3 joints reaching a point has finitely many solutions, which the
+  /// fast solver's restarts cover: on the seed tasks the fallback rescued none of its failed
+  /// solves and cost ~20 % of the box's planning time. Redundant fingers can stall on joint
+  /// limits where Ipopt still finds a solution.
+  enum class IkFallback { kNever, kRedundantFingers, kAlways };
+  IkFallback ik_fallback = IkFallback::kRedundantFingers;
   /// A grasping finger must reach its contact from outside the object: the angle between
   /// its distal link (from the last joint to the tip) and the inward surface normal must be
   /// below this (rad, in (0, pi]). The collision check ignores the fingertip stretch, so

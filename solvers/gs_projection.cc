@@ -617,9 +617,26 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
   // Joints from the fast IK of the sampled contacts (the closest configuration when a
   // contact is out of reach).
   std::vector<FingerJointVector> q0;
+  double sample_residual = 0.0;
   for (const Contact& contact : sample.grasp.contacts) {
     const Eigen::Vector3d p_WC = sample.X_WO * contact.point.p_OS;
-    q0.push_back(ik_[contact.finger]->Solve(p_WC, hand_->MidConfiguration(contact.finger)).q);
+    const FingerIkResult ik =
+        ik_[contact.finger]->Solve(p_WC, hand_->MidConfiguration(contact.finger));
+    q0.push_back(ik.q);
+    sample_residual = std::max(
+        sample_residual, ik.status == SolverStatus::kSuccess
+                             ? ik.residual
+                             : std::numeric_limits<double>::infinity());
+  }
+  if (options_.return_feasible_samples && sample_residual <= options_.tolerance) {
+    GsProjectionResult result;
+    result.status = SolverStatus::kSuccess;
+    result.converged = true;
+    result.X_WO = sample.X_WO;
+    result.grasp = sample.grasp;
+    result.q = std::move(q0);
+    result.residual = sample_residual;
+    return result;
   }
   Ipopt::SmartPtr<GsProjectionTnlp> tnlp = new GsProjectionTnlp(&nlp, nlp.SamplePoint(q0));
   const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(tnlp);

@@ -51,6 +51,11 @@ struct GsProjectionOptions {
   double tolerance = 1e-8;
   /// Iteration limit of one Ipopt solve.
   int max_iterations = 200;
+  /// A sample that already satisfies the constraints (the fast IK that seeds Ipopt reaches
+  /// every sampled contact within `tolerance`) is its own projection, at distance 0: return
+  /// it without running Ipopt. About half of the planner's samples on the seed tasks are
+  /// such (docs/BENCHMARKS.md, "Sampling"), and each would otherwise cost a 6 ms solve.
+  bool return_feasible_samples = true;
 
   /// Throws InputError naming the bad field if a weight is negative or non-finite, the
   /// translation/rotation/contact weights are not all positive, a radius or the tolerance
@@ -83,7 +88,7 @@ struct GsProjectionResult {
   double residual = 0.0;
   /// Weighted distance to the sample (the NLP objective without the joint term).
   double distance = 0.0;
-  int iterations = 0;  ///< Ipopt iterations
+  int iterations = 0;  ///< Ipopt iterations (0: the sample was feasible, Ipopt did not run)
 };
 
 /// The sample-projection NLP of DESIGN.md §3 for one sample, with exact first and second

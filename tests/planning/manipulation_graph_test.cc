@@ -137,5 +137,77 @@ TEST(ManipulationGraphTest, PathToItselfIsEmptyAndMoveKeepsTheIndex) {
   EXPECT_EQ(moved.Nearest(query, 3), before);
 }
 
+// Duplicate nodes joined by zero-cost edges (in both insertion orders) must not make A*
+// loop: the path found is finite, connected and of the cheapest cost.
+TEST(ManipulationGraphTest, ZeroCostEdgesBetweenDuplicatesGiveAFinitePath) {
+  RandomGenerator rng(6);
+  ManipulationGraph graph;
+  const ManipulationConfiguration a = RandomNode(&rng);
+  const ManipulationConfiguration b = RandomNode(&rng);
+  graph.AddNode(a);  // 0: start
+  graph.AddNode(b);  // 1: goal
+  graph.AddNode(a);  // 2: duplicate of the start
+  graph.AddNode(a);  // 3: another
+  const double d = graph.metric().Distance(a, b);
+  // The edge between the duplicates has the lower id than the edge that reaches them from
+  // the start: a tie rule that also updated closed nodes would point 2 and 3 at each other.
+  graph.AddEdge({2, 3, GraphEdgeType::kTransferRegrasp, 0.0, -1});  // e0
+  graph.AddEdge({0, 2, GraphEdgeType::kTransferRegrasp, 0.0, -1});  // e1
+  graph.AddEdge({3, 1, GraphEdgeType::kGsPath, d, -1});              // e2
+  const auto path = graph.ShortestPath(0, 1);
+  ASSERT_TRUE(path.has_value());
+  ASSERT_LE(path->size(), 4u);
+  double cost = 0.0;
+  int at = 0;
+  for (int e : *path) {
+    const GraphEdge& edge = graph.edge(e);
+    ASSERT_TRUE(edge.a == at || edge.b == at);
+    at = edge.a == at ? edge.b : edge.a;
+    cost += edge.cost;
+  }
+  EXPECT_EQ(at, 1);
+  EXPECT_DOUBLE_EQ(cost, d);
+}
+
+TEST(ManipulationGraphTest, RemovedEdgesSplitComponentsAndAreNotSearched) {
+  RandomGenerator rng(8);
+  ManipulationGraph graph;
+  for (int i = 0; i < 4; ++i) graph.AddNode(RandomNode(&rng));
+  auto cost = [&](int a, int b) { return graph.metric().Distance(graph.node(a), graph.node(b)); };
+  const int direct = graph.AddEdge({0, 3, GraphEdgeType::kGsPath, cost(0, 3), -1});
+  graph.AddEdge({0, 1, GraphEdgeType::kGsPath, cost(0, 1) + 1.0, -1});
+  const int bridge = graph.AddEdge({1, 2, GraphEdgeType::kGsPath, cost(1, 2) + 1.0, -1});
+  graph.AddEdge({2, 3, GraphEdgeType::kGsPath, cost(2, 3) + 1.0, -1});
+  EXPECT_EQ(graph.num_components(), 1);
+  EXPECT_EQ(*graph.ShortestPath(0, 3), std::vector<int>{direct});
+  graph.RemoveEdge(direct);
+  EXPECT_TRUE(graph.removed(direct));
+  EXPECT_EQ(graph.num_components(), 1);
+  EXPECT_EQ(graph.ShortestPath(0, 3)->size(), 3u);
+  graph.RemoveEdge(bridge);
+  EXPECT_EQ(graph.num_components(), 2);
+  EXPECT_FALSE(graph.SameComponent(0, 3));
+  EXPECT_TRUE(graph.SameComponent(2, 3));
+  EXPECT_FALSE(graph.ShortestPath(0, 3).has_value());
+  EXPECT_EQ(graph.num_edges(), 4);
+}
+
+TEST(ManipulationGraphTest, NearestOutsideSkipsTheOwnComponent) {
+  RandomGenerator rng(7);
+  ManipulationGraph graph;
+  for (int i = 0; i < 30; ++i) graph.AddNode(RandomNode(&rng));
+  for (int i = 1; i < 10; ++i) graph.AddEdge({0, i, GraphEdgeType::kGsPath, 1.0, -1});
+  const std::vector<int> near = graph.NearestOutside(0, 5);
+  ASSERT_EQ(near.size(), 5u);
+  std::vector<std::pair<double, int>> expected;
+  for (int i = 10; i < 30; ++i) {
+    expected.emplace_back(graph.metric().Distance(graph.node(0), graph.node(i)), i);
+  }
+  std::sort(expected.begin(), expected.end());
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(near[k], expected[k].second);
+  EXPECT_EQ(graph.Members(graph.Component(3)).size(), 10u);
+  EXPECT_TRUE(graph.NearestOutside(0, 100).size() == 20u);
+}
+
 }  // namespace
 }  // namespace dexplan

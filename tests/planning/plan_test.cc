@@ -82,6 +82,8 @@ Plan MakePlan() {
   plan.stats.counters.collision_checks = 1;
   plan.stats.regrasps = 1;
   plan.stats.regrasps_before_minimisation = 4;
+  plan.stats.samples = 321;
+  plan.stats.time_sampling = 0.25;
   return plan;
 }
 
@@ -142,6 +144,8 @@ TEST(PlanTest, JsonRoundTripIsBitExact) {
   EXPECT_EQ(back.stats.counters.collision_checks, 1);
   EXPECT_EQ(back.stats.regrasps, 1);
   EXPECT_EQ(back.stats.regrasps_before_minimisation, 4);
+  EXPECT_EQ(back.stats.samples, 321);
+  EXPECT_EQ(back.stats.time_sampling, 0.25);
   // And writing it again gives the same bytes.
   EXPECT_EQ(PlanToJson(back, Hand()), json);
 }

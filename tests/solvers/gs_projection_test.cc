@@ -215,7 +215,9 @@ INSTANTIATE_TEST_SUITE_P(
 // samples succeed.
 TEST(GsProjectorTest, ProjectsOntoGs4AndGs3) {
   const Problem problem = SeedProblem("sphere_reorientation");
-  GsProjector projector(problem.hand, problem.object);
+  GsProjectionOptions options;
+  options.return_feasible_samples = false;  // exercise Ipopt on every sample
+  GsProjector projector(problem.hand, problem.object, options);
   RandomGenerator rng(6002);
   const std::vector<std::vector<int>> subsets = {
       {0, 1, 2, 3}, {1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
@@ -266,6 +268,7 @@ TEST(GsProjectorTest, PerturbedStartConfigurationsProjectNearby) {
     ASSERT_TRUE(problem.object.is_star_shaped());
     GsProjectionOptions options;
     options.joint_weight = 0.0;  // 3-joint fingers: the joints follow from the contacts
+    options.return_feasible_samples = false;
     GsProjector projector(problem.hand, problem.object, options);
     RandomGenerator rng(6004);
     for (int i = 0; i < 4; ++i) {
@@ -293,6 +296,7 @@ TEST(GsProjectorTest, TangentPlaneChartProjectsOnTheBox) {
   const Problem problem = SeedProblem("box_reorientation");
   GsProjectionOptions options;
   options.chart = SurfaceChart::kTangentPlane;
+  options.return_feasible_samples = false;
   GsProjector projector(problem.hand, problem.object, options);
   RandomGenerator rng(6005);
   int successes = 0;
@@ -304,6 +308,38 @@ TEST(GsProjectorTest, TangentPlaneChartProjectsOnTheBox) {
     ExpectValidConfiguration(problem, sample, result);
   }
   EXPECT_GE(successes, 5);
+}
+
+// A sample already in GS_4 is its own projection. The shortcut (no Ipopt) and Ipopt itself
+// (run on the same samples) agree: Ipopt returns the sample at distance ~0 too.
+TEST(GsProjectorTest, FeasibleSamplesAreReturnedWithoutIpopt) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  GsProjectionOptions ipopt_options;
+  ipopt_options.joint_weight = 0.0;
+  ipopt_options.return_feasible_samples = false;
+  GsProjector shortcut(problem.hand, problem.object);
+  GsProjector ipopt(problem.hand, problem.object, ipopt_options);
+  RandomGenerator rng(6006);
+  int feasible = 0;
+  for (int i = 0; i < 10; ++i) {
+    const GsSample sample = PerturbedSample(problem, {0, 1, 2, 3}, 0.003, 0.05, 0.05, &rng);
+    const GsProjectionResult direct = shortcut.Project(sample);
+    if (direct.iterations > 0) continue;  // the sample was not feasible: Ipopt ran
+    ++feasible;
+    ASSERT_EQ(direct.status, SolverStatus::kSuccess);
+    EXPECT_EQ(direct.distance, 0.0);
+    EXPECT_EQ(direct.X_WO.matrix(), sample.X_WO.matrix());
+    for (std::size_t j = 0; j < sample.grasp.contacts.size(); ++j) {
+      EXPECT_EQ(direct.grasp.contacts[j].point.p_OS, sample.grasp.contacts[j].point.p_OS);
+    }
+    ExpectValidConfiguration(problem, sample, direct);
+    const GsProjectionResult solved = ipopt.Project(sample);
+    ASSERT_EQ(solved.status, SolverStatus::kSuccess);
+    EXPECT_GT(solved.iterations, 0);
+    EXPECT_LT(solved.distance, 1e-10);
+    EXPECT_LT((solved.X_WO.translation() - sample.X_WO.translation()).norm(), 1e-6);
+  }
+  EXPECT_GE(feasible, 5);  // small perturbations of a valid grasp stay reachable
 }
 
 }  // namespace
