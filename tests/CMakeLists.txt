@@ -49,6 +49,7 @@ dexplan_add_tests(dexplan_planning_tests
     planning/collision_test.cc
     planning/dmp_planner_test.cc
     planning/finger_motion_test.cc
+    planning/five_finger_test.cc
     planning/local_paths_test.cc
     planning/manipulation_graph_test.cc
     planning/plan_test.cc
@@ -73,7 +74,7 @@ dexplan_add_tests(dexplan_cli_tests
 # The real executable, end to end.
 add_test(NAME dexplan_version COMMAND dexplan --version)
 set_tests_properties(dexplan_version PROPERTIES PASS_REGULAR_EXPRESSION "dexplan ${PROJECT_VERSION}")
-foreach(problem sphere_reorientation box_reorientation pencil_inverting)
+foreach(problem sphere_reorientation box_reorientation pencil_inverting five_finger_sphere)
   add_test(NAME dexplan_inspect_${problem}
            COMMAND dexplan inspect ${PROJECT_SOURCE_DIR}/configs/problems/${problem}.yaml)
 endforeach()

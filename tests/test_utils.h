@@ -22,7 +22,8 @@ inline HandModel FourFingerHand() {
   return LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
 }
 
-/// A seed problem by name: `sphere_reorientation`, `box_reorientation`, `pencil_inverting`.
+/// A problem of configs/problems by name: the seed tasks `sphere_reorientation`,
+/// `box_reorientation`, `pencil_inverting`, or `five_finger_sphere`.
 inline Problem SeedProblem(const std::string& name) {
   return LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml");
 }
