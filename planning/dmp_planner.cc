@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -88,6 +89,7 @@ struct DmpPlanner::Impl {
   ManipulationGraph graph;
   std::vector<std::vector<ManipulationConfiguration>> gs_paths;  // payloads of GS_n edges
   std::vector<std::vector<PlanStep>> sequences;  // payloads of transfer-regrasp edges
+  std::vector<ManipulationConfiguration> sequence_ends;  // where each sequence ends
   // Node pairs whose edge could not be turned into elementary motions (a GS_n edge that
   // cannot be decomposed, a transfer-regrasp edge that cannot be re-planned backwards).
   std::set<std::pair<int, int>> blocked;
@@ -135,6 +137,45 @@ struct DmpPlanner::Impl {
     return step;
   }
 
+  // Relocates the fingers of *current whose contacts differ from target's (the object stays
+  // still) to target's contacts, one at a time in the first order that works: at each turn
+  // the first pending finger whose regrasp succeeds moves, `first` (if pending) tried before
+  // the others, which go in ascending order (the others' contacts, old or new, may be what
+  // keeps the grasp force closure). Stops after `max_moves` relocations or when no pending
+  // finger can move. Appends the regrasps; true if no finger is left pending.
+  bool Relocate(ManipulationConfiguration* current, const ManipulationConfiguration& target,
+                int first, int max_moves, std::vector<PlanStep>* steps, int* moves = nullptr) {
+    std::vector<int> pending;
+    for (int f = 0; f < current->num_fingers(); ++f) {
+      if (!current->contacts[f] || !target.contacts[f]) continue;
+      if (SameContact(*current->contacts[f], *target.contacts[f])) continue;
+      if (f == first) {
+        pending.insert(pending.begin(), f);
+      } else {
+        pending.push_back(f);
+      }
+    }
+    int moved_count = 0;
+    while (!pending.empty() && moved_count < max_moves) {
+      bool moved = false;
+      for (std::size_t k = 0; k < pending.size() && !moved; ++k) {
+        if (TimeUp()) break;
+        const int f = pending[k];
+        const RegraspResult r = local.PlanRegrasp(*current, f, *target.contacts[f],
+                                                  DeriveSeed(seed, ++regrasp_counter));
+        if (!r.valid) continue;
+        steps->push_back(RegraspStep(*current, r));
+        *current = r.end;
+        pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(k));
+        moved = true;
+      }
+      if (!moved) break;
+      ++moved_count;
+    }
+    if (moves != nullptr) *moves = moved_count;
+    return pending.empty();
+  }
+
   // Elementary motions from one configuration towards another, as far as they got.
   struct Sequence {
     bool complete = false;         // reached the target configuration
@@ -158,29 +199,7 @@ struct DmpPlanner::Impl {
       return true;
     };
     if (transfer_first && !transfer()) return out;
-    // Relocate the fingers whose contacts differ, in the first order that works: at each
-    // turn the lowest-numbered pending finger whose regrasp succeeds moves (the others'
-    // contacts, old or new, may be what keeps the grasp force closure).
-    std::vector<int> pending;
-    for (int f = 0; f < current.num_fingers(); ++f) {
-      if (!current.contacts[f] || !b.contacts[f]) continue;
-      if (!SameContact(*current.contacts[f], *b.contacts[f])) pending.push_back(f);
-    }
-    while (!pending.empty()) {
-      bool moved = false;
-      for (std::size_t k = 0; k < pending.size() && !moved; ++k) {
-        if (TimeUp()) return out;
-        const int f = pending[k];
-        const RegraspResult r =
-            local.PlanRegrasp(current, f, *b.contacts[f], DeriveSeed(seed, ++regrasp_counter));
-        if (!r.valid) continue;
-        out.steps.push_back(RegraspStep(current, r));
-        current = r.end;
-        pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(k));
-        moved = true;
-      }
-      if (!moved) return out;
-    }
+    if (!Relocate(&current, b, -1, std::numeric_limits<int>::max(), &out.steps)) return out;
     if (!transfer_first && !transfer()) return out;
     out.complete = true;
     return out;
@@ -287,9 +306,10 @@ struct DmpPlanner::Impl {
   }
 
   // Adds a transfer-regrasp edge from u to v (a new node when v < 0) with these steps.
-  int AddSequenceEdge(int u, int v, std::vector<PlanStep> steps) {
-    const int regrasps = CountRegrasps(steps);
-    sequences.push_back(std::move(steps));
+  int AddSequenceEdge(int u, int v, Sequence sequence) {
+    const int regrasps = CountRegrasps(sequence.steps);
+    sequences.push_back(std::move(sequence.steps));
+    sequence_ends.push_back(std::move(sequence.end));
     graph.AddEdge({u, v, GraphEdgeType::kTransferRegrasp,
                    graph.metric().Distance(graph.node(u), graph.node(v)) +
                        options.regrasp_cost * regrasps,
@@ -319,7 +339,7 @@ struct DmpPlanner::Impl {
       if (blocked.count({std::min(u, v), std::max(u, v)})) continue;
       Sequence sequence = TransferRegraspEitherOrder(graph.node(u), graph.node(v));
       if (sequence.complete) {
-        AddSequenceEdge(u, v, std::move(sequence.steps));
+        AddSequenceEdge(u, v, std::move(sequence));
         return;
       }
       if (options.keep_partial_connections && !sequence.steps.empty() && !TimeUp() &&
@@ -327,7 +347,7 @@ struct DmpPlanner::Impl {
         // The motions that succeeded reach a valid GS_n configuration nearer v: keep it as
         // a node of u's component and try to join it to the others by GS_n paths.
         const int w = graph.AddNode(sequence.end);
-        AddSequenceEdge(u, w, std::move(sequence.steps));
+        AddSequenceEdge(u, w, std::move(sequence));
         ConnectByLinearPaths(w, graph.NearestOutside(w, options.neighbors));
         return;
       }
@@ -350,6 +370,107 @@ struct DmpPlanner::Impl {
     }
     const int mid = (i + j) / 2;
     return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
+  }
+
+  // The lazy decomposition of a GS_n path (docs/planning.md): from *current (at the path's
+  // first pose, with whatever contacts the plan has reached) transfer as far along the path
+  // as the current contacts allow (the furthest reachable checked pose, found by halving
+  // the remaining part), then relocate one finger (the one that blocked the transfer first)
+  // to the path's contact at that pose, and repeat. Leaves *current at the path's last pose.
+  bool DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
+                       ManipulationConfiguration* current, std::vector<PlanStep>* steps) {
+    const int n = static_cast<int>(configs.size()) - 1;
+    int k = 0;
+    while (k < n) {
+      if (TimeUp()) return false;
+      bool advanced = false;
+      int blocking = -1;
+      for (int m = n; m > k; m = k + (m - k) / 2) {
+        const LocalPathResult t = local.CheckTransfer(*current, configs[m].X_WO);
+        if (t.valid) {
+          steps->push_back(TransferStep(t));
+          *current = t.configurations.back();
+          k = m;
+          advanced = true;
+          break;
+        }
+        blocking = t.reason.finger;
+        if (TimeUp()) return false;
+      }
+      if (k == n) break;
+      int moves = 0;
+      Relocate(current, configs[k], blocking, 1, steps, &moves);
+      if (!advanced && moves == 0) return false;  // stuck: no transfer, no relocation
+    }
+    return true;
+  }
+
+  static bool SameContacts(const ManipulationConfiguration& a,
+                           const ManipulationConfiguration& b) {
+    for (int f = 0; f < a.num_fingers(); ++f) {
+      if (a.contacts[f].has_value() != b.contacts[f].has_value()) return false;
+      if (a.contacts[f] && !SameContact(*a.contacts[f], *b.contacts[f])) return false;
+    }
+    return true;
+  }
+
+  // StepsOf with the lazy decomposition: the contacts the plan has reached are carried from
+  // edge to edge, and relocated to a node's own only where a stored transfer-regrasp
+  // sequence starts and at the goal.
+  std::optional<std::vector<PlanStep>> StepsOfLazily(const std::vector<int>& path) {
+    std::vector<PlanStep> steps;
+    ManipulationConfiguration current = graph.node(0);
+    int at = 0;  // the start node
+    for (int e : path) {
+      const GraphEdge edge = graph.edge(e);
+      const bool forward = edge.a == at;
+      const int next = forward ? edge.b : edge.a;
+      if (edge.type == GraphEdgeType::kGsPath) {
+        std::vector<ManipulationConfiguration> configs = gs_paths[edge.payload];
+        if (!forward) std::reverse(configs.begin(), configs.end());
+        if (!DecomposeLazily(configs, &current, &steps)) {
+          Block(e);
+          return std::nullopt;
+        }
+      } else {
+        bool ok = false;
+        if (forward && SameContacts(current, graph.node(at))) {
+          const auto& seq = sequences[edge.payload];
+          steps.insert(steps.end(), seq.begin(), seq.end());
+          current = sequence_ends[edge.payload];
+          ok = true;
+        }
+        if (!ok) {
+          // From the contacts reached, straight to the next node ...
+          Sequence sequence = TransferRegraspEitherOrder(current, graph.node(next));
+          if (!sequence.complete) {
+            // ... or back to this node's own contacts first.
+            sequence.steps.clear();
+            sequence.end = current;
+            if (Relocate(&sequence.end, graph.node(at), -1, std::numeric_limits<int>::max(),
+                         &sequence.steps)) {
+              Sequence rest = TransferRegraspEitherOrder(sequence.end, graph.node(next));
+              sequence.complete = rest.complete;
+              sequence.steps.insert(sequence.steps.end(), rest.steps.begin(), rest.steps.end());
+              sequence.end = rest.end;
+            }
+          }
+          if (!sequence.complete) {
+            Block(e);
+            return std::nullopt;
+          }
+          steps.insert(steps.end(), sequence.steps.begin(), sequence.steps.end());
+          current = sequence.end;
+        }
+      }
+      at = next;
+    }
+    // The goal's own contacts.
+    if (!Relocate(&current, graph.node(1), -1, std::numeric_limits<int>::max(), &steps)) {
+      if (!path.empty()) Block(path.back());
+      return std::nullopt;
+    }
+    return steps;
   }
 
   // Removes an edge that could not be turned into elementary motions, and keeps its ends
@@ -590,7 +711,9 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     DEXPLAN_DEMAND(path.has_value());
 
     const Clock::time_point decompose_start = Clock::now();
-    std::optional<std::vector<PlanStep>> steps = m.StepsOf(*path);
+    std::optional<std::vector<PlanStep>> steps =
+        m.options.decomposition == DecompositionMethod::kLazy ? m.StepsOfLazily(*path)
+                                                              : m.StepsOf(*path);
     plan.stats.time_decompose += Seconds(decompose_start);
     if (!steps) {
       continue;  // the failing edge is gone: build the graph further

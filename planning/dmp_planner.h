@@ -35,6 +35,19 @@ struct Termination {
   double progress_interval = 1.0;
 };
 
+/// How GS_n edges of the solution become transfers and regrasps (docs/planning.md).
+enum class DecompositionMethod {
+  /// The seed paper's dichotomic algorithm: a piece [s0, s1] of an edge is "transfer with
+  /// the contacts of s0, then relocate every finger to its contact at s1" (or the
+  /// relocations first); a piece that fails is split at its midpoint.
+  kDichotomic,
+  /// Transfer as far along the edge as the current contacts allow, relocate the finger that
+  /// blocked (to the edge's contact there), repeat; contacts are carried across edges and
+  /// only relocated where needed. Far fewer regrasps, and it does not need every finger to
+  /// be releasable at every piece boundary.
+  kLazy,
+};
+
 /// Options of the DMP planner. Lengths in m, angles in rad.
 struct DmpPlannerOptions {
   /// Algorithm 1's alpha (probability of explore() over connect_components()) as the graph
@@ -69,7 +82,8 @@ struct DmpPlannerOptions {
   int max_nodes = 5000;
   /// A* edge cost = metric distance + regrasp_cost * regrasps of the edge (m per regrasp).
   double regrasp_cost = 0.01;
-  /// Decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
+  DecompositionMethod decomposition = DecompositionMethod::kLazy;
+  /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
   /// cannot be done by transfer + regrasps makes the edge fail.
   double min_decomposition_fraction = 1.0 / 64.0;
   NodeMetric metric;

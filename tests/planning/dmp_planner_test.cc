@@ -88,6 +88,23 @@ TEST(DmpPlannerTest, PlansOfSeveralSeedsPassTheValidator) {
   EXPECT_GE(solved, 2);
 }
 
+// Both decompositions give valid plans of the box task (flat faces, sharp edges).
+TEST(DmpPlannerTest, BothDecompositionsSolveTheBoxTask) {
+  const Problem problem = SeedProblem("box_reorientation");
+  for (DecompositionMethod method : {DecompositionMethod::kLazy, DecompositionMethod::kDichotomic}) {
+    SCOPED_TRACE(method == DecompositionMethod::kLazy ? "lazy" : "dichotomic");
+    DmpPlannerOptions options;
+    options.decomposition = method;
+    DmpPlanner planner(problem, options, 4);
+    const PlanResult result = planner.Solve(Limit(60.0));
+    ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
+    ExpectChained(problem, result.plan);
+    EXPECT_GT(result.plan.stats.regrasps, 0);  // the contacts change, and only regrasps do that
+    const PlanValidationReport report = ValidatePlan(problem, result.plan);
+    EXPECT_TRUE(report.passed) << report.DescribeFailures();
+  }
+}
+
 TEST(DmpPlannerTest, SameSeedSamePlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner a(problem, {}, 2), b(problem, {}, 2);
