@@ -14,6 +14,7 @@
 #include "core/errors.h"
 #include "core/random.h"
 #include "core/se3.h"
+#include "solvers/allocator_tuning.h"
 
 namespace dexplan {
 
@@ -625,6 +626,7 @@ struct DmpPlanner::Impl {
 DmpPlanner::DmpPlanner(const Problem& problem, const DmpPlannerOptions& options,
                        std::uint64_t seed) {
   options.Validate();
+  if (options.tune_allocator) TuneAllocatorForSolvers();
   impl_ = std::make_unique<Impl>(problem, options, seed);
 }
 
@@ -671,6 +673,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   }
   m.graph.AddNode(start);
   m.graph.AddNode(goal);
+  double next_progress = termination.progress_interval;
 
   while (true) {
     // Every failed decomposition blocks an edge, so this loop ends; the clock bounds it.
@@ -680,7 +683,6 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
                     stopped ? "stopped" : "the time limit ran out");
     }
     const Clock::time_point graph_start = Clock::now();
-    double next_progress = termination.progress_interval;
     while (!m.graph.SameComponent(0, 1)) {
       if (termination.progress && Seconds(m.t0) >= next_progress) {
         termination.progress({Seconds(m.t0), m.graph.num_nodes(), m.graph.num_edges(),

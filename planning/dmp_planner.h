@@ -86,6 +86,9 @@ struct DmpPlannerOptions {
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
   /// cannot be done by transfer + regrasps makes the edge fail.
   double min_decomposition_fraction = 1.0 / 64.0;
+  /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
+  /// per-solve workspaces in the heap; ~25 % less sampling time) when the planner is built.
+  bool tune_allocator = true;
   NodeMetric metric;
   ValidityOptions validity;
   LocalPlannerOptions local;

@@ -3,6 +3,7 @@
 # CHOLMOD-based geodesics. Depends only on core.
 dexplan_add_library(solvers
   SOURCES
+    allocator_tuning.cc
     dense_lp.cc
     finger_ik.cc
     gs_projection.cc
