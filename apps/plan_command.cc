@@ -69,8 +69,10 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     if (result.status != PlannerStatus::kSolved) {
       throw CommandFailure(fmt::format("no plan: {}", ToString(result.status)));
     }
-    out << fmt::format("plan        {} steps, {} regrasps ({} before minimisation)\n",
-                       result.plan.steps.size(), s.regrasps, s.regrasps_before_minimisation);
+    out << fmt::format("plan        {} steps, {} regrasps ({} before minimisation), object path "
+                       "{:.3f} ({:.3f} before smoothing)\n",
+                       result.plan.steps.size(), s.regrasps, s.regrasps_before_minimisation,
+                       s.path_length, s.path_length_before_smoothing);
     if (!args->out.empty()) {
       SavePlan(result.plan, problem.hand, args->out);
       out << fmt::format("written     {}\n", args->out);

@@ -46,6 +46,15 @@ void DmpPlannerOptions::Validate(const std::string& where) const {
     throw InputError(fmt::format("{}: connect_neighbors: expected >= 1", where));
   }
   if (max_nodes < 2) throw InputError(fmt::format("{}: max_nodes: expected >= 2", where));
+  if (smoothing_window < 2) {
+    throw InputError(fmt::format("{}: smoothing_window: expected >= 2", where));
+  }
+  if (smoothing_attempts < 0) {
+    throw InputError(fmt::format("{}: smoothing_attempts: expected >= 0", where));
+  }
+  if (!(smoothing_time >= 0.0) || !std::isfinite(smoothing_time)) {
+    throw InputError(fmt::format("{}: smoothing_time: expected a number of seconds >= 0", where));
+  }
   validity.Validate(where + ".validity");
   local.Validate(where + ".local");
   projection.Validate();
@@ -586,6 +595,82 @@ struct DmpPlanner::Impl {
     return removed;
   }
 
+  // Object path length over the transfers (NodeMetric's pose distance between consecutive
+  // waypoints: metres of translation + length_scale per radian of rotation).
+  double ObjectPathLength(const std::vector<PlanStep>& steps) const {
+    double length = 0.0;
+    for (const PlanStep& step : steps) {
+      if (step.type != PlanStep::Type::kTransfer) continue;
+      for (std::size_t k = 1; k < step.waypoints.size(); ++k) {
+        length += PoseDistance(step.waypoints[k - 1].X_WO, step.waypoints[k].X_WO,
+                               options.metric.length_scale);
+      }
+    }
+    return length;
+  }
+
+  static bool SameJoints(const PlanWaypoint& a, const PlanWaypoint& b, double tolerance) {
+    for (std::size_t f = 0; f < a.q.size(); ++f) {
+      if ((a.q[f] - b.q[f]).lpNorm<Eigen::Infinity>() > tolerance) return false;
+    }
+    return true;
+  }
+
+  // Shortcutting (the seed paper's last step): a random window of steps with at least two
+  // transfers is replaced by its relocations (same fingers, same new contacts, same order)
+  // at the window's first pose followed by one straight transfer to its last pose, or by
+  // that transfer first and the relocations at the last pose, when every re-planned motion
+  // is valid, the window ends in the same configuration and the object path gets shorter.
+  // Finger paths inside regrasps are shortened by OMPL's simplifier as they are planned.
+  // Tries `smoothing_attempts` windows (deterministic), within `smoothing_time`.
+  int Smooth(std::vector<PlanStep>* steps) {
+    const Clock::time_point smooth_start = Clock::now();
+    int accepted = 0;
+    for (int attempt = 0; attempt < options.smoothing_attempts; ++attempt) {
+      if (TimeUp() || Seconds(smooth_start) >= options.smoothing_time) break;
+      const std::size_t n = steps->size();
+      if (n < 2) break;
+      const std::size_t i = rng.UniformIndex(n - 1);
+      // i < j <= n - 1, windows of at most smoothing_window steps: short windows succeed
+      // far more often (their relocations are near each other), and repeated ones add up.
+      const std::size_t span = std::min<std::size_t>(
+          n - 1 - i, static_cast<std::size_t>(options.smoothing_window) - 1);
+      const std::size_t j = i + 1 + rng.UniformIndex(span);
+      int transfers = 0;
+      std::vector<PlanStep> plan;  // the window's motions, in the new order
+      for (std::size_t k = i; k <= j; ++k) {
+        if ((*steps)[k].type == PlanStep::Type::kTransfer) {
+          ++transfers;
+        } else {
+          plan.push_back((*steps)[k]);
+        }
+      }
+      if (transfers < 2) continue;
+      PlanStep transfer;  // Replay reads a transfer's target pose from its last waypoint
+      transfer.type = PlanStep::Type::kTransfer;
+      transfer.waypoints.push_back((*steps)[j].waypoints.back());
+      const bool transfer_first = rng.Uniform01() < 0.5;
+      plan.insert(transfer_first ? plan.begin() : plan.end(), transfer);
+      std::vector<PlanStep> replayed;
+      if (!Replay(plan, 0, plan.size(), StartOf((*steps)[i]), &replayed)) continue;
+      const PlanWaypoint& old_end = (*steps)[j].waypoints.back();
+      const PlanWaypoint& new_end = replayed.back().waypoints.back();
+      if (!new_end.X_WO.isApprox(old_end.X_WO, 1e-12) || !SameJoints(new_end, old_end, 1e-7)) {
+        continue;
+      }
+      const auto window_begin = steps->begin() + static_cast<std::ptrdiff_t>(i);
+      const auto window_end = steps->begin() + static_cast<std::ptrdiff_t>(j) + 1;
+      const double old_length = ObjectPathLength({window_begin, window_end});
+      if (!(ObjectPathLength(replayed) < old_length - 1e-9)) continue;
+      replayed.back().waypoints.back() = old_end;  // the next step starts exactly there
+      steps->erase(window_begin, window_end);
+      steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(i), replayed.begin(),
+                    replayed.end());
+      ++accepted;
+    }
+    return accepted;
+  }
+
   // Merges consecutive regrasps of one finger into one relocation when that is feasible.
   int MinimiseRegrasps(std::vector<PlanStep>* steps) {
     int merged = 0;
@@ -729,6 +814,11 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   m.MinimiseRegrasps(&plan.steps);
   m.RemoveRedundantRegrasps(&plan.steps);
   plan.stats.time_minimise = Seconds(minimise_start);
+  plan.stats.path_length_before_smoothing = m.ObjectPathLength(plan.steps);
+  const Clock::time_point smooth_start = Clock::now();
+  m.Smooth(&plan.steps);
+  plan.stats.time_smooth = Seconds(smooth_start);
+  plan.stats.path_length = m.ObjectPathLength(plan.steps);
   plan.stats.regrasps = plan.num_regrasps();
   return finish(PlannerStatus::kSolved, "");
 }

@@ -86,6 +86,15 @@ struct DmpPlannerOptions {
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
   /// cannot be done by transfer + regrasps makes the edge fail.
   double min_decomposition_fraction = 1.0 / 64.0;
+  /// Smoothing (shortcutting, docs/planning.md): windows of the plan tried; each replaces
+  /// a stretch of transfers and regrasps by the same relocations and one straight transfer
+  /// when that is valid and shortens the object path. The attempt count, not the clock,
+  /// decides the result (same seed, same plan) ...
+  int smoothing_attempts = 40;
+  /// ... of at most this many consecutive steps ...
+  int smoothing_window = 5;
+  /// ... and this wall-clock budget (s) caps it (as does the query's time limit).
+  double smoothing_time = 2.0;
   /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
   /// per-solve workspaces in the heap; ~25 % less sampling time) when the planner is built.
   bool tune_allocator = true;

@@ -103,6 +103,8 @@ Json StatisticsJson(const PlanStatistics& stats) {
   json["collision_checks"] = stats.counters.collision_checks;
   json["regrasps"] = stats.regrasps;
   json["regrasps_before_minimisation"] = stats.regrasps_before_minimisation;
+  json["path_length"] = stats.path_length;
+  json["path_length_before_smoothing"] = stats.path_length_before_smoothing;
   return json;
 }
 
@@ -299,7 +301,8 @@ PlanStatistics ParseStatistics(const Node& node) {
   node.CheckKeys({"time_total", "time_graph", "time_sampling", "time_search", "time_decompose",
                   "time_minimise", "time_smooth", "nodes", "edges", "components", "samples",
                   "ik_solves", "fc_tests", "collision_checks", "regrasps",
-                  "regrasps_before_minimisation"});
+                  "regrasps_before_minimisation", "path_length",
+                  "path_length_before_smoothing"});
   PlanStatistics stats;
   stats.time_total = node.Key("time_total").Number();
   stats.time_graph = node.Key("time_graph").Number();
@@ -319,6 +322,8 @@ PlanStatistics ParseStatistics(const Node& node) {
   stats.regrasps = static_cast<int>(node.Key("regrasps").Integer(0, kIntMax));
   stats.regrasps_before_minimisation =
       static_cast<int>(node.Key("regrasps_before_minimisation").Integer(0, kIntMax));
+  stats.path_length = node.Key("path_length").Number();
+  stats.path_length_before_smoothing = node.Key("path_length_before_smoothing").Number();
   return stats;
 }
 

@@ -63,6 +63,9 @@ struct PlanStatistics {
   PlanningCounters counters;    ///< IK solves, force-closure tests, collision checks
   int regrasps = 0;                     ///< regrasps in the final plan
   int regrasps_before_minimisation = 0;
+  /// Object path length over the transfers (m + NodeMetric::length_scale per rad).
+  double path_length = 0.0;
+  double path_length_before_smoothing = 0.0;
 };
 
 /// A manipulation plan: an ordered list of transfer and regrasp steps from the problem's

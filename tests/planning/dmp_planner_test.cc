@@ -105,6 +105,40 @@ TEST(DmpPlannerTest, BothDecompositionsSolveTheBoxTask) {
   }
 }
 
+// Shortcutting keeps the plan valid and never lengthens the object path; on this seed it
+// shortens it. The reported lengths match a recount from the plan's own waypoints.
+TEST(DmpPlannerTest, SmoothingShortensTheObjectPath) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  auto length_of = [](const Plan& plan) {
+    double length = 0.0;
+    for (const PlanStep& step : plan.steps) {
+      if (step.type != PlanStep::Type::kTransfer) continue;
+      for (std::size_t k = 1; k < step.waypoints.size(); ++k) {
+        length += PoseDistance(step.waypoints[k - 1].X_WO, step.waypoints[k].X_WO,
+                               NodeMetric{}.length_scale);
+      }
+    }
+    return length;
+  };
+  DmpPlannerOptions rough;
+  rough.smoothing_attempts = 0;
+  DmpPlanner unsmoothed(problem, rough, 1);
+  const PlanResult a = unsmoothed.Solve(Limit(60.0));
+  ASSERT_EQ(a.status, PlannerStatus::kSolved) << a.message;
+  EXPECT_EQ(a.plan.stats.path_length, a.plan.stats.path_length_before_smoothing);
+
+  DmpPlanner smoothed(problem, {}, 1);
+  const PlanResult b = smoothed.Solve(Limit(60.0));
+  ASSERT_EQ(b.status, PlannerStatus::kSolved) << b.message;
+  EXPECT_NEAR(b.plan.stats.path_length, length_of(b.plan), 1e-9);
+  EXPECT_NEAR(b.plan.stats.path_length_before_smoothing, length_of(a.plan), 1e-9);
+  EXPECT_LT(b.plan.stats.path_length, b.plan.stats.path_length_before_smoothing - 1e-4);
+  EXPECT_EQ(b.plan.stats.regrasps, a.plan.stats.regrasps);  // the same relocations
+  ExpectChained(problem, b.plan);
+  const PlanValidationReport report = ValidatePlan(problem, b.plan);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+}
+
 TEST(DmpPlannerTest, SameSeedSamePlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner a(problem, {}, 2), b(problem, {}, 2);

@@ -83,6 +83,8 @@ Plan MakePlan() {
   plan.stats.regrasps = 1;
   plan.stats.regrasps_before_minimisation = 4;
   plan.stats.samples = 321;
+  plan.stats.path_length = 0.125;
+  plan.stats.path_length_before_smoothing = 0.5;
   plan.stats.time_sampling = 0.25;
   return plan;
 }
@@ -145,6 +147,8 @@ TEST(PlanTest, JsonRoundTripIsBitExact) {
   EXPECT_EQ(back.stats.regrasps, 1);
   EXPECT_EQ(back.stats.regrasps_before_minimisation, 4);
   EXPECT_EQ(back.stats.samples, 321);
+  EXPECT_EQ(back.stats.path_length, 0.125);
+  EXPECT_EQ(back.stats.path_length_before_smoothing, 0.5);
   EXPECT_EQ(back.stats.time_sampling, 0.25);
   // And writing it again gives the same bytes.
   EXPECT_EQ(PlanToJson(back, Hand()), json);
