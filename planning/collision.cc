@@ -2,6 +2,7 @@
 #include "planning/collision.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <fcl/narrowphase/collision.h>
@@ -124,8 +125,10 @@ struct CollisionWorld::Impl {
   }
 };
 
-CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object)
+CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
+                               double link_margin)
     : hand_(&hand), impl_(std::make_unique<Impl>()) {
+  DEXPLAN_DEMAND(link_margin >= 0.0 && std::isfinite(link_margin));
   Impl& w = *impl_;
   // The object mesh as a BVH.
   auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -158,7 +161,8 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object)
   for (int f = 0; f < hand.num_fingers(); ++f) {
     const FingerModel& finger = hand.finger(f);
     for (int c = 0; c < static_cast<int>(finger.capsules.size()); ++c) {
-      const Capsule& capsule = finger.capsules[c];
+      Capsule capsule = finger.capsules[c];
+      capsule.radius += link_margin;
       Impl::Body body;
       body.id = {BodyId::Type::kLink, f, c};
       body.object = std::make_unique<fcl::CollisionObjectd>(

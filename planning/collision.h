@@ -62,10 +62,18 @@ struct CollisionStats {
 /// radius) is excluded from the object check; the rest of that finger is checked as usual.
 /// Links of one finger are not checked against each other.
 ///
+/// Every link capsule is inflated by `link_margin` (m): FCL's capsule tests report bodies that
+/// touch, or overlap by up to ~1e-7 m, as free, and a plan must not depend on that (the plan
+/// validator, with its own geometry, would call them colliding). Distances are measured to
+/// the inflated capsules.
+///
 /// Usage: SetObjectPose(), SetFinger() for every finger, then query. Queries do not allocate.
 class CollisionWorld {
  public:
-  CollisionWorld(const HandModel& hand, const ObjectModel& object);
+  /// Default margin: 10 µm, far below the capsule radii and the planner's 2 mm path steps.
+  static constexpr double kDefaultLinkMargin = 1e-5;
+  CollisionWorld(const HandModel& hand, const ObjectModel& object,
+                 double link_margin = kDefaultLinkMargin);
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;
