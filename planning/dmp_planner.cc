@@ -386,31 +386,70 @@ struct DmpPlanner::Impl {
   // first pose, with whatever contacts the plan has reached) transfer as far along the path
   // as the current contacts allow (the furthest reachable checked pose, found by halving
   // the remaining part), then relocate one finger (the one that blocked the transfer first)
-  // to the path's contact at that pose, and repeat. Leaves *current at the path's last pose.
+  // to the path's contact at that pose (or, failing that, to the path's contacts a little
+  // further on), and repeat. If no finger can be relocated there, the transfer stops
+  // earlier (halving back towards its start) and the relocation is tried at that pose
+  // instead. Leaves *current at the path's last pose.
   bool DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
                        ManipulationConfiguration* current, std::vector<PlanStep>* steps) {
     const int n = static_cast<int>(configs.size()) - 1;
     int k = 0;
+    // Relocations in a row without moving on: each finger may be relocated back and forth
+    // between the targets below, so this bounds the loop.
+    int stalls = 0;
     while (k < n) {
       if (TimeUp()) return false;
-      bool advanced = false;
+      const int k_before = k;
+      int furthest = k;
       int blocking = -1;
+      LocalPathResult transfer;
       for (int m = n; m > k; m = k + (m - k) / 2) {
-        const LocalPathResult t = local.CheckTransfer(*current, configs[m].X_WO);
-        if (t.valid) {
-          steps->push_back(TransferStep(t));
-          *current = t.configurations.back();
-          k = m;
-          advanced = true;
+        transfer = local.CheckTransfer(*current, configs[m].X_WO);
+        if (transfer.valid) {
+          furthest = m;
           break;
         }
-        blocking = t.reason.finger;
+        blocking = transfer.reason.finger;
         if (TimeUp()) return false;
       }
-      if (k == n) break;
-      int moves = 0;
-      Relocate(current, configs[k], blocking, 1, steps, &moves);
-      if (!advanced && moves == 0) return false;  // stuck: no transfer, no relocation
+      if (furthest == n) {
+        steps->push_back(TransferStep(transfer));
+        *current = transfer.configurations.back();
+        break;
+      }
+      // Stops to relocate at: the furthest pose reached, then halfway back, and so on; with
+      // no transfer possible, the current pose.
+      bool progressed = false;
+      for (int stop = furthest; !progressed; stop = k + (stop - k) / 2) {
+        ManipulationConfiguration at = *current;
+        std::vector<PlanStep> motions;
+        if (stop > k) {
+          if (stop != furthest) transfer = local.CheckTransfer(*current, configs[stop].X_WO);
+          if (!transfer.valid) continue;
+          motions.push_back(TransferStep(transfer));
+          at = transfer.configurations.back();
+        }
+        // Relocation targets: the path's contacts at this pose, then where they are
+        // further on (at this pose the current contacts may already be the path's own).
+        const int d = std::max(1, (n - stop) / 8);
+        for (int target : {stop, stop + d, stop + 2 * d, stop + 4 * d}) {
+          if (target > n || progressed) break;
+          int moves = 0;
+          std::vector<PlanStep> relocation;
+          ManipulationConfiguration relocated = at;
+          Relocate(&relocated, configs[target], blocking, 1, &relocation, &moves);
+          if (moves == 0) continue;
+          steps->insert(steps->end(), motions.begin(), motions.end());
+          steps->insert(steps->end(), relocation.begin(), relocation.end());
+          *current = relocated;
+          k = stop;
+          progressed = true;
+        }
+        if (stop == k || TimeUp()) break;
+      }
+      if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
+      stalls = k == k_before ? stalls + 1 : 0;
+      if (stalls > 2 * current->num_fingers()) return false;
     }
     return true;
   }

@@ -151,9 +151,14 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
         planner->solve(ob::timedPlannerTerminationCondition(options.time_limit));
     if (status == ob::PlannerStatus::EXACT_SOLUTION) {
       auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-      if (options.simplify) {
+      if (options.simplification != FingerMotionOptions::Simplification::kNone) {
         SeededSimplifier simplifier(si, Seed32(seed, 2));
-        simplifier.simplifyMax(path);
+        if (options.simplification == FingerMotionOptions::Simplification::kFull) {
+          simplifier.simplifyMax(path);
+        } else {
+          simplifier.reduceVertices(path);
+          simplifier.shortcutPath(path);
+        }
       }
       result.solved = true;
       for (std::size_t i = 0; i < path.getStateCount(); ++i) {

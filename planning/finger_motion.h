@@ -18,10 +18,18 @@ struct FingerMotionOptions {
   /// farther apart than this in the max-norm sense; > 0. The default, 2 degrees, moves a
   /// 9 cm finger's tip by at most about 3 mm between checks.
   double resolution = 2.0 * 3.14159265358979323846 / 180.0;
-  /// Shorten the path with OMPL's PathSimplifier::simplifyMax (vertex reduction,
-  /// shortcutting, B-spline smoothing until nothing improves). It runs to convergence rather
-  /// than under a time budget, so that the result does not depend on the machine's speed.
-  bool simplify = true;
+  /// How the RRT-Connect path is shortened (OMPL's PathSimplifier, seeded, so the result
+  /// does not depend on the machine's speed):
+  enum class Simplification {
+    kNone,
+    /// reduceVertices then shortcutPath, one call each with OMPL's default step counts.
+    kShortcut,
+    /// simplifyMax: vertex reduction, shortcutting and B-spline smoothing until nothing
+    /// improves. About 7 times the cost of RRT-Connect itself on the seed tasks (a third
+    /// of the sphere's planning time), for slightly smoother finger paths.
+    kFull,
+  };
+  Simplification simplification = Simplification::kShortcut;
 
   /// Throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
