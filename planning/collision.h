@@ -62,16 +62,21 @@ struct CollisionStats {
 /// radius) is excluded from the object check; the rest of that finger is checked as usual.
 /// Links of one finger are not checked against each other.
 ///
-/// Every link capsule is inflated by `link_margin` (m): FCL's capsule tests report bodies that
-/// touch, or overlap by up to ~1e-7 m, as free, and a plan must not depend on that (the plan
-/// validator, with its own geometry, would call them colliding). Distances are measured to
-/// the inflated capsules.
+/// Every link capsule is inflated by `link_margin` (m). The planner checks paths at discrete
+/// configurations (2 mm / 2 degrees apart, PathResolution and FingerMotionOptions), and a
+/// link can graze into a curved body between two checked configurations that are both
+/// free: a link sweeping ~1.5 mm past a 6 mm radius (the pencil) dips ~0.2 mm, and a pencil
+/// plan had a link 0.05 mm inside the object halfway between two transfer waypoints, which
+/// the plan validator (0.5 mm / 0.5 degree steps, exact geometry) rejected. The margin also
+/// makes touching bodies count as colliding (FCL reports capsules overlapping by up to
+/// ~1e-7 m as free). Distances are measured to the inflated capsules.
 ///
 /// Usage: SetObjectPose(), SetFinger() for every finger, then query. Queries do not allocate.
 class CollisionWorld {
  public:
-  /// Default margin: 10 µm, far below the capsule radii and the planner's 2 mm path steps.
-  static constexpr double kDefaultLinkMargin = 1e-5;
+  /// Default margin: 0.25 mm, far below the links' radii and the seed grasps' clearances
+  /// (3 mm or more).
+  static constexpr double kDefaultLinkMargin = 2.5e-4;
   CollisionWorld(const HandModel& hand, const ObjectModel& object,
                  double link_margin = kDefaultLinkMargin);
   ~CollisionWorld();

@@ -8,7 +8,8 @@
 # friction cone (mu = 0.8, half-angle 38.7 deg). The links keep 7 mm from the sphere outside
 # the last 1.5 cm of the distal link, and 4 cm from each other. Four contacts spread around
 # the sphere, below the centre, are force closure with mu = 0.8: the Ferrari-Canny eps_L1
-# of both grasps (8 cone edges, rho = radius) is 0.222, computed with qhull.
+# of both grasps (8 cone edges, rho = radius) is 0.222 with the 1280-face mesh's face normals
+# at these points (0.232 with exact sphere normals), computed with qhull.
 # The goal pose is the start pose turned by pi about x, with the fingertips on the same world
 # points: in the object frame those are 20 degrees ABOVE the equator, on the other half of
 # the sphere, so the plan needs finger gaiting. Contacts are given as directions from the

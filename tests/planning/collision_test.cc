@@ -52,13 +52,14 @@ TEST_F(CollisionTest, StraightFingersAroundTheSphereAreFree) {
   EXPECT_FALSE(world_.CheckCollision().in_collision);
   // The finger axes are 5 cm from the sphere's centre; the distal links span the sphere's
   // equator height: 5 - 3.5 (radius) - 0.8 (distal radius) = 0.7 cm, plus up to the mesh's
-  // chord error (the mesh lies inside the true sphere).
+  // chord error (the mesh lies inside the true sphere), minus the links' safety margin.
+  constexpr double kMargin = CollisionWorld::kDefaultLinkMargin;
   const DistanceReport to_object = world_.FingerObjectDistance(Finger("east"));
-  EXPECT_NEAR(to_object.distance, 0.007, 2e-4);
+  EXPECT_NEAR(to_object.distance, 0.007 - kMargin, 2e-4);
   EXPECT_EQ(to_object.b.type, BodyId::Type::kObject);
   // The proximal links' round ends are 1.5 - 0.9 = 0.6 cm above the palm: a tie with the
   // object, so the overall minimum is 0.6 cm too.
-  EXPECT_NEAR(world_.MinimumDistance().distance, 0.006, 2e-4);
+  EXPECT_NEAR(world_.MinimumDistance().distance, 0.006 - kMargin, 2e-4);
   EXPECT_GT(world_.stats().queries, 0);
 }
 
@@ -154,7 +155,9 @@ TEST_F(CollisionTest, LinkLinkDistanceMatchesAnIndependentComputation) {
     Eigen::Vector3d a0, a1, b0, b1;
     CapsuleSegmentInWorld(data_.fingers[d.a.finger], ca, &a0, &a1);
     CapsuleSegmentInWorld(data_.fingers[d.b.finger], cb, &b0, &b1);
-    const double expected = SampledSegmentDistance(a0, a1, b0, b1) - ca.radius - cb.radius;
+    // Both capsules carry the world's safety margin.
+    const double expected = SampledSegmentDistance(a0, a1, b0, b1) - ca.radius - cb.radius -
+                            2.0 * CollisionWorld::kDefaultLinkMargin;
     EXPECT_NEAR(d.distance, expected, 2e-4) << DescribeBody(hand(), d.a) << " / "
                                             << DescribeBody(hand(), d.b);
     ++compared;
