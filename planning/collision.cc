@@ -147,7 +147,8 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
   if (hand.palm().size.minCoeff() > 0.0) {
     Impl::Body body;
     body.id = {BodyId::Type::kPalm, -1, -1};
-    const Eigen::Vector3d& size = hand.palm().size;
+    // The palm carries the margin too (the object against the palm).
+    const Eigen::Vector3d size = hand.palm().size + Eigen::Vector3d::Constant(2.0 * link_margin);
     body.object = std::make_unique<fcl::CollisionObjectd>(
         std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()),
         hand.X_WH() * hand.palm().X_HBox);

@@ -203,6 +203,10 @@ LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
   if (!ok) {
     result.invalid_s = static_cast<double>(failed) / n;
     result.configurations.clear();
+  } else {
+    // The path starts exactly where the caller is: re-solving IK at s = 0 can move joints by
+    // ~1e-6 rad near ill-conditioned configurations, a jump between consecutive plan steps.
+    configs.front().q = a.q;
   }
   result.spent = Difference(checker_->counters(), before);
   return result;
@@ -304,6 +308,12 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
     return finish("no collision-free finger motion: " + motion.message);
   }
 
+  // Exact continuity with the configurations before and after (IK re-solves move joints by
+  // up to ~1e-6 rad): the path starts at a's joints, and `end` keeps the joints the landing
+  // ended with and the other fingers' joints of a.
+  lift.front() = a.q[finger];
+  end.q = a.q;
+  end.q[finger] = land.back();
   result.joint_path = std::move(lift);
   result.lift_end = static_cast<int>(result.joint_path.size()) - 1;
   result.joint_path.insert(result.joint_path.end(), motion.path.begin() + 1,

@@ -59,7 +59,7 @@ TEST_F(CollisionTest, StraightFingersAroundTheSphereAreFree) {
   EXPECT_EQ(to_object.b.type, BodyId::Type::kObject);
   // The proximal links' round ends are 1.5 - 0.9 = 0.6 cm above the palm: a tie with the
   // object, so the overall minimum is 0.6 cm too.
-  EXPECT_NEAR(world_.MinimumDistance().distance, 0.006 - kMargin, 2e-4);
+  EXPECT_NEAR(world_.MinimumDistance().distance, 0.006 - 2.0 * kMargin, 2e-4);  // both inflated
   EXPECT_GT(world_.stats().queries, 0);
 }
 
