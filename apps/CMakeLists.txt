@@ -3,6 +3,7 @@
 dexplan_add_library(cli
   SOURCES
     cli.cc
+    signals.cc
     inspect_command.cc
     plan_command.cc
     quality_command.cc

@@ -11,6 +11,7 @@
 #include "apps/commands.h"
 #include "core/errors.h"
 #include "core/problem.h"
+#include "planning/classic_planner.h"
 #include "planning/dmp_planner.h"
 #include "planning/plan.h"
 
@@ -22,6 +23,7 @@ struct PlanArgs {
   std::uint64_t seed = 1;
   double time_limit = 60.0;
   std::string out;
+  std::string planner = "dmp";
   bool quiet = false;
 };
 
@@ -38,6 +40,11 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("--time-limit", args->time_limit, "Wall-clock limit in seconds")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Write the plan as JSON here (docs/plan-format.md)");
+  cmd->add_option("--planner", args->planner,
+                  "dmp (the seed paper's method) or classic (its PRM baseline, transfer + "
+                  "regrasp local planner)")
+      ->check(CLI::IsMember({"dmp", "classic"}))
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args, &out, &err] {
     if (!(args->time_limit > 0.0) || !std::isfinite(args->time_limit)) {
@@ -45,7 +52,6 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                                    args->time_limit));
     }
     const Problem problem = LoadProblem(args->problem);
-    DmpPlanner planner(problem, DmpPlannerOptions{}, args->seed);
     Termination termination;
     termination.time_limit = args->time_limit;
     if (!args->quiet) {
@@ -54,7 +60,10 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                            p.nodes, p.edges, p.components);
       };
     }
-    const PlanResult result = planner.Solve(termination);
+    const PlanResult result =
+        args->planner == "classic"
+            ? ClassicPlanner(problem, DmpPlannerOptions{}, args->seed).Solve(termination)
+            : DmpPlanner(problem, DmpPlannerOptions{}, args->seed).Solve(termination);
     const PlanStatistics& s = result.plan.stats;
     out << fmt::format("status      {}{}\n", ToString(result.status),
                        result.message.empty() ? "" : " (" + result.message + ")");

@@ -77,10 +77,11 @@ bool SameContact(const SurfacePoint& a, const SurfacePoint& b) {
 }  // namespace
 
 struct DmpPlanner::Impl {
-  Impl(const Problem& p, const DmpPlannerOptions& o, std::uint64_t s)
+  Impl(const Problem& p, const DmpPlannerOptions& o, std::uint64_t s, bool c)
       : problem(p),
         options(o),
         seed(s),
+        classic(c),
         rng(s),
         checker(p.hand, p.object, o.validity),
         paths(p.object),
@@ -91,6 +92,7 @@ struct DmpPlanner::Impl {
   const Problem& problem;
   DmpPlannerOptions options;
   std::uint64_t seed;
+  bool classic;  // ClassicPlanner: transfer-regrasp local planner, no GS_n paths
   RandomGenerator rng;
   ValidityChecker checker;
   SurfacePathFactory paths;
@@ -295,7 +297,29 @@ struct DmpPlanner::Impl {
     time_sampling += Seconds(sampling_start);
     if (!sample) return;
     const int id = graph.AddNode(std::move(*sample));
-    ConnectByLinearPaths(id, graph.Nearest(graph.node(id), options.neighbors + 1));
+    if (classic) {
+      ConnectByTransferRegrasp(id, graph.Nearest(graph.node(id), options.neighbors + 1));
+    } else {
+      ConnectByLinearPaths(id, graph.Nearest(graph.node(id), options.neighbors + 1));
+    }
+  }
+
+  // The classic PRM's local planner (seed paper, Section III): node `id` is joined to those
+  // `candidates` in other components within max_connection_distance by one transfer and
+  // the relocations, in either order (TransferRegraspEitherOrder); only complete sequences
+  // make edges.
+  void ConnectByTransferRegrasp(int id, const std::vector<int>& candidates) {
+    for (int other : candidates) {
+      if (other == id || TimeUp()) continue;
+      if (graph.SameComponent(id, other)) continue;
+      if (graph.metric().Distance(graph.node(id), graph.node(other)) >
+          options.max_connection_distance) {
+        continue;
+      }
+      if (blocked.count({std::min(id, other), std::max(id, other)})) continue;
+      Sequence sequence = TransferRegraspEitherOrder(graph.node(other), graph.node(id));
+      if (sequence.complete) AddSequenceEdge(other, id, std::move(sequence));
+    }
   }
 
   // Joins node `id` by GS_n linear paths to those `candidates` that lie in other
@@ -748,10 +772,14 @@ struct DmpPlanner::Impl {
 };
 
 DmpPlanner::DmpPlanner(const Problem& problem, const DmpPlannerOptions& options,
-                       std::uint64_t seed) {
+                       std::uint64_t seed)
+    : DmpPlanner(problem, options, seed, false) {}
+
+DmpPlanner::DmpPlanner(const Problem& problem, const DmpPlannerOptions& options,
+                       std::uint64_t seed, bool classic) {
   options.Validate();
   if (options.tune_allocator) TuneAllocatorForSolvers();
-  impl_ = std::make_unique<Impl>(problem, options, seed);
+  impl_ = std::make_unique<Impl>(problem, options, seed, classic);
 }
 
 DmpPlanner::~DmpPlanner() = default;
@@ -763,7 +791,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   PlanResult result;
   Plan& plan = result.plan;
   plan.problem = m.problem.name;
-  plan.planner = "dmp";
+  plan.planner = m.classic ? "classic" : "dmp";
   plan.seed = m.seed;
   auto finish = [&](PlannerStatus status, std::string message) {
     result.status = status;
@@ -823,7 +851,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
         plan.stats.time_graph += Seconds(graph_start);
         return finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
       }
-      if (m.rng.Uniform01() < m.Alpha()) {
+      if (m.classic || m.rng.Uniform01() < m.Alpha()) {
         m.Explore();
       } else {
         m.ConnectComponents();

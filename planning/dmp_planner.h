@@ -129,6 +129,12 @@ class DmpPlanner {
   PlanResult Solve(const Termination& termination);
 
  private:
+  friend class ClassicPlanner;
+  // The classic PRM of the seed paper's comparison (ClassicPlanner) shares everything but
+  // the local planner.
+  DmpPlanner(const Problem& problem, const DmpPlannerOptions& options, std::uint64_t seed,
+             bool classic);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -22,6 +22,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # benchmark-only peer: KDL's IK solvers, measured beside dexplan's
   liborocos-kdl-dev
+  # dexplan bench: OMPL's ompl_benchmark_statistics (log -> SQLite), GNU parallel for
+  # sharded runs, gnuplot for the time-distribution plots
+  ompl-demos parallel gnuplot-nox
+  # reliability: clang with libFuzzer and the sanitizer runtimes, valgrind memcheck
+  clang libclang-rt-14-dev valgrind
+  # viewer tests: headless Chromium
+  chromium
 )
 
 if [ "$(id -u)" -eq 0 ]; then

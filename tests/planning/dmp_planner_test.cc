@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/dmp_planner.h"
+#include "planning/classic_planner.h"
 
 #include <gtest/gtest.h>
 
@@ -70,6 +71,18 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
   EXPECT_GT(result.plan.stats.counters.ik_solves, 0);
   // Every plan the planner returns passes the independent validator.
+  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+}
+
+TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  ClassicPlanner planner(problem, {}, 1);
+  const PlanResult result = planner.Solve(Limit(60.0));
+  ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
+  EXPECT_EQ(result.plan.planner, "classic");
+  ExpectChained(problem, result.plan);
+  EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
   const PlanValidationReport report = ValidatePlan(problem, result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
