@@ -66,8 +66,9 @@ bool FreeAt(const HandModel& hand, int finger, const Eigen::Ref<const Eigen::Vec
 }  // namespace
 
 void FingerMotionOptions::Validate(const std::string& where) const {
-  if (!(time_limit > 0.0) || !std::isfinite(time_limit)) {
-    throw InputError(fmt::format("{}: time_limit: expected a positive number of seconds", where));
+  if (max_iterations < 1) {
+    throw InputError(
+        fmt::format("{}: max_iterations: expected a positive number of iterations", where));
   }
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw InputError(fmt::format("{}: resolution: expected a positive angle (rad)", where));
@@ -147,8 +148,11 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
     auto planner = std::make_shared<SeededRrtConnect>(si, Seed32(seed, 1));
     planner->setProblemDefinition(pdef);
     planner->setup();
-    const ob::PlannerStatus status =
-        planner->solve(ob::timedPlannerTerminationCondition(options.time_limit));
+    // An iteration cap, not a clock: RRT-Connect evaluates the condition once per iteration,
+    // so the result does not depend on the machine's speed (or on a sanitizer's slowdown).
+    int iterations = 0;
+    const ob::PlannerStatus status = planner->solve(ob::PlannerTerminationCondition(
+        [&iterations, &options] { return ++iterations > options.max_iterations; }));
     if (status == ob::PlannerStatus::EXACT_SOLUTION) {
       auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
       if (options.simplification != FingerMotionOptions::Simplification::kNone) {
@@ -170,7 +174,7 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
       result.path.front() = q_start;
       result.path.back() = q_goal;
     } else {
-      result.message = fmt::format("RRT-Connect found no path in {:g} s", options.time_limit);
+      result.message = fmt::format("RRT-Connect found no path in {} iterations", options.max_iterations);
     }
   }
   result.planning_time =

@@ -12,8 +12,11 @@ namespace dexplan {
 
 /// Options of a free finger's joint-space motion (the middle part of a regrasp).
 struct FingerMotionOptions {
-  /// Wall-clock limit of RRT-Connect (s), > 0.
-  double time_limit = 0.25;
+  /// Iteration cap of RRT-Connect, >= 1 (an iteration count, not a clock, so that plans do
+  /// not depend on the machine's speed). On the seed tasks, solved motions took at most 141
+  /// iterations (99 % at most 65; ~0.1 ms each), so the default bounds a failing motion at
+  /// about 0.2 s.
+  int max_iterations = 2000;
   /// Joint-space collision-check resolution (rad): no two checked states along a motion are
   /// farther apart than this in the max-norm sense; > 0. The default, 2 degrees, moves a
   /// 9 cm finger's tip by at most about 3 mm between checks.
@@ -47,7 +50,7 @@ struct FingerMotionResult {
 };
 
 /// Plans a collision-free joint-space motion of finger `finger` from `q_start` to `q_goal`
-/// with OMPL's RRT-Connect (Kuffner & LaValle 2000) under a time limit, then shortens it
+/// with OMPL's RRT-Connect (Kuffner & LaValle 2000) under an iteration cap, then shortens it
 /// with OMPL's PathSimplifier. The finger moves alone: `world` must hold the object pose and
 /// the other fingers; the moving finger is checked as free (its tip included) against the
 /// object, the palm and the other fingers (CollisionWorld::CheckFinger). Random choices are

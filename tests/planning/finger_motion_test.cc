@@ -101,7 +101,7 @@ TEST_F(FingerMotionTest, GoalInCollisionFailsWithAReason) {
 
 TEST_F(FingerMotionTest, OptionsAreValidated) {
   FingerMotionOptions options;
-  options.time_limit = 0;
+  options.max_iterations = 0;
   EXPECT_THROW(options.Validate("x"), InputError);
   options = {};
   options.resolution = -1;
