@@ -2,6 +2,7 @@
 # The dexplan command-line tool. The CLI logic is a library so tests can run it in-process.
 dexplan_add_library(cli
   SOURCES
+    bench_command.cc
     cli.cc
     signals.cc
     inspect_command.cc

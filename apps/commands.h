@@ -19,4 +19,8 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 /// Registers `dexplan validate` on `app`.
 void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 
+/// Registers `dexplan bench` (and `dexplan bench merge`) on `app`; the final summary line goes
+/// to `out`, progress to `err`.
+void AddBenchCommand(CLI::App* app, std::ostream& out, std::ostream& err);
+
 }  // namespace dexplan::cli

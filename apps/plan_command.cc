@@ -14,6 +14,7 @@
 #include "planning/classic_planner.h"
 #include "planning/dmp_planner.h"
 #include "planning/plan.h"
+#include "planning/planner_options_io.h"
 
 namespace dexplan::cli {
 namespace {
@@ -24,6 +25,7 @@ struct PlanArgs {
   double time_limit = 60.0;
   std::string out;
   std::string planner = "dmp";
+  std::string options;
   bool quiet = false;
 };
 
@@ -45,12 +47,17 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                   "regrasp local planner)")
       ->check(CLI::IsMember({"dmp", "classic"}))
       ->capture_default_str();
+  cmd->add_option("--options", args->options,
+                  "Planner options YAML (DmpPlannerOptions fields, docs/bench-format.md); "
+                  "absent keys keep their defaults");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args, &out, &err] {
     if (!(args->time_limit > 0.0) || !std::isfinite(args->time_limit)) {
       throw InputError(fmt::format("--time-limit: expected a positive number of seconds, got {}",
                                    args->time_limit));
     }
+    const DmpPlannerOptions options =
+        args->options.empty() ? DmpPlannerOptions{} : LoadDmpPlannerOptions(args->options);
     const Problem problem = LoadProblem(args->problem);
     Termination termination;
     termination.time_limit = args->time_limit;
@@ -62,8 +69,8 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     }
     const PlanResult result =
         args->planner == "classic"
-            ? ClassicPlanner(problem, DmpPlannerOptions{}, args->seed).Solve(termination)
-            : DmpPlanner(problem, DmpPlannerOptions{}, args->seed).Solve(termination);
+            ? ClassicPlanner(problem, options, args->seed).Solve(termination)
+            : DmpPlanner(problem, options, args->seed).Solve(termination);
     const PlanStatistics& s = result.plan.stats;
     out << fmt::format("status      {}{}\n", ToString(result.status),
                        result.message.empty() ? "" : " (" + result.message + ")");

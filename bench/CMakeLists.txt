@@ -2,9 +2,13 @@
 # Batch experiments from YAML: run lists, seeds, sharding, reports.
 dexplan_add_library(bench
   SOURCES
+    bench_config.cc
+    bench_report.cc
+    bench_runner.cc
     run_list.cc
+    run_record.cc
   PUBLIC_DEPS dexplan::planning
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 
 if(DEXPLAN_BUILD_BENCHMARKS)
   # One binary for every inner-loop benchmark; KDL is a benchmark-only peer for the IK.

@@ -54,13 +54,18 @@ dexplan_add_tests(dexplan_planning_tests
     planning/manipulation_graph_test.cc
     planning/plan_test.cc
     planning/plan_validator_test.cc
+    planning/planner_options_io_test.cc
     planning/planner_status_test.cc
     planning/validity_test.cc
   DEPS dexplan::planning fmt::fmt)
 
 dexplan_add_tests(dexplan_bench_tests
   SOURCES
+    bench/bench_config_test.cc
+    bench/bench_report_test.cc
+    bench/bench_runner_test.cc
     bench/run_list_test.cc
+    bench/run_record_test.cc
   DEPS dexplan::bench)
 
 dexplan_add_tests(dexplan_cli_tests

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench/run_record.h"
+
+namespace dexplan {
+
+/// Statistics of one experiment's runs (the cells of summary.md's tables).
+struct ExperimentSummary {
+  std::string experiment;
+  std::string problem;
+  std::string planner;
+  std::string params;
+  int runs = 0;
+  int solved = 0;
+  int timeouts = 0;
+  int crashes = 0;
+  int other_failures = 0;  ///< graph_limit, invalid_start, ... (not timeout, not crash)
+  /// Resolution time (s) over the solved runs; NaN when none solved.
+  double time_min = 0.0, time_mean = 0.0, time_median = 0.0, time_max = 0.0;
+  /// Mean time over every run, each failed run counted with the time it ran (about its
+  /// limit): a lower bound of the mean time to solve.
+  double time_mean_all = 0.0;
+  /// Generated nodes and regrasps over the solved runs; NaN when none solved.
+  double nodes_min = 0.0, nodes_mean = 0.0, nodes_max = 0.0;
+  double regrasps_min = 0.0, regrasps_mean = 0.0, regrasps_max = 0.0;
+  double time_limit = 0.0;  ///< the largest time limit among the runs (s)
+};
+
+/// One summary per experiment, in experiment-name order.
+std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records);
+
+/// The text of summary.md (docs/bench-format.md): per problem, a table laid out like the
+/// seed paper's Tables I-III (min / mean / max resolution time and generated nodes per
+/// planner) plus success rates and regrasps, a detail table, and the classic / dmp ratio of
+/// mean times where both ran on a problem with the same parameters. Depends only on the
+/// records, so a merged batch gives the same text as a single one.
+std::string SummaryMarkdown(const std::vector<RunRecord>& records);
+
+/// The OMPL benchmark log (the format of ompl::tools::Benchmark::saveResultsToStream, read by
+/// ompl_benchmark_statistics) of one experiment's records, one planner.
+std::string OmplBenchmarkLog(const std::vector<RunRecord>& experiment_records);
+
+/// Writes the report files of a batch into `dir`: summary.md, ompl/EXPERIMENT.log and
+/// plots/ (PROBLEM_times.dat, .gp, .svg: cumulative distribution of the resolution time per
+/// planner; the SVG through gnuplot). `records` must be sorted (SortRecords). Returns
+/// warnings (e.g. gnuplot missing: the SVGs are skipped, the data and scripts kept).
+/// Throws InputError if a file cannot be written.
+std::vector<std::string> WriteReports(const std::filesystem::path& dir,
+                                      const std::vector<RunRecord>& records);
+
+}  // namespace dexplan

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace dexplan {
+
+/// The result of one benchmark run: one row of runs.csv (docs/bench-format.md, "runs.csv").
+struct RunRecord {
+  std::string experiment;
+  std::string problem;
+  std::string planner;
+  int run = 0;
+  std::uint64_t seed = 0;
+  /// A PlannerStatus name (`solved`, `timeout`, `graph_limit`, ...), or `crash` for a run
+  /// whose process died, was killed by a signal other than the time-limit kill, or exited
+  /// with an error. A run killed at its time limit + grace is a `timeout`.
+  std::string status;
+  double time_s = 0.0;  ///< wall-clock planning time (the killed process's lifetime if killed)
+  /// False when the run's process reported no statistics (crash, killed); the statistics
+  /// columns are then empty.
+  bool has_stats = false;
+  int nodes = 0;
+  int edges = 0;
+  int components = 0;
+  int regrasps = 0;
+  int regrasps_before_min = 0;
+  std::int64_t ik_solves = 0;
+  std::int64_t fc_tests = 0;
+  std::int64_t collision_checks = 0;
+  double path_length = 0.0;
+  // Beyond the columns:
+  std::string params;           ///< parameter set
+  int samples = 0;              ///< explore() samples tried
+  double time_graph_s = 0.0;    ///< graph construction (the seed's "resolution time" is this
+  double time_search_s = 0.0;   ///< ... plus the search)
+  double time_limit_s = 0.0;
+  double memory_limit_mb = 0.0;  ///< MiB, 0: none
+  double max_rss_mb = 0.0;       ///< peak resident memory of the run's process (MiB)
+  std::string host;
+  std::string start_time;        ///< UTC, ISO 8601
+  std::string message;           ///< why it failed, when it failed
+
+  bool solved() const { return status == "solved"; }
+};
+
+/// The runs.csv header line's columns, in order.
+const std::vector<std::string>& RunCsvColumns();
+/// The header line (with newline).
+std::string RunCsvHeader();
+/// One CSV line (RFC 4180 quoting where needed, with newline). Numbers in the shortest
+/// form that reads back exactly.
+std::string ToCsvRow(const RunRecord& record);
+/// Reads a runs.csv file (its header must be RunCsvHeader()'s). Throws InputError naming the
+/// file and line for a malformed row.
+std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file);
+/// Writes a complete runs.csv (header + rows) atomically: to a temporary file, fsync, rename.
+void WriteRunsCsv(const std::filesystem::path& file, const std::vector<RunRecord>& records);
+
+/// Appends rows to an existing runs.csv, each one written and fsync'ed before Append()
+/// returns, so a batch that is killed loses no finished run.
+class RunsCsvAppender {
+ public:
+  /// Throws InputError if the file cannot be opened for appending.
+  explicit RunsCsvAppender(const std::filesystem::path& file);
+  ~RunsCsvAppender();
+  RunsCsvAppender(const RunsCsvAppender&) = delete;
+  RunsCsvAppender& operator=(const RunsCsvAppender&) = delete;
+
+  /// Throws InputError if the row cannot be written.
+  void Append(const RunRecord& record);
+
+ private:
+  std::filesystem::path file_;
+  int fd_ = -1;
+};
+
+/// One JSON line (the record a run's process sends to the batch process).
+std::string ToJsonLine(const RunRecord& record);
+/// Reads ToJsonLine()'s output. Throws InputError if it is not such a record.
+RunRecord FromJsonLine(const std::string& line);
+
+/// Sorts by experiment name, then run.
+void SortRecords(std::vector<RunRecord>* records);
+
+}  // namespace dexplan

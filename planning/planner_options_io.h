@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <filesystem>
+
+#include "core/config_node.h"
+#include "planning/dmp_planner.h"
+
+namespace dexplan {
+
+/// Reads planner options from a YAML mapping (docs/bench-format.md, "Planner options"): every
+/// key is a field of DmpPlannerOptions or of one of its nested option structs, spelled as the
+/// C++ field (`alpha_start`, `validity: {contact: {mu: 0.5}}`, `local: {finger_motion:
+/// {max_iterations: 500}}`, ...); enums by their lower-case names (`decomposition: dichotomic`).
+/// Keys that are absent keep their value in `base` (by default the documented defaults).
+/// An empty mapping `{}` or a null value gives `base` unchanged.
+///
+/// Throws InputError naming the file, line and key for an unknown key or a value of the
+/// wrong type, and the result's Validate() error for out-of-range values.
+DmpPlannerOptions ReadDmpPlannerOptions(const ConfigNode& node,
+                                        const DmpPlannerOptions& base = {});
+
+/// ReadDmpPlannerOptions() of a YAML file's root. Throws InputError if the file cannot be
+/// read or its content is invalid.
+DmpPlannerOptions LoadDmpPlannerOptions(const std::filesystem::path& file,
+                                        const DmpPlannerOptions& base = {});
+
+}  // namespace dexplan

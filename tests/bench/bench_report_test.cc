@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "bench/bench_report.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace dexplan {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+RunRecord Run(const std::string& planner, int run, const std::string& status, double time,
+              int nodes, int regrasps) {
+  RunRecord r;
+  r.experiment = "sphere." + planner;
+  r.problem = "sphere";
+  r.planner = planner;
+  r.params = "default";
+  r.run = run;
+  r.seed = 100 + run;
+  r.status = status;
+  r.time_s = time;
+  r.has_stats = status != "crash";
+  r.nodes = nodes;
+  r.regrasps = regrasps;
+  r.time_limit_s = 60;
+  r.memory_limit_mb = 4096;
+  r.host = "h";
+  r.start_time = "2026-12-13T21:00:0" + std::to_string(run) + "Z";
+  return r;
+}
+
+std::vector<RunRecord> Records() {
+  return {Run("classic", 0, "solved", 20, 300, 5), Run("classic", 1, "timeout", 60, 900, 0),
+          Run("dmp", 0, "solved", 1, 10, 8),       Run("dmp", 1, "solved", 3, 30, 12),
+          Run("dmp", 2, "crash", 0.5, 0, 0),       Run("dmp", 3, "graph_limit", 9, 5000, 0)};
+}
+
+TEST(BenchReportTest, StatisticsAreOverSolvedRunsAndFailuresAreCounted) {
+  const auto summaries = Summarise(Records());
+  ASSERT_EQ(summaries.size(), 2u);
+  const ExperimentSummary& classic = summaries[0];
+  EXPECT_EQ(classic.experiment, "sphere.classic");
+  EXPECT_EQ(classic.runs, 2);
+  EXPECT_EQ(classic.solved, 1);
+  EXPECT_EQ(classic.timeouts, 1);
+  EXPECT_DOUBLE_EQ(classic.time_mean, 20.0);
+  EXPECT_DOUBLE_EQ(classic.time_mean_all, 40.0);
+  const ExperimentSummary& dmp = summaries[1];
+  EXPECT_EQ(dmp.runs, 4);
+  EXPECT_EQ(dmp.solved, 2);
+  EXPECT_EQ(dmp.crashes, 1);
+  EXPECT_EQ(dmp.other_failures, 1);
+  EXPECT_DOUBLE_EQ(dmp.time_min, 1.0);
+  EXPECT_DOUBLE_EQ(dmp.time_mean, 2.0);
+  EXPECT_DOUBLE_EQ(dmp.time_median, 2.0);
+  EXPECT_DOUBLE_EQ(dmp.time_max, 3.0);
+  EXPECT_DOUBLE_EQ(dmp.time_mean_all, (1.0 + 3.0 + 0.5 + 9.0) / 4.0);
+  EXPECT_DOUBLE_EQ(dmp.nodes_mean, 20.0);
+  EXPECT_DOUBLE_EQ(dmp.nodes_max, 30.0);
+  EXPECT_DOUBLE_EQ(dmp.regrasps_mean, 10.0);
+  EXPECT_DOUBLE_EQ(dmp.time_limit, 60.0);
+}
+
+TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
+  const std::string md = SummaryMarkdown(Records());
+  EXPECT_THAT(md, HasSubstr("## Table 1: sphere"));
+  EXPECT_THAT(md, HasSubstr("| method | classic | | | dmp | | |"));
+  EXPECT_THAT(md, HasSubstr("| resolution time (s) | 20.0 | 20.0 | 20.0 | 1.00 | 2.00 | 3.00 |"));
+  EXPECT_THAT(md, HasSubstr("| generated nodes | 300 | 300 | 300 | 10 | 20 | 30 |"));
+  EXPECT_THAT(md, HasSubstr("| solved | 1/2 | 50 % | | 2/4 | 50 % | |"));
+  EXPECT_THAT(md, HasSubstr("classic / dmp mean time (default): 10.0x over solved runs"));
+  EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | 0 | 1 | 1 |"));
+}
+
+TEST(BenchReportTest, OmplLogHasOneValueLinePerRunWithEveryProperty) {
+  std::vector<RunRecord> dmp;
+  for (const RunRecord& r : Records()) {
+    if (r.planner == "dmp") dmp.push_back(r);
+  }
+  const std::string log = OmplBenchmarkLog(dmp);
+  std::istringstream in(log);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  EXPECT_EQ(lines[1], "Experiment sphere.dmp");
+  EXPECT_EQ(lines[2], "Running on h");
+  EXPECT_EQ(lines[3], "Starting at 2026-12-13T21:00:00Z");
+  int properties = -1;
+  std::size_t runs_line = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].find(" properties for each run") != std::string::npos) {
+      properties = std::stoi(lines[i]);
+    }
+    if (lines[i] == "4 runs") runs_line = i;
+  }
+  ASSERT_GT(properties, 0);
+  ASSERT_GT(runs_line, 0u);
+  for (std::size_t i = runs_line + 1; i <= runs_line + 4; ++i) {
+    int separators = 0;
+    for (std::size_t p = lines[i].find("; "); p != std::string::npos;
+         p = lines[i].find("; ", p + 1)) {
+      ++separators;
+    }
+    EXPECT_EQ(separators, properties) << lines[i];
+  }
+  EXPECT_EQ(lines[runs_line + 5], ".");
+  EXPECT_THAT(log, HasSubstr("status|solved|timeout|"));
+  EXPECT_THAT(log, HasSubstr("60 seconds per run\n4096 MB per run\n4 runs per planner\n"));
+}
+
+TEST(BenchReportTest, WritesTheReportFiles) {
+  const fs::path dir = fs::temp_directory_path() / "dexplan_bench_report_test";
+  fs::remove_all(dir);
+  const auto warnings = WriteReports(dir, Records());
+  EXPECT_TRUE(fs::exists(dir / "summary.md"));
+  EXPECT_TRUE(fs::exists(dir / "ompl" / "sphere.dmp.log"));
+  EXPECT_TRUE(fs::exists(dir / "ompl" / "sphere.classic.log"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.dat"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.gp"));
+  if (warnings.empty()) {
+    EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.svg"));
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dexplan

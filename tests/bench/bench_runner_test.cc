@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "bench/bench_runner.h"
+
+#include <atomic>
+#include <filesystem>
+#include <set>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "core/random.h"
+
+namespace dexplan {
+namespace {
+
+class BenchRunnerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    problem_ = new Problem(LoadProblem(std::filesystem::path(DEXPLAN_SOURCE_DIR) /
+                                       "configs/problems/sphere_reorientation.yaml"));
+  }
+  static void TearDownTestSuite() { delete problem_; }
+
+  static BenchExperiment Experiment() {
+    BenchExperiment e;
+    e.name = "sphere.dmp";
+    e.problem = "sphere";
+    e.planner = "dmp";
+    e.params = "default";
+    e.time_limit = 20.0;
+    e.kill_grace = 5.0;
+    return e;
+  }
+
+  static std::vector<BenchTask> Tasks(const BenchExperiment& e, int n) {
+    std::vector<BenchTask> tasks;
+    for (const RunSpec& spec : MakeRuns(e.name, n, 11)) tasks.push_back({spec, &e, problem_});
+    return tasks;
+  }
+
+  static Problem* problem_;
+};
+
+Problem* BenchRunnerTest::problem_ = nullptr;
+
+TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
+  const BenchExperiment e = Experiment();
+  const auto tasks = Tasks(e, 3);
+  std::vector<RunRecord> records;
+  BatchOptions options;
+  options.jobs = 2;
+  options.on_record = [&](const RunRecord& r) { records.push_back(r); };
+  const BatchOutcome outcome = RunBatch(tasks, options);
+  EXPECT_EQ(outcome.finished, 3);
+  EXPECT_FALSE(outcome.stopped);
+  ASSERT_EQ(records.size(), 3u);
+  std::set<int> runs;
+  for (const RunRecord& r : records) {
+    runs.insert(r.run);
+    EXPECT_EQ(r.seed, DeriveSeed(11, r.run));
+    EXPECT_EQ(r.experiment, "sphere.dmp");
+    EXPECT_EQ(r.planner, "dmp");
+    EXPECT_NE(r.status, "crash") << r.message;
+    EXPECT_TRUE(r.has_stats);
+    EXPECT_GE(r.nodes, 2);
+    EXPECT_GT(r.max_rss_mb, 0.0);
+    EXPECT_EQ(r.time_limit_s, 20.0);
+  }
+  EXPECT_EQ(runs, (std::set<int>{0, 1, 2}));
+}
+
+TEST_F(BenchRunnerTest, SameSeedGivesTheSameRunInAnotherProcess) {
+  const BenchExperiment e = Experiment();
+  const auto tasks = Tasks(e, 1);
+  std::vector<RunRecord> records;
+  BatchOptions options;
+  options.on_record = [&](const RunRecord& r) { records.push_back(r); };
+  RunBatch(tasks, options);
+  RunBatch(tasks, options);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].status, records[1].status);
+  EXPECT_EQ(records[0].nodes, records[1].nodes);
+  EXPECT_EQ(records[0].edges, records[1].edges);
+  EXPECT_EQ(records[0].regrasps, records[1].regrasps);
+  EXPECT_EQ(records[0].ik_solves, records[1].ik_solves);
+  EXPECT_EQ(records[0].path_length, records[1].path_length);
+}
+
+TEST_F(BenchRunnerTest, ARunOverItsMemoryLimitIsACrashAndTheBatchGoesOn) {
+  BenchExperiment starved = Experiment();
+  starved.memory_limit = 1.0;  // MiB of address space: nothing fits
+  const BenchExperiment fine = Experiment();
+  std::vector<BenchTask> tasks = Tasks(starved, 1);
+  const auto more = Tasks(fine, 1);
+  tasks.insert(tasks.end(), more.begin(), more.end());
+  std::vector<RunRecord> records;
+  BatchOptions options;
+  options.on_record = [&](const RunRecord& r) { records.push_back(r); };
+  RunBatch(tasks, options);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].status, "crash");
+  EXPECT_FALSE(records[0].message.empty());
+  EXPECT_NE(records[1].status, "crash") << records[1].message;
+}
+
+// Whether the planner stops itself at its limit or the batch kills it at limit + grace (here
+// both 1 ms, so either may come first), the run is a timeout, not a crash.
+TEST_F(BenchRunnerTest, ARunOverItsTimeLimitIsATimeout) {
+  BenchExperiment e = Experiment();
+  e.time_limit = 1e-3;
+  e.kill_grace = 0.0;
+  e.options.max_nodes = 1000000;
+  std::vector<RunRecord> records;
+  BatchOptions options;
+  options.on_record = [&](const RunRecord& r) { records.push_back(r); };
+  RunBatch(Tasks(e, 1), options);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].status, "timeout") << records[0].message;
+}
+
+TEST_F(BenchRunnerTest, AStopRequestLaunchesNothingMore) {
+  const BenchExperiment e = Experiment();
+  std::atomic<bool> stop{true};
+  int recorded = 0;
+  BatchOptions options;
+  options.stop = &stop;
+  options.on_record = [&](const RunRecord&) { ++recorded; };
+  const BatchOutcome outcome = RunBatch(Tasks(e, 3), options);
+  EXPECT_TRUE(outcome.stopped);
+  EXPECT_EQ(outcome.finished, 0);
+  EXPECT_EQ(recorded, 0);
+}
+
+TEST_F(BenchRunnerTest, ZeroJobsIsAnInputError) {
+  BatchOptions options;
+  options.jobs = 0;
+  EXPECT_THROW(RunBatch({}, options), InputError);
+}
+
+}  // namespace
+}  // namespace dexplan
