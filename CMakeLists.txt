@@ -26,6 +26,7 @@ add_subdirectory(solvers)
 add_subdirectory(grasp)
 add_subdirectory(planning)
 add_subdirectory(bench)
+add_subdirectory(viewer)
 add_subdirectory(apps)
 add_subdirectory(examples)
 

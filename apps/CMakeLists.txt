@@ -9,8 +9,9 @@ dexplan_add_library(cli
     plan_command.cc
     quality_command.cc
     validate_command.cc
+    view_command.cc
   PUBLIC_DEPS dexplan::bench
-  PRIVATE_DEPS CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS dexplan::viewer CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(dexplan main.cc)
 target_link_libraries(dexplan PRIVATE dexplan::cli dexplan_compile_options)

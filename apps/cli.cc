@@ -24,6 +24,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   AddQualityCommand(&app, out, err);
   AddPlanCommand(&app, out, err);
   AddValidateCommand(&app, out, err);
+  AddViewCommand(&app, out, err);
   AddBenchCommand(&app, out, err);
 
   try {

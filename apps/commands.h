@@ -19,6 +19,9 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 /// Registers `dexplan validate` on `app`.
 void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 
+/// Registers `dexplan view` (the plan viewer's HTML page) on `app`.
+void AddViewCommand(CLI::App* app, std::ostream& out, std::ostream& err);
+
 /// Registers `dexplan bench` (and `dexplan bench merge`) on `app`; the final summary line goes
 /// to `out`, progress to `err`.
 void AddBenchCommand(CLI::App* app, std::ostream& out, std::ostream& err);

@@ -14,6 +14,7 @@
 #include "planning/classic_planner.h"
 #include "planning/dmp_planner.h"
 #include "planning/plan.h"
+#include "viewer/plan_viewer.h"
 #include "planning/planner_options_io.h"
 
 namespace dexplan::cli {
@@ -24,6 +25,7 @@ struct PlanArgs {
   std::uint64_t seed = 1;
   double time_limit = 60.0;
   std::string out;
+  std::string html;
   std::string planner = "dmp";
   std::string options;
   bool quiet = false;
@@ -50,6 +52,8 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("--options", args->options,
                   "Planner options YAML (DmpPlannerOptions fields, docs/bench-format.md); "
                   "absent keys keep their defaults");
+  cmd->add_option("--html", args->html,
+                  "Also write the plan viewer here: one self-contained HTML page (docs/viewer.md)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args, &out, &err] {
     if (!(args->time_limit > 0.0) || !std::isfinite(args->time_limit)) {
@@ -92,6 +96,10 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     if (!args->out.empty()) {
       SavePlan(result.plan, problem.hand, args->out);
       out << fmt::format("written     {}\n", args->out);
+    }
+    if (!args->html.empty()) {
+      WritePlanHtml(problem, result.plan, ViewerOptions{}, args->html);
+      out << fmt::format("written     {}\n", args->html);
     }
   });
 }

@@ -40,6 +40,8 @@ else
   exit 1
 fi
 
+bash "$(dirname "${BASH_SOURCE[0]}")/setup_web.sh"  # npm: three.js (viewer), playwright-core (its test)
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

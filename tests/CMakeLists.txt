@@ -76,6 +76,13 @@ dexplan_add_tests(dexplan_cli_tests
     apps/validate_command_test.cc
   DEPS dexplan::cli nlohmann_json::nlohmann_json)
 
+# The plan viewer: scene, JSON, HTML, and `dexplan view` in-process.
+dexplan_add_tests(dexplan_viewer_tests
+  SOURCES
+    viewer/plan_viewer_test.cc
+    viewer/view_command_test.cc
+  DEPS dexplan::viewer dexplan::cli nlohmann_json::nlohmann_json)
+
 # The real executable, end to end.
 add_test(NAME dexplan_version COMMAND dexplan --version)
 set_tests_properties(dexplan_version PROPERTIES PASS_REGULAR_EXPRESSION "dexplan ${PROJECT_VERSION}")
@@ -106,3 +113,22 @@ add_test(NAME install_and_find_package
 # The script fails on the first failed step; its last line says it got to the end.
 set_tests_properties(install_and_find_package PROPERTIES
                      PASS_REGULAR_EXPRESSION "install_test: passed" TIMEOUT 300)
+# The plan viewer in a real browser (label `browser`): `dexplan plan --html` writes the sphere
+# plan's page, then headless Debian chromium (playwright-core, third_party/web) opens it from
+# file:// with the network blocked; screenshots go to viewer_screenshots/ in the build dir.
+add_test(NAME viewer_sphere_page
+         COMMAND dexplan plan ${PROJECT_SOURCE_DIR}/configs/problems/sphere_reorientation.yaml
+                 --seed 1 --quiet --out ${PROJECT_BINARY_DIR}/viewer_sphere_plan.json
+                 --html ${PROJECT_BINARY_DIR}/viewer_sphere_plan.html)
+set_tests_properties(viewer_sphere_page PROPERTIES FIXTURES_SETUP viewer_sphere_page
+                     LABELS browser TIMEOUT 120)
+find_program(DEXPLAN_NODE node)
+if(NOT DEXPLAN_NODE)
+  message(FATAL_ERROR "The viewer's browser test needs node (Node.js 20); run scripts/setup.sh")
+endif()
+add_test(NAME viewer_browser_sphere
+         COMMAND ${DEXPLAN_NODE} ${PROJECT_SOURCE_DIR}/tests/viewer/browser_test.js
+                 ${PROJECT_BINARY_DIR}/viewer_sphere_plan.html
+                 ${PROJECT_BINARY_DIR}/viewer_screenshots)
+set_tests_properties(viewer_browser_sphere PROPERTIES FIXTURES_REQUIRED viewer_sphere_page
+                     LABELS browser TIMEOUT 180 PASS_REGULAR_EXPRESSION "browser_test: passed")
