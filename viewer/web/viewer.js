@@ -138,18 +138,24 @@ const linkGroups = data.fingers.map((finger, f) => {
 
 // ---------------------------------------------------------------- contacts and friction cones
 // A cone with its apex at the contact opening outward along the outward normal, half-angle
-// atan(mu): the forces a fingertip may push with point into the object inside it.
-const coneHeight = 0.15 * objectSize;
+// atan(mu): the forces a fingertip may push with point into the object inside it. Cones and
+// contact dots are drawn over everything else (no depth test): the fingertip that makes a
+// contact would hide both.
+const coneHeight = 0.22 * objectSize;
 const coneGeometry = new THREE.ConeGeometry(coneHeight * Math.tan(data.friction_half_angle),
                                             coneHeight, 32, 1, true);
 coneGeometry.translate(0, -coneHeight / 2, 0);  // apex at the origin, opening towards -y
 const contactMarkers = data.fingers.map((finger, f) => {
   const color = fingerColors[f % fingerColors.length];
   const group = new THREE.Group();
-  group.add(new THREE.Mesh(new THREE.SphereGeometry(0.004, 16, 8),
-                           new THREE.MeshBasicMaterial({ color })));
-  const cone = new THREE.Mesh(coneGeometry, new THREE.MeshStandardMaterial({
-    color, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+  const dot = new THREE.Mesh(new THREE.SphereGeometry(0.003, 16, 8),
+                             new THREE.MeshBasicMaterial({ color: 0x111111, depthTest: false }));
+  dot.renderOrder = 4;
+  group.add(dot);
+  const cone = new THREE.Mesh(coneGeometry, new THREE.MeshBasicMaterial({
+    color, transparent: true, opacity: 0.3, side: THREE.DoubleSide, depthWrite: false,
+    depthTest: false }));
+  cone.renderOrder = 3;
   cone.name = 'cone';
   group.add(cone);
   group.visible = false;
@@ -195,7 +201,7 @@ const stepItems = data.steps.map((step, s) => {
   item.className = step.type;
   const kind = document.createElement('span');
   kind.className = 'kind';
-  kind.textContent = step.type === 'regrasp' ? `regrasp ${step.finger}` : 'transfer';
+  kind.textContent = step.type === 'regrasp' ? `regrasp ${step.finger} ` : 'transfer ';
   const eps = document.createElement('span');
   eps.className = 'eps';
   eps.textContent = step.eps_l1 === null ? '' : `ε ${step.eps_l1.toFixed(4)}`;
