@@ -129,7 +129,8 @@ async function main() {
 
     // Frame 0: canvas not blank, step 0 highlighted.
     const canvas = page.locator('#canvas');
-    await page.waitForTimeout(200);
+    await page.waitForFunction(() => window.dexplanViewer.renderedFrame() === 0, null,
+                               { timeout: 30000 });
     const first = await canvas.screenshot({ path: path.join(outDir, 'viewer_frame_first.png') });
     const firstStats = await pixelStats(page, first);
     console.log(`frame 0: grey variance ${firstStats.variance.toFixed(1)}, ` +
@@ -145,7 +146,8 @@ async function main() {
     // Move the slider like a user: focus it and press End (to the last frame).
     await page.locator('#slider').focus();
     await page.keyboard.press('End');
-    await page.waitForTimeout(200);
+    await page.waitForFunction((n) => window.dexplanViewer.renderedFrame() === n - 1, frameCount,
+                               { timeout: 30000 });
     const lastFrame = await viewer.evaluate((v) => v.frame());
     assert.equal(lastFrame, frameCount - 1, 'End on the slider did not go to the last frame');
     const poseLast = await viewer.evaluate((v) => v.objectPose());
@@ -167,7 +169,8 @@ async function main() {
       slider.value = String(value);
       slider.dispatchEvent(new Event('input', { bubbles: true }));
     }, middle);
-    await page.waitForTimeout(100);
+    await page.waitForFunction((n) => window.dexplanViewer.renderedFrame() === n, middle,
+                               { timeout: 30000 });
     assert.equal(await viewer.evaluate((v) => v.frame()), middle);
     const middleStep = await viewer.evaluate((v) => v.currentStep());
     assert.equal(await viewer.evaluate((v) => v.highlightedStep()), middleStep);
@@ -178,7 +181,6 @@ async function main() {
     // Clicking a step in the list jumps there.
     const target = stepCount - 1 > middleStep ? stepCount - 1 : 0;
     await page.locator('#steps li').nth(target).click();
-    await page.waitForTimeout(100);
     assert.equal(await viewer.evaluate((v) => v.highlightedStep()), target);
 
     // The cone toggle.
@@ -190,10 +192,9 @@ async function main() {
 
     // Play runs the frames forward.
     await viewer.evaluate((v) => { v.setFrame(0); v.play(); });
-    await page.waitForTimeout(700);
-    const played = await viewer.evaluate((v) => v.frame());
+    assert.ok(await viewer.evaluate((v) => v.playing()), 'Play did not start playing');
+    await page.waitForFunction(() => window.dexplanViewer.frame() > 0, null, { timeout: 30000 });
     await viewer.evaluate((v) => v.pause());
-    assert.ok(played > 0, 'play did not advance the frames');
 
     await viewer.evaluate((v) => v.setFrame(Math.floor(v.frameCount() * 0.4)));
     await page.waitForTimeout(200);

@@ -353,16 +353,19 @@ function tick(now) {
     const i = frameAtTime(playTime);
     if (i !== currentFrame) showFrame(i);
   }
-  if (needsRender) {
-    renderer.render(world, camera);
-    needsRender = false;
-  }
+  if (needsRender) render();
   requestAnimationFrame(tick);
 }
 
+let renderedFrame = -1;
+function render() {
+  renderer.render(world, camera);
+  renderedFrame = currentFrame;
+  needsRender = false;
+}
+
 showFrame(0);
-renderer.render(world, camera);
-needsRender = false;
+render();
 requestAnimationFrame(tick);
 
 // For tests and the console: the state of the page, read back from what is drawn.
@@ -371,7 +374,9 @@ window.dexplanViewer = {
   revision: THREE.REVISION,
   frameCount: () => numFrames,
   frame: () => currentFrame,
-  setFrame: (i) => { playTime = frames[Math.round(i)].t; showFrame(i); renderer.render(world, camera); },
+  setFrame: (i) => { playTime = frames[Math.round(i)].t; showFrame(i); render(); },
+  /// the frame last drawn on the canvas (drawing follows showing at the next animation frame)
+  renderedFrame: () => (needsRender ? -1 : renderedFrame),
   /// the drawn object pose [x, y, z, qx, qy, qz, qw]
   objectPose: () => [...objectGroup.position.toArray(), ...objectGroup.quaternion.toArray()],
   currentStep: () => currentStep,
