@@ -132,3 +132,10 @@ add_test(NAME viewer_browser_sphere
                  ${PROJECT_BINARY_DIR}/viewer_screenshots)
 set_tests_properties(viewer_browser_sphere PROPERTIES FIXTURES_REQUIRED viewer_sphere_page
                      LABELS browser TIMEOUT 180 PASS_REGULAR_EXPRESSION "browser_test: passed")
+# `dexplan view` on a plan file that does not exist: exactly exit code 2, naming the file.
+add_test(NAME dexplan_view_missing_plan_exit_code
+         COMMAND sh -c "out=$(\"$0\" view \"$1\" --problem \"$2\" -o \"$3\" 2>&1); code=$?; \
+                        echo \"$out\"; test $code -eq 2 && echo \"$out\" | grep -q -F \"$1\""
+                 $<TARGET_FILE:dexplan> ${PROJECT_SOURCE_DIR}/tests/data/missing_plan.json
+                 ${PROJECT_SOURCE_DIR}/configs/problems/sphere_reorientation.yaml
+                 ${PROJECT_BINARY_DIR}/missing_plan.html)
