@@ -215,17 +215,17 @@ const plot = document.getElementById('plot');
 const plotContext = plot.getContext('2d');
 const epsValues = data.steps.map((s) => s.eps_l1).filter((e) => e !== null);
 const epsMax = Math.max(1e-9, ...epsValues);
-function drawPlot(time) {
-  const ratio = window.devicePixelRatio || 1;
-  const width = plot.clientWidth || plot.width, height = plot.clientHeight || plot.height;
-  if (plot.width !== Math.round(width * ratio)) {
-    plot.width = Math.round(width * ratio);
-    plot.height = Math.round(height * ratio);
-  }
-  const g = plotContext;
+// The bars are drawn once into an offscreen canvas (a plan may have thousands of steps);
+// each frame copies it and adds the cursor.
+const plotLayout = { left: 44, right: 6, top: 8, bottom: 16 };
+let plotBackground = null;
+function drawPlotBackground(width, height, ratio) {
+  const background = document.createElement('canvas');
+  background.width = Math.round(width * ratio);
+  background.height = Math.round(height * ratio);
+  const g = background.getContext('2d');
   g.setTransform(ratio, 0, 0, ratio, 0, 0);
-  g.clearRect(0, 0, width, height);
-  const left = 44, right = 6, top = 8, bottom = 16;
+  const { left, right, top, bottom } = plotLayout;
   const x = (t) => left + (width - left - right) * (data.duration > 0 ? t / data.duration : 0);
   const y = (e) => height - bottom - (height - top - bottom) * (e / epsMax);
   g.strokeStyle = '#d0d5dd';
@@ -242,20 +242,47 @@ function drawPlot(time) {
   g.fillText('0 s', left, height - 3);
   g.textAlign = 'right';
   g.fillText(`${data.duration.toFixed(1)} s`, width - right, height - 3);
-  data.steps.forEach((step, s) => {
-    if (step.eps_l1 === null) return;
-    g.fillStyle = step.type === 'regrasp' ? 'rgba(179, 84, 30, 0.35)' : 'rgba(47, 111, 219, 0.35)';
+  for (const step of data.steps) {
+    if (step.eps_l1 === null) continue;
     const x0 = x(step.time_begin), x1 = Math.max(x(step.time_end), x0 + 1);
+    g.fillStyle = step.type === 'regrasp' ? 'rgba(179, 84, 30, 0.35)' : 'rgba(47, 111, 219, 0.35)';
     g.fillRect(x0, y(step.eps_l1), x1 - x0, height - bottom - y(step.eps_l1));
-    g.strokeStyle = s === currentStep ? '#1d2330' : '#2f6fdb';
+    g.strokeStyle = '#2f6fdb';
     g.beginPath();
     g.moveTo(x0, y(step.eps_l1)); g.lineTo(x1, y(step.eps_l1));
     g.stroke();
-  });
+  }
+  return background;
+}
+
+// The plot's size is read when it changes, never while drawing a frame: reading it after the
+// step list and time line changed would force a layout of the whole panel on every frame.
+let plotSize = { width: plot.width, height: plot.height };
+new ResizeObserver(() => {
+  plotSize = { width: plot.clientWidth || plot.width, height: plot.clientHeight || plot.height };
+  if (currentFrame >= 0) drawPlot(frames[currentFrame].t);
+}).observe(plot);
+
+function drawPlot(time) {
+  const ratio = window.devicePixelRatio || 1;
+  const { width, height } = plotSize;
+  if (!plotBackground || plotBackground.width !== Math.round(width * ratio) ||
+      plotBackground.height !== Math.round(height * ratio)) {
+    plot.width = Math.round(width * ratio);
+    plot.height = Math.round(height * ratio);
+    plotBackground = drawPlotBackground(width, height, ratio);
+  }
+  const g = plotContext;
+  g.setTransform(1, 0, 0, 1, 0, 0);
+  g.clearRect(0, 0, plot.width, plot.height);
+  g.drawImage(plotBackground, 0, 0);
+  g.setTransform(ratio, 0, 0, ratio, 0, 0);
+  const { left, right, top, bottom } = plotLayout;
+  const x = left + (width - left - right) * (data.duration > 0 ? time / data.duration : 0);
   g.strokeStyle = '#d9480f';
   g.lineWidth = 1.5;
   g.beginPath();
-  g.moveTo(x(time), top); g.lineTo(x(time), height - bottom);
+  g.moveTo(x, top); g.lineTo(x, height - bottom);
   g.stroke();
 }
 
@@ -298,7 +325,7 @@ function showFrame(i) {
     if (currentStep >= 0) stepItems[currentStep].classList.remove('current');
     currentStep = frame.step;
     stepItems[currentStep].classList.add('current');
-    stepItems[currentStep].scrollIntoView({ block: 'nearest' });
+    scheduleStepScroll();
   }
   const step = data.steps[frame.step];
   timeLabel.textContent = `t ${frame.t.toFixed(2)} / ${data.duration.toFixed(2)} s · frame ` +
@@ -306,6 +333,18 @@ function showFrame(i) {
     `(${step.type}${step.finger ? ' ' + step.finger : ''})`;
   drawPlot(frame.t);
   needsRender = true;
+}
+
+// Scrolling the highlighted step into view lays out the list, which costs ~15 ms for
+// thousands of steps: at most five times a second, after the step changed.
+let stepScrollPending = false;
+function scheduleStepScroll() {
+  if (stepScrollPending) return;
+  stepScrollPending = true;
+  setTimeout(() => {
+    stepScrollPending = false;
+    if (currentStep >= 0) stepItems[currentStep].scrollIntoView({ block: 'nearest' });
+  }, 200);
 }
 
 function seekTime(t, step) {
