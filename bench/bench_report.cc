@@ -167,13 +167,12 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
       "counts as a failure in the success rate and is left out of those statistics; "
       "\"mean, all runs\" counts every failed run with the time it ran (about its time "
       "limit), which is a lower bound of the mean time to solve.\n";
-  int table = 0;
   for (const std::string& problem : Problems(summaries)) {
     std::vector<const ExperimentSummary*> cols;
     for (const ExperimentSummary& s : summaries) {
       if (s.problem == problem) cols.push_back(&s);
     }
-    md += fmt::format("\n## Table {}: {}\n\n", ++table, problem);
+    md += fmt::format("\n## Problem: {}\n\n", problem);
     std::string head = "| method |", rule = "| :--- |", sub = "| |";
     for (const ExperimentSummary* s : cols) {
       head += fmt::format(" {} | | |", MethodLabel(*s));

@@ -6,6 +6,8 @@
 # Each run's output, plan and validation report stay in OUT_DIR (seed.log, seed.json,
 # seed.val); OUT_DIR/runs.tsv has one row per run: seed, status, time_s, nodes, regrasps,
 # validation (passed / failed / -).
+# Batch benchmarks (several planners and tasks, limits per run, tables, OMPL logs, plots)
+# are `dexplan bench` (docs/bench-format.md); this script stays for plan validation per seed.
 set -euo pipefail
 dexplan=$1
 problem=$2

@@ -106,6 +106,16 @@ add_test(NAME plan_example_missing_file_exit_code
          COMMAND sh -c "out=$(\"$0\" \"$1\" 2>&1); code=$?; echo \"$out\"; \
                         test $code -eq 2 && echo \"$out\" | grep -q -F \"$1\""
                  $<TARGET_FILE:plan_example> ${PROJECT_SOURCE_DIR}/tests/data/problems/missing.yaml)
+# dexplan bench end to end (tests/bench/*.sh; each script's last line says it got to the end):
+# the smoke benchmark and its outputs (OMPL logs through ompl_benchmark_statistics), two
+# shards through GNU parallel merged = the whole run, SIGINT then --resume.
+foreach(name bench_smoke bench_shard_merge bench_interrupt_resume)
+  add_test(NAME ${name}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/${name}_test.sh
+                   $<TARGET_FILE:dexplan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/${name})
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${name}: passed"
+                                          TIMEOUT 300)
+endforeach()
 # cmake --install, then a separate project builds against the installed package.
 add_test(NAME install_and_find_package
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}

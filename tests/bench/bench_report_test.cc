@@ -71,7 +71,7 @@ TEST(BenchReportTest, StatisticsAreOverSolvedRunsAndFailuresAreCounted) {
 
 TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
   const std::string md = SummaryMarkdown(Records());
-  EXPECT_THAT(md, HasSubstr("## Table 1: sphere"));
+  EXPECT_THAT(md, HasSubstr("## Problem: sphere"));
   EXPECT_THAT(md, HasSubstr("| method | classic | | | dmp | | |"));
   EXPECT_THAT(md, HasSubstr("| resolution time (s) | 20.0 | 20.0 | 20.0 | 1.00 | 2.00 | 3.00 |"));
   EXPECT_THAT(md, HasSubstr("| generated nodes | 300 | 300 | 300 | 10 | 20 | 30 |"));

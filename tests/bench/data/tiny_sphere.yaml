@@ -1,4 +1,4 @@
-# A tiny benchmark for the sharding test (tests/bench/bench_shard_test.sh): the sphere with
+# A tiny benchmark for the sharding test (tests/bench/bench_shard_merge_test.sh): the sphere with
 # the DMP planner, 4 runs, and a limit far above what those runs need, so that every column
 # but the times is the same in every batch.
 name: tiny_sphere
