@@ -105,6 +105,17 @@ struct DmpPlanner::Impl {
   // Node pairs whose edge could not be turned into elementary motions (a GS_n edge that
   // cannot be decomposed, a transfer-regrasp edge that cannot be re-planned backwards).
   std::set<std::pair<int, int>> blocked;
+  // The lazy decomposition of the last A* path, edge by edge from the start, as far as it
+  // got: after path edge k the plan had decomposed_prefix[k].steps_end steps of
+  // decomposed_steps and reached node decomposed_prefix[k].node in configuration .end.
+  struct DecomposedEdge {
+    int edge;
+    int node;
+    std::size_t steps_end;
+    ManipulationConfiguration end;
+  };
+  std::vector<DecomposedEdge> decomposed_prefix;
+  std::vector<PlanStep> decomposed_steps;
   std::uint64_t regrasp_counter = 0;
   int samples = 0;
   double time_sampling = 0.0;
@@ -487,6 +498,46 @@ struct DmpPlanner::Impl {
     return true;
   }
 
+  // A stored sequence run backwards: its motions reversed, in reverse order (a regrasp's
+  // `from` and `to` swapped). Every check of a motion is a check of the configurations it
+  // passes through, so the reverse of a valid sequence is valid.
+  static std::vector<PlanStep> Reversed(const std::vector<PlanStep>& sequence) {
+    std::vector<PlanStep> reversed(sequence.rbegin(), sequence.rend());
+    for (PlanStep& step : reversed) {
+      std::reverse(step.waypoints.begin(), step.waypoints.end());
+      if (step.type == PlanStep::Type::kRegrasp) std::swap(step.from, step.to);
+    }
+    return reversed;
+  }
+
+  // Appends `sequence` (which starts in configuration `from` and ends in `to`) if the plan
+  // is at `from`: the same object pose and contacts, and joints within 1e-7 rad (IK of the
+  // same contacts from other warm starts); the sequence's first step then takes the plan's
+  // joints exactly (continuity). *current becomes `to`.
+  static bool Splice(std::vector<PlanStep> sequence, const ManipulationConfiguration& from,
+                     const ManipulationConfiguration& to, ManipulationConfiguration* current,
+                     std::vector<PlanStep>* steps) {
+    if (sequence.empty() || !SameContacts(*current, from) ||
+        !current->X_WO.isApprox(from.X_WO, 1e-12) ||
+        !SameJoints(Waypoint(*current), sequence.front().waypoints.front(), 1e-7)) {
+      return false;
+    }
+    PlanStep& first = sequence.front();
+    if (first.type == PlanStep::Type::kTransfer) {
+      first.waypoints.front().q = current->q;
+    } else {
+      for (PlanWaypoint& w : first.waypoints) {
+        for (int f = 0; f < current->num_fingers(); ++f) {
+          if (f != first.finger) w.q[f] = current->q[f];
+        }
+      }
+      first.waypoints.front().q[first.finger] = current->q[first.finger];
+    }
+    steps->insert(steps->end(), sequence.begin(), sequence.end());
+    *current = to;
+    return true;
+  }
+
   // StepsOf with the lazy decomposition: the contacts the plan has reached are carried from
   // edge to edge, and relocated to a node's own only where a stored transfer-regrasp
   // sequence starts and at the goal.
@@ -494,41 +545,70 @@ struct DmpPlanner::Impl {
     std::vector<PlanStep> steps;
     ManipulationConfiguration current = graph.node(0);
     int at = 0;  // the start node
-    for (int e : path) {
+    // The edges this path shares with the last decomposed one, from the start, are not
+    // decomposed again: their steps and the configuration they reach are reused.
+    std::size_t reused = 0;
+    while (reused < path.size() && reused < decomposed_prefix.size() &&
+           decomposed_prefix[reused].edge == path[reused]) {
+      ++reused;
+    }
+    decomposed_prefix.resize(reused);
+    if (reused > 0) {
+      const DecomposedEdge& last = decomposed_prefix.back();
+      steps.assign(decomposed_steps.begin(),
+                   decomposed_steps.begin() + static_cast<std::ptrdiff_t>(last.steps_end));
+      current = last.end;
+      at = last.node;
+    }
+    for (std::size_t i = reused; i < path.size(); ++i) {
+      const int e = path[i];
       const GraphEdge edge = graph.edge(e);
       const bool forward = edge.a == at;
       const int next = forward ? edge.b : edge.a;
       if (edge.type == GraphEdgeType::kGsPath) {
         std::vector<ManipulationConfiguration> configs = gs_paths[edge.payload];
         if (!forward) std::reverse(configs.begin(), configs.end());
-        if (!DecomposeLazily(configs, &current, &steps)) {
+        const std::size_t steps_before = steps.size();
+        const ManipulationConfiguration reached = current;
+        bool ok = DecomposeLazily(configs, &current, &steps);
+        if (!ok && !SameContacts(reached, graph.node(at))) {
+          // From the contacts reached this edge does not decompose: relocate to the node's
+          // own contacts (those the edge was checked with) and decompose from there.
+          steps.resize(steps_before);
+          current = reached;
+          ok = Relocate(&current, graph.node(at), -1, std::numeric_limits<int>::max(), &steps) &&
+               DecomposeLazily(configs, &current, &steps);
+        }
+        if (!ok) {
+          decomposed_steps = std::move(steps);
           Block(e);
           return std::nullopt;
         }
       } else {
-        bool ok = false;
-        if (forward && SameContacts(current, graph.node(at))) {
-          const auto& seq = sequences[edge.payload];
-          steps.insert(steps.end(), seq.begin(), seq.end());
-          current = sequence_ends[edge.payload];
-          ok = true;
+        // The stored sequence, forwards or run backwards, from where it starts: the plan
+        // is there, or gets there by relocating the fingers whose carried contacts differ.
+        std::vector<PlanStep> stored = forward ? sequences[edge.payload]
+                                               : Reversed(sequences[edge.payload]);
+        const ManipulationConfiguration& from =
+            forward ? graph.node(at) : sequence_ends[edge.payload];
+        const ManipulationConfiguration& to =
+            forward ? sequence_ends[edge.payload] : graph.node(next);
+        bool ok = Splice(stored, from, to, &current, &steps);
+        if (!ok && !SameContacts(current, from)) {
+          ManipulationConfiguration relocated = current;
+          std::vector<PlanStep> relocation;
+          if (Relocate(&relocated, from, -1, std::numeric_limits<int>::max(), &relocation) &&
+              Splice(std::move(stored), from, to, &relocated, &relocation)) {
+            steps.insert(steps.end(), relocation.begin(), relocation.end());
+            current = relocated;
+            ok = true;
+          }
         }
         if (!ok) {
-          // From the contacts reached, straight to the next node ...
+          // Else from the contacts reached straight to the next node, planned afresh.
           Sequence sequence = TransferRegraspEitherOrder(current, graph.node(next));
           if (!sequence.complete) {
-            // ... or back to this node's own contacts first.
-            sequence.steps.clear();
-            sequence.end = current;
-            if (Relocate(&sequence.end, graph.node(at), -1, std::numeric_limits<int>::max(),
-                         &sequence.steps)) {
-              Sequence rest = TransferRegraspEitherOrder(sequence.end, graph.node(next));
-              sequence.complete = rest.complete;
-              sequence.steps.insert(sequence.steps.end(), rest.steps.begin(), rest.steps.end());
-              sequence.end = rest.end;
-            }
-          }
-          if (!sequence.complete) {
+            decomposed_steps = std::move(steps);
             Block(e);
             return std::nullopt;
           }
@@ -537,7 +617,9 @@ struct DmpPlanner::Impl {
         }
       }
       at = next;
+      decomposed_prefix.push_back({e, next, steps.size(), current});
     }
+    decomposed_steps = steps;
     // The goal's own contacts.
     if (!Relocate(&current, graph.node(1), -1, std::numeric_limits<int>::max(), &steps)) {
       if (!path.empty()) Block(path.back());

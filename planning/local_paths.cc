@@ -257,13 +257,35 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   // Lift-off, then the landing computed backwards from the new contact (so it ends exactly
   // there), each at the full lift height or, failing that, half of it.
   // A fingertip line from a contact along its normal, at the full lift height or half of it.
+  // The lifted end must be free with the fingertip stretch included (the free motion
+  // checks the whole finger), which a link approaching the surface at a slant may only be
+  // higher up: the heights tried are the lift height, twice it, then half of it.
+  // Besides the surface normal, the directions tried are back along the distal link and
+  // halfway between: a fingertip drawn straight off along the normal can swing its distal
+  // link into a curved body, one drawn back along the link cannot.
+  FingerData tip_data;
   auto off_the_surface = [&](const FingerJointVector& q_on, const Eigen::Vector3d& p,
                              const Eigen::Vector3d& n, std::vector<FingerJointVector>* path) {
-    for (double h : {options_.lift_height, 0.5 * options_.lift_height}) {
+    UpdateFingerKinematics(checker_->hand(), finger, q_on, &tip_data);
+    Eigen::Vector3d back = tip_data.p_WJ[tip_data.num_joints - 1] - tip_data.p_WT;
+    std::vector<Eigen::Vector3d> directions = {n};
+    if (back.norm() > 1e-9 && back.normalized().dot(n) > 0.0) {
+      back.normalize();
+      directions.push_back(back);
+      directions.push_back((n + back).normalized());
+    }
+    const double h = options_.lift_height;
+    std::vector<std::pair<Eigen::Vector3d, double>> tries;
+    for (const Eigen::Vector3d& d : directions) tries.emplace_back(d, h);
+    tries.emplace_back(n, 2.0 * h);
+    tries.emplace_back(n, 0.5 * h);
+    for (const auto& [d, height] : tries) {
       path->clear();
       ManipulationConfiguration moving = held;
       moving.q[finger] = q_on;
-      if (FingertipLine(&moving, finger, p, p + h * n, path, &result.reason)) return true;
+      if (!FingertipLine(&moving, finger, p, p + height * d, path, &result.reason)) continue;
+      result.reason = checker_->CheckFingerCollision(moving, finger, /*exclude_tip=*/false);
+      if (result.reason.valid()) return true;
     }
     return false;
   };
