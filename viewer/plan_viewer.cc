@@ -215,6 +215,11 @@ PlanScene BuildPlanScene(const Problem& problem, const Plan& plan, const ViewerO
   for (std::size_t s = 0; s < plan.steps.size(); ++s) {
     scene.steps[s].type = plan.steps[s].type;
     scene.steps[s].finger = plan.steps[s].finger;
+    if (plan.steps[s].type == PlanStep::Type::kRegrasp) {
+      const Eigen::Isometry3d& X_WO = plan.steps[s].waypoints.front().X_WO;
+      scene.steps[s].p_W_from = X_WO * plan.steps[s].from.p_OS;
+      scene.steps[s].p_W_to = X_WO * plan.steps[s].to.p_OS;
+    }
     scene.steps[s].time_begin = total;
   }
   for (const Segment& seg : segments) {
@@ -336,6 +341,10 @@ std::string PlanSceneToJson(const Problem& problem, const PlanScene& scene) {
               {"first_frame", step.first_frame},
               {"last_frame", step.last_frame},
               {"eps_l1", step.eps_l1 ? json(*step.eps_l1) : json(nullptr)}};
+    if (step.type == PlanStep::Type::kRegrasp) {
+      s["from"] = Vec(step.p_W_from);
+      s["to"] = Vec(step.p_W_to);
+    }
     steps.push_back(std::move(s));
   }
   root["steps"] = std::move(steps);

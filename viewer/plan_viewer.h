@@ -62,6 +62,9 @@ struct ViewerFrame {
 struct ViewerStep {
   PlanStep::Type type = PlanStep::Type::kTransfer;
   int finger = -1;        ///< regrasp: the relocating finger
+  /// regrasp: where the relocating finger leaves and lands, in W (the object is still)
+  Eigen::Vector3d p_W_from = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_W_to = Eigen::Vector3d::Zero();
   double time_begin = 0.0;  ///< play time (s) of its first waypoint
   double time_end = 0.0;    ///< play time (s) of its last waypoint
   /// Display frames of the step: [first_frame, last_frame]; both -1 if the resampling put

@@ -137,6 +137,16 @@ TEST_F(PlanViewerTest, StepsListFramesAndEpsL1) {
     const ViewerStep& step = scene.steps[s];
     EXPECT_EQ(step.type, plan_->steps[s].type);
     EXPECT_EQ(step.finger, plan_->steps[s].finger);
+    if (step.type == PlanStep::Type::kRegrasp) {
+      // The relocating fingertip starts on `from` and ends on `to` (the validator's 1e-5 m).
+      const PlanStep& plan_step = plan_->steps[s];
+      const HandModel& hand = problem_->hand;
+      EXPECT_LT((FingertipPosition(hand, step.finger, plan_step.waypoints.front().q[step.finger]) -
+                 step.p_W_from).norm(), 1e-5);
+      EXPECT_LT((FingertipPosition(hand, step.finger, plan_step.waypoints.back().q[step.finger]) -
+                 step.p_W_to).norm(), 1e-5);
+      EXPECT_GT((step.p_W_to - step.p_W_from).norm(), 1e-4);
+    }
     EXPECT_LE(step.time_begin, step.time_end);
     ASSERT_TRUE(step.eps_l1.has_value());
     // Every step of a valid plan holds the object in force closure.

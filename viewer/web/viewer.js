@@ -164,6 +164,40 @@ const contactMarkers = data.fingers.map((finger, f) => {
 });
 let showCones = true;
 
+// During a regrasp: where the relocating finger left (hollow ring) and where it lands (ring
+// with a dot), in its colour; the object is still, so both are fixed in W.
+function ringMarker(color, filled) {
+  const group = new THREE.Group();
+  const ring = new THREE.Mesh(new THREE.TorusGeometry(0.005, 0.0008, 8, 32),
+                              new THREE.MeshBasicMaterial({ color, depthTest: false }));
+  ring.renderOrder = 4;
+  group.add(ring);
+  if (filled) {
+    const dot = new THREE.Mesh(new THREE.SphereGeometry(0.002, 12, 6),
+                               new THREE.MeshBasicMaterial({ color, depthTest: false }));
+    dot.renderOrder = 4;
+    group.add(dot);
+  }
+  group.visible = false;
+  world.add(group);
+  return group;
+}
+const regraspFrom = ringMarker(0x111111, false);
+const regraspTo = ringMarker(0x111111, true);
+function showRegraspMarkers(step) {
+  const on = step.type === 'regrasp';
+  regraspFrom.visible = regraspTo.visible = on;
+  if (!on) return;
+  const f = data.fingers.findIndex((finger) => finger.name === step.finger);
+  const color = fingerColors[f % fingerColors.length];
+  for (const [marker, p] of [[regraspFrom, step.from], [regraspTo, step.to]]) {
+    marker.position.fromArray(p);
+    marker.children.forEach((m) => m.material.color.setHex(color));
+    // the ring faces the camera well enough lying in the plane normal to the view direction
+    marker.lookAt(camera.position);
+  }
+}
+
 // ---------------------------------------------------------------- camera framing, controls
 const controls = new OrbitControls(camera, canvas);
 controls.enableDamping = false;
@@ -182,7 +216,13 @@ controls.enableDamping = false;
   controls.update();
 }
 let needsRender = true;
-controls.addEventListener('change', () => { needsRender = true; });
+controls.addEventListener('change', () => {
+  needsRender = true;
+  if (regraspFrom.visible) {
+    regraspFrom.lookAt(camera.position);
+    regraspTo.lookAt(camera.position);
+  }
+});
 
 function resize() {
   const width = Math.max(1, view.clientWidth), height = Math.max(1, view.clientHeight);
@@ -326,6 +366,7 @@ function showFrame(i) {
     currentStep = frame.step;
     stepItems[currentStep].classList.add('current');
     scheduleStepScroll();
+    showRegraspMarkers(data.steps[currentStep]);
   }
   const step = data.steps[frame.step];
   timeLabel.textContent = `t ${frame.t.toFixed(2)} / ${data.duration.toFixed(2)} s · frame ` +
