@@ -3,7 +3,9 @@ cmake_minimum_required(VERSION 3.22)
 project(dexplan VERSION 0.1.0 LANGUAGES C CXX)
 
 option(DEXPLAN_WERROR "Treat compiler warnings as errors (CI turns this on)." OFF)
-option(DEXPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer." OFF)
+set(DEXPLAN_SANITIZE "" CACHE STRING
+  "Sanitizers for every target, e.g. address,undefined (ON means address,undefined; docs/errors.md).")
+option(DEXPLAN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; docs/errors.md)." OFF)
 option(DEXPLAN_BUILD_TESTS "Build the GoogleTest suite." ON)
 option(DEXPLAN_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks." ON)
 
@@ -46,4 +48,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dexplanConfig.cmake
 if(DEXPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The libFuzzer targets (DEXPLAN_FUZZ) and, with the tests, their corpus replays.
+if(DEXPLAN_BUILD_TESTS OR DEXPLAN_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `dexplan plan PROBLEM.yaml`: plans a problem with the DMP planner and writes the plan.
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "apps/signals.h"
 #include "core/errors.h"
 #include "core/problem.h"
 #include "planning/classic_planner.h"
@@ -29,6 +31,7 @@ struct PlanArgs {
   std::string planner = "dmp";
   std::string options;
   bool quiet = false;
+  bool no_timings = false;
 };
 
 }  // namespace
@@ -40,6 +43,17 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("problem", args->problem, "Problem YAML file (docs/problem-format.md)")
       ->required();
   cmd->add_option("--seed", args->seed, "Seed of every random choice (same seed, same plan)")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            // Digits only, at most 2^64 - 1 (CLI11 would wrap "-1" and clamp overflows).
+            const bool digits = !text.empty() &&
+                                text.find_first_not_of("0123456789") == std::string::npos &&
+                                (text.size() < 20 ||
+                                 (text.size() == 20 && text <= "18446744073709551615"));
+            return digits ? std::string()
+                          : fmt::format("expected an integer in [0, 2^64), got '{}'", text);
+          },
+          "UINT64"))
       ->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit, "Wall-clock limit in seconds")
       ->capture_default_str();
@@ -55,6 +69,9 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("--html", args->html,
                   "Also write the plan viewer here: one self-contained HTML page (docs/viewer.md)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
+  cmd->add_flag("--no-timings", args->no_timings,
+                "Leave the wall-clock times out of --out (then the same problem, options and "
+                "seed give a byte-identical file; docs/plan-format.md)");
   cmd->callback([args, &out, &err] {
     if (!(args->time_limit > 0.0) || !std::isfinite(args->time_limit)) {
       throw InputError(fmt::format("--time-limit: expected a positive number of seconds, got {}",
@@ -65,6 +82,10 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     const Problem problem = LoadProblem(args->problem);
     Termination termination;
     termination.time_limit = args->time_limit;
+    // SIGINT/SIGTERM stop the query: status interrupted, exit code 1, nothing written to
+    // --out (docs/errors.md, "Limits and signals"). A second signal kills the process.
+    InstallStopHandlers();
+    termination.stop = &StopRequested();
     if (!args->quiet) {
       termination.progress = [&err](const PlannerProgress& p) {
         err << fmt::format("[{:6.1f} s] nodes {}, edges {}, components {}\n", p.elapsed,
@@ -87,14 +108,23 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     out << fmt::format("work        {} IK solves, {} force-closure tests, {} collision checks\n",
                        s.counters.ik_solves, s.counters.fc_tests, s.counters.collision_checks);
     if (result.status != PlannerStatus::kSolved) {
-      throw CommandFailure(fmt::format("no plan: {}", ToString(result.status)));
+      std::string why(ToString(result.status));
+      if (result.status == PlannerStatus::kInterrupted && StopSignal() != 0) {
+        why += StopSignal() == SIGINT ? " by SIGINT" : " by SIGTERM";
+      }
+      throw CommandFailure(fmt::format("no plan: {}{}", why,
+                                       args->out.empty()
+                                           ? ""
+                                           : fmt::format("; {} not written", args->out)));
     }
     out << fmt::format("plan        {} steps, {} regrasps ({} before minimisation), object path "
                        "{:.3f} ({:.3f} before smoothing)\n",
                        result.plan.steps.size(), s.regrasps, s.regrasps_before_minimisation,
                        s.path_length, s.path_length_before_smoothing);
     if (!args->out.empty()) {
-      SavePlan(result.plan, problem.hand, args->out);
+      PlanJsonOptions json_options;
+      json_options.timings = !args->no_timings;
+      SavePlan(result.plan, problem.hand, args->out, json_options);
       out << fmt::format("written     {}\n", args->out);
     }
     if (!args->html.empty()) {

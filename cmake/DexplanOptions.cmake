@@ -6,10 +6,27 @@ target_compile_options(dexplan_compile_options INTERFACE -Wall -Wextra -Wpedanti
 if(DEXPLAN_WERROR)
   target_compile_options(dexplan_compile_options INTERFACE -Werror)
 endif()
+# DEXPLAN_SANITIZE: a comma-separated list for -fsanitize= (ON = address,undefined). Every
+# finding is fatal (-fno-sanitize-recover), so undefined behaviour fails a test.
+# scripts/sanitize.sh builds and tests this way; docs/errors.md says what is instrumented.
 if(DEXPLAN_SANITIZE)
+  if(DEXPLAN_SANITIZE MATCHES "^(ON|on|On|TRUE|true|YES|yes|1)$")
+    set(DEXPLAN_SANITIZERS "address,undefined")
+  else()
+    set(DEXPLAN_SANITIZERS "${DEXPLAN_SANITIZE}")
+  endif()
+  message(STATUS "dexplan: sanitizers ${DEXPLAN_SANITIZERS}")
   target_compile_options(dexplan_compile_options INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(dexplan_compile_options INTERFACE -fsanitize=address,undefined)
+    -fsanitize=${DEXPLAN_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(dexplan_compile_options INTERFACE -fsanitize=${DEXPLAN_SANITIZERS})
+endif()
+# DEXPLAN_FUZZ: every library gets libFuzzer's coverage instrumentation; fuzz/ links the
+# fuzzers with -fsanitize=fuzzer.
+if(DEXPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DEXPLAN_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  target_compile_options(dexplan_compile_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)

@@ -20,9 +20,22 @@ std::string JoinKey(const std::string& parent, std::string_view key) {
   return fmt::format("{}.{}", parent, key);
 }
 
+// The value for a message: a scalar's text, or a list of scalars as `[a, b, c]`; empty for
+// anything else. At most 40 characters.
 std::string ShortScalar(const YAML::Node& node) {
-  if (!node.IsScalar()) return {};
-  std::string text = node.Scalar();
+  std::string text;
+  if (node.IsScalar()) {
+    text = node.Scalar();
+  } else if (node.IsSequence()) {
+    text = "[";
+    for (std::size_t i = 0; i < node.size() && text.size() <= 40; ++i) {
+      if (!node[i].IsScalar()) return {};
+      text += (i == 0 ? "" : ", ") + node[i].Scalar();
+    }
+    text += "]";
+  } else {
+    return {};
+  }
   if (text.size() > 40) text = text.substr(0, 37) + "...";
   return text;
 }
@@ -272,7 +285,8 @@ Eigen::Vector3d ConfigNode::GetVector3(std::string_view key,
 std::filesystem::path ConfigNode::ResolvePath(const std::string& path) const {
   const std::filesystem::path p(path);
   if (p.is_absolute()) return p;
-  return std::filesystem::path(*file_).parent_path() / p;
+  // lexically_normal: messages name `hands/h.yaml`, not `problems/../hands/h.yaml`.
+  return (std::filesystem::path(*file_).parent_path() / p).lexically_normal();
 }
 
 Eigen::Isometry3d ReadPose(const ConfigNode& node) {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <console_bridge/console.h>
 #include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -205,6 +206,27 @@ std::vector<urdf::CollisionSharedPtr> Collisions(const urdf::Link& link) {
   return {};
 }
 
+// While alive, takes console_bridge's messages (urdfdom's parse errors) instead of printing
+// them, and keeps the first error. Not thread-safe: console_bridge's handler is global.
+class UrdfErrorCapture : public console_bridge::OutputHandler {
+ public:
+  UrdfErrorCapture() { console_bridge::useOutputHandler(this); }
+  ~UrdfErrorCapture() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfErrorCapture(const UrdfErrorCapture&) = delete;
+  UrdfErrorCapture& operator=(const UrdfErrorCapture&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
+           int /*line*/) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error_.empty()) {
+      first_error_ = text;
+    }
+  }
+  const std::string& first_error() const { return first_error_; }
+
+ private:
+  std::string first_error_;
+};
+
 class UrdfHandBuilder {
  public:
   explicit UrdfHandBuilder(const UrdfHandRequest& request)
@@ -240,12 +262,19 @@ class UrdfHandBuilder {
       std::ifstream in(request_.urdf_file);
       if (!in || std::filesystem::is_directory(request_.urdf_file)) Fail("cannot open file");
     }
+    // urdfdom reports why a file does not parse through console_bridge (to stderr by
+    // default); keep its first error for our message instead.
+    UrdfErrorCapture capture;
     try {
       model_ = urdf::parseURDFFile(file_);
     } catch (const std::exception& e) {
       Fail(fmt::format("invalid URDF: {}", e.what()));
     }
-    if (!model_) Fail("invalid URDF (urdfdom could not parse it; see its message above)");
+    if (!model_) {
+      Fail(capture.first_error().empty()
+               ? std::string("invalid URDF (urdfdom could not parse it)")
+               : fmt::format("invalid URDF: {}", capture.first_error()));
+    }
   }
 
   PalmModel ReadPalm(const urdf::Link& root) const {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -91,6 +92,18 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {
     throw InputError(fmt::format("{}: cannot open mesh file (no such file)", file.string()));
+  }
+  // Only the formats whose assimp readers are fuzzed (fuzz/mesh_fuzzer.cc): assimp 5.2's
+  // PLY reader loops forever on some truncated files (fuzz/regressions/mesh/), and the
+  // others are untested.
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".stl" && extension != ".obj" && extension != ".off") {
+    throw InputError(fmt::format(
+        "{}: expected a mesh file named *.stl, *.obj or *.off (the formats dexplan reads), "
+        "got '{}'",
+        file.string(), file.extension().string()));
   }
 
   Assimp::Importer importer;

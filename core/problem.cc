@@ -2,6 +2,7 @@
 #include "core/problem.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -99,6 +100,25 @@ void ReadState(const ConfigNode& node, const HandModel& hand, const ObjectModel&
   *grasp = ReadGrasp(node.Child("grasp"), hand, object, tolerance);
 }
 
+// Start and goal are the same state when the object poses and the grasps (the same fingers
+// on the same surface points) agree to within rounding: a problem with nothing to plan.
+constexpr double kSameStateTolerance = 1e-9;  // m and rad
+
+bool SameState(const Eigen::Isometry3d& X_a, const Grasp& a, const Eigen::Isometry3d& X_b,
+               const Grasp& b) {
+  if ((X_a.translation() - X_b.translation()).norm() > kSameStateTolerance) return false;
+  const Eigen::AngleAxisd turn(X_a.linear().transpose() * X_b.linear());
+  if (std::abs(turn.angle()) > kSameStateTolerance) return false;
+  if (a.contacts.size() != b.contacts.size()) return false;
+  for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+    if (a.contacts[i].finger != b.contacts[i].finger) return false;
+    if ((a.contacts[i].point.p_OS - b.contacts[i].point.p_OS).norm() > kSameStateTolerance) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 Problem LoadProblem(const std::filesystem::path& file) {
@@ -134,8 +154,16 @@ Problem LoadProblem(const std::filesystem::path& file) {
 
   ReadState(root.Child("start"), problem.hand, problem.object, problem.contact_tolerance,
             &problem.X_WO_start, &problem.start_grasp);
-  ReadState(root.Child("goal"), problem.hand, problem.object, problem.contact_tolerance,
-            &problem.X_WO_goal, &problem.goal_grasp);
+  const ConfigNode goal = root.Child("goal");
+  ReadState(goal, problem.hand, problem.object, problem.contact_tolerance, &problem.X_WO_goal,
+            &problem.goal_grasp);
+  if (SameState(problem.X_WO_start, problem.start_grasp, problem.X_WO_goal,
+                problem.goal_grasp)) {
+    throw InputError(fmt::format(
+        "{}: expected a goal that differs from the start (object pose or grasp), got the "
+        "start itself: nothing to plan",
+        goal.WhereKey()));
+  }
   return problem;
 }
 

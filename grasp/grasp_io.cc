@@ -167,6 +167,9 @@ GraspSpec LoadJson(const std::filesystem::path& file, NormalSource source) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(fmt::format("{}: invalid JSON at byte {}: {}", file.string(), e.byte,
                                  e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    // out_of_range: a number beyond double range (1e999).
+    throw InputError(fmt::format("{}: invalid JSON: {}", file.string(), e.what()));
   }
   const std::string name = file.string();
   auto where = [&](const std::string& key) { return name + ": " + key; };

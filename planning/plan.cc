@@ -2,6 +2,7 @@
 // Plan JSON export and import (schema: docs/plan-format.md), with nlohmann-json.
 #include "planning/plan.h"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -85,15 +86,24 @@ Json WaypointJson(const PlanWaypoint& waypoint, const HandModel& hand) {
   return json;
 }
 
-Json StatisticsJson(const PlanStatistics& stats) {
+// The wall-clock keys of `statistics`, all written or none (PlanJsonOptions::timings).
+constexpr std::array<const char*, 7> kTimeKeys = {"time_total",     "time_graph",
+                                                  "time_sampling",  "time_search",
+                                                  "time_decompose", "time_minimise",
+                                                  "time_smooth"};
+
+std::array<double*, 7> TimeFields(PlanStatistics& s) {
+  return {&s.time_total,     &s.time_graph,    &s.time_sampling, &s.time_search,
+          &s.time_decompose, &s.time_minimise, &s.time_smooth};
+}
+
+Json StatisticsJson(const PlanStatistics& stats, bool timings) {
   Json json = Json::object();
-  json["time_total"] = stats.time_total;
-  json["time_graph"] = stats.time_graph;
-  json["time_sampling"] = stats.time_sampling;
-  json["time_search"] = stats.time_search;
-  json["time_decompose"] = stats.time_decompose;
-  json["time_minimise"] = stats.time_minimise;
-  json["time_smooth"] = stats.time_smooth;
+  if (timings) {
+    PlanStatistics copy = stats;
+    const std::array<double*, 7> times = TimeFields(copy);
+    for (std::size_t i = 0; i < kTimeKeys.size(); ++i) json[kTimeKeys[i]] = *times[i];
+  }
   json["nodes"] = stats.nodes;
   json["edges"] = stats.edges;
   json["components"] = stats.components;
@@ -304,13 +314,22 @@ PlanStatistics ParseStatistics(const Node& node) {
                   "regrasps_before_minimisation", "path_length",
                   "path_length_before_smoothing"});
   PlanStatistics stats;
-  stats.time_total = node.Key("time_total").Number();
-  stats.time_graph = node.Key("time_graph").Number();
-  stats.time_sampling = node.Key("time_sampling").Number();
-  stats.time_search = node.Key("time_search").Number();
-  stats.time_decompose = node.Key("time_decompose").Number();
-  stats.time_minimise = node.Key("time_minimise").Number();
-  stats.time_smooth = node.Key("time_smooth").Number();
+  // The times are all there or all left out (a plan written without timings).
+  int times_given = 0;
+  for (const char* key : kTimeKeys) times_given += node.Has(key) ? 1 : 0;
+  if (times_given != 0 && times_given != static_cast<int>(kTimeKeys.size())) {
+    for (const char* key : kTimeKeys) {
+      if (!node.Has(key)) {
+        node.Key(key);  // throws: missing key (the others are there)
+      }
+    }
+  }
+  if (times_given != 0) {
+    const std::array<double*, 7> times = TimeFields(stats);
+    for (std::size_t i = 0; i < kTimeKeys.size(); ++i) {
+      *times[i] = node.Key(kTimeKeys[i]).Number();
+    }
+  }
   constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
   stats.nodes = static_cast<int>(node.Key("nodes").Integer(0, kIntMax));
   stats.edges = static_cast<int>(node.Key("edges").Integer(0, kIntMax));
@@ -329,7 +348,7 @@ PlanStatistics ParseStatistics(const Node& node) {
 
 }  // namespace
 
-std::string PlanToJson(const Plan& plan, const HandModel& hand) {
+std::string PlanToJson(const Plan& plan, const HandModel& hand, const PlanJsonOptions& options) {
   Json json = Json::object();
   json["format"] = kFormatName;
   json["version"] = kFormatVersion;
@@ -338,7 +357,7 @@ std::string PlanToJson(const Plan& plan, const HandModel& hand) {
   json["seed"] = plan.seed;
   json["hand"] = hand.name();
   json["regrasps"] = plan.num_regrasps();
-  json["statistics"] = StatisticsJson(plan.stats);
+  json["statistics"] = StatisticsJson(plan.stats, options.timings);
   Json steps = Json::array();
   for (const PlanStep& step : plan.steps) {
     Json s = Json::object();
@@ -366,7 +385,8 @@ Plan PlanFromJson(const std::string& text, const HandModel& hand, const std::str
   Json json;
   try {
     json = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double range (1e999).
     throw InputError(fmt::format("{}: invalid JSON: {}", source, e.what()));
   }
   const Node root(json, "", &source);
@@ -402,8 +422,9 @@ Plan PlanFromJson(const std::string& text, const HandModel& hand, const std::str
   return plan;
 }
 
-void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file) {
-  const std::string text = PlanToJson(plan, hand);
+void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file,
+              const PlanJsonOptions& options) {
+  const std::string text = PlanToJson(plan, hand, options);
   std::ofstream out(file, std::ios::binary);
   out << text;
   out.close();

@@ -80,18 +80,29 @@ struct Plan {
   int num_regrasps() const;
 };
 
+/// What PlanToJson writes besides the plan itself.
+struct PlanJsonOptions {
+  /// Write the wall-clock times of the statistics (`time_*`). They differ from run to run;
+  /// without them the same problem, options and seed give byte-identical files
+  /// (`dexplan plan --no-timings`, docs/plan-format.md).
+  bool timings = true;
+};
+
 /// Writes a plan as JSON (schema: docs/plan-format.md). Deterministic: the same plan gives
 /// the same bytes. Numbers are written in the shortest form that reads back to the same
 /// double (at most 17 significant digits), so the round trip is exact.
-std::string PlanToJson(const Plan& plan, const HandModel& hand);
+std::string PlanToJson(const Plan& plan, const HandModel& hand,
+                       const PlanJsonOptions& options = {});
 
 /// Reads a plan written by PlanToJson. Throws InputError naming `source` and the JSON path of
 /// the first problem (missing key, wrong type, wrong joint count, unknown finger, non-finite
-/// number, unknown step type, fewer than two waypoints).
+/// number, unknown step type, fewer than two waypoints, some but not all `time_*` keys).
+/// A plan written without timings reads with every time 0.
 Plan PlanFromJson(const std::string& json, const HandModel& hand, const std::string& source);
 
 /// File versions of the two; throw InputError if the file cannot be written or read.
-void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file);
+void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file,
+              const PlanJsonOptions& options = {});
 Plan LoadPlan(const std::filesystem::path& file, const HandModel& hand);
 
 }  // namespace dexplan

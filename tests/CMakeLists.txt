@@ -83,6 +83,17 @@ dexplan_add_tests(dexplan_viewer_tests
     viewer/view_command_test.cc
   DEPS dexplan::viewer dexplan::cli nlohmann_json::nlohmann_json)
 
+# The bad-input cases of tests/errors/cases.yaml (also the table of docs/errors.md).
+dexplan_add_tests(dexplan_errors_tests
+  SOURCES
+    errors/determinism_test.cc
+    errors/error_cases_test.cc
+    errors/limits_test.cc
+    errors/signal_test.cc
+  DEPS dexplan::cli fmt::fmt)
+# The determinism and signal tests run the real executable.
+add_dependencies(dexplan_errors_tests dexplan)
+
 # The real executable, end to end.
 add_test(NAME dexplan_version COMMAND dexplan --version)
 set_tests_properties(dexplan_version PROPERTIES PASS_REGULAR_EXPRESSION "dexplan ${PROJECT_VERSION}")

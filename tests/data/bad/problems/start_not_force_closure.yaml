@@ -1,0 +1,22 @@
+# Feasible file, infeasible start: four contacts 60 degrees below the ball's equator are
+# not force closure (their friction cones cannot push the ball down); tests/errors/cases.yaml.
+name: bad
+hand: ../../../../configs/hands/four_finger_hand.yaml
+object:
+  shape: sphere
+  radius: 0.035
+  subdivisions: 3
+start:
+  object_pose: {xyz: [0, 0, 0.085]}
+  grasp:                 # 60 degrees below the equator: the fingers cannot push down
+    east:  {direction: [0.5, 0, -0.866]}
+    north: {direction: [0, 0.5, -0.866]}
+    west:  {direction: [-0.5, 0, -0.866]}
+    south: {direction: [0, -0.5, -0.866]}
+goal:
+  object_pose: {xyz: [0, 0, 0.085], rpy_deg: [180, 0, 0]}
+  grasp:
+    east:  {direction: [0.9397, 0, 0.3420]}
+    north: {direction: [0, -0.9397, 0.3420]}
+    west:  {direction: [-0.9397, 0, 0.3420]}
+    south: {direction: [0, 0.9397, 0.3420]}

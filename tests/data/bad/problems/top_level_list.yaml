@@ -1,0 +1,3 @@
+# Bad input (a list, not a map); tests/errors/cases.yaml.
+- name: bad
+- hand: x.yaml

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Limits the planner promises (docs/errors.md, "Limits and signals"): a query stops with
+// `timeout` within its time limit + 5 % + 50 ms, and the node cap stops it with
+// `graph_limit`. These assert upper bounds, not speed: the bound holds on any machine.
+#include <chrono>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/problem.h"
+#include "planning/dmp_planner.h"
+#include "planning/planner_status.h"
+
+namespace dexplan {
+namespace {
+
+const std::string kProblems = DEXPLAN_SOURCE_DIR "/configs/problems/";
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+class TimeLimitTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(TimeLimitTest, PencilStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50Ms) {
+  const double limit = GetParam();
+  const Problem problem = LoadProblem(kProblems + "pencil_inverting.yaml");
+  DmpPlanner planner(problem, DmpPlannerOptions{}, 1);
+  Termination termination;
+  termination.time_limit = limit;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanResult result = planner.Solve(termination);
+  const double elapsed = Seconds(t0);
+  // Pencil seed 1 needs several seconds (docs/BENCHMARKS.md): these limits end in timeout.
+  EXPECT_EQ(result.status, PlannerStatus::kTimeout) << result.message;
+  EXPECT_LE(elapsed, limit * 1.05 + 0.05) << "status " << ToString(result.status);
+  EXPECT_LE(result.plan.stats.time_total, elapsed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Limits, TimeLimitTest, ::testing::Values(0.2, 1.0),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return info.param < 0.5 ? std::string("Limit200ms")
+                                                   : std::string("Limit1s");
+                         });
+
+TEST(GraphLimitTest, TheNodeCapStopsTheQueryWithGraphLimit) {
+  const Problem problem = LoadProblem(kProblems + "pencil_inverting.yaml");
+  DmpPlannerOptions options;
+  options.max_nodes = 6;  // start, goal and four more
+  DmpPlanner planner(problem, options, 1);
+  Termination termination;
+  termination.time_limit = 120.0;
+  const PlanResult result = planner.Solve(termination);
+  ASSERT_EQ(result.status, PlannerStatus::kGraphLimit) << result.message;
+  EXPECT_EQ(result.plan.stats.nodes, options.max_nodes);
+  EXPECT_TRUE(result.plan.steps.empty());
+}
+
+TEST(StopFlagTest, ASetStopFlagEndsTheQueryAsInterrupted) {
+  const Problem problem = LoadProblem(kProblems + "pencil_inverting.yaml");
+  DmpPlanner planner(problem, DmpPlannerOptions{}, 1);
+  const std::atomic<bool> stop{true};
+  Termination termination;
+  termination.time_limit = 60.0;
+  termination.stop = &stop;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanResult result = planner.Solve(termination);
+  EXPECT_EQ(result.status, PlannerStatus::kInterrupted) << result.message;
+  EXPECT_LE(Seconds(t0), 1.0);
+}
+
+}  // namespace
+}  // namespace dexplan
