@@ -306,14 +306,12 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
   for (const std::string& problem : Problems(summaries)) {
     std::string data, plot;
     int block = 0;
-    int runs_max = 0;
     for (const auto& [name, runs] : by_experiment) {
       if (runs.front().problem != problem) continue;
       std::vector<double> times;
       for (const RunRecord& r : runs) {
         if (r.solved()) times.push_back(std::max(r.time_s, 1e-3));
       }
-      runs_max = std::max(runs_max, static_cast<int>(runs.size()));
       if (times.empty()) continue;
       std::sort(times.begin(), times.end());
       data += fmt::format("# {}: time (s), fraction of {} runs solved by then\n", name,
@@ -337,12 +335,12 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
         "# Cumulative distribution of the resolution time (dexplan bench)\n"
         "set terminal svg size 720,460 dynamic font 'Helvetica,12' background rgb 'white'\n"
         "set output '{0}_times.svg'\n"
-        "set title '{0}: runs solved within a time (of {1} per planner)' noenhanced\n"
+        "set title '{0}: fraction of the runs solved within a time' noenhanced\n"
         "set xlabel 'resolution time (s, log scale)'\n"
         "set ylabel 'fraction of runs solved'\n"
         "set logscale x\nset yrange [0:1.02]\nset grid\nset key bottom right noenhanced\n"
-        "{2}\n",
-        problem, runs_max, plot);
+        "{1}\n",
+        problem, plot);
     WriteText(dir / "plots" / (problem + "_times.gp"), script);
     if (have_gnuplot) {
       const std::string command =

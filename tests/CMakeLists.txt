@@ -74,6 +74,7 @@ dexplan_add_tests(dexplan_cli_tests
     apps/plan_command_test.cc
     apps/quality_command_test.cc
     apps/validate_command_test.cc
+    bench/bench_command_test.cc
   DEPS dexplan::cli nlohmann_json::nlohmann_json)
 
 # The plan viewer: scene, JSON, HTML, and `dexplan view` in-process.

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `dexplan bench` and `dexplan plan --options` in-process: bad input exits 2 with a message
+// that names the place; a small batch writes its files. (The end-to-end runs of the real
+// executable are the CTests bench_smoke, bench_shard_merge and bench_interrupt_resume.)
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "apps/cli.h"
+#include "bench/run_record.h"
+#include "tests/apps/cli_test_utils.h"
+
+namespace dexplan::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using test::CliResult;
+using test::RunCli;
+
+const std::string kTiny = DEXPLAN_SOURCE_DIR "/tests/bench/data/tiny_sphere.yaml";
+const std::string kSphere = DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml";
+
+class BenchCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("dexplan_bench_command_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(BenchCommandTest, RunsABatchAndWritesItsFiles) {
+  const CliResult r =
+      RunCli({"bench", kTiny, "--out", (dir_ / "out").string(), "--runs", "2", "--jobs", "2"});
+  ASSERT_EQ(r.code, kExitSuccess) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("2 runs"));
+  EXPECT_THAT(r.err, HasSubstr("[2/2] sphere.dmp run"));  // plain progress lines (no tty)
+  const auto records = ReadRunsCsv(dir_ / "out" / "runs.csv");
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].run, 0);
+  EXPECT_EQ(records[1].run, 1);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "summary.md"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "ompl" / "sphere.dmp.log"));
+}
+
+TEST_F(BenchCommandTest, BadArgumentsAndFilesExitTwo) {
+  const std::string out = (dir_ / "out").string();
+  EXPECT_EQ(RunCli({"bench", kTiny}).code, kExitBadInput);  // no --out
+  EXPECT_EQ(RunCli({"bench", "--out", out}).code, kExitBadInput);  // no file
+  const CliResult shard = RunCli({"bench", kTiny, "--out", out, "--shard", "3/2"});
+  EXPECT_EQ(shard.code, kExitBadInput);
+  EXPECT_THAT(shard.err, HasSubstr("--shard"));
+  EXPECT_EQ(RunCli({"bench", kTiny, "--out", out, "--shard", "two"}).code, kExitBadInput);
+  const CliResult only = RunCli({"bench", kTiny, "--out", out, "--only", "box.*"});
+  EXPECT_EQ(only.code, kExitBadInput);
+  EXPECT_THAT(only.err, HasSubstr("sphere.dmp"));  // lists the experiments there are
+  EXPECT_EQ(RunCli({"bench", kTiny, "--out", out, "--jobs", "0"}).code, kExitBadInput);
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "runs: 2\nproblems: {sphere: " << kSphere
+                     << "}\nexperiments:\n  - {problems: sphere, planners: dmp, seeds: 3}\n";
+  const CliResult key = RunCli({"bench", bad.string(), "--out", out});
+  EXPECT_EQ(key.code, kExitBadInput);
+  EXPECT_THAT(key.err, HasSubstr(bad.string() + ":4"));
+  EXPECT_THAT(key.err, HasSubstr("'seeds'"));
+  const CliResult merge = RunCli({"bench", "merge", (dir_ / "nothing").string(), "--out", out});
+  EXPECT_EQ(merge.code, kExitBadInput);
+  EXPECT_THAT(merge.err, HasSubstr("runs.csv"));
+}
+
+TEST_F(BenchCommandTest, PlanTakesPlannerOptionsFromYaml) {
+  const fs::path bad = dir_ / "bad_options.yaml";
+  std::ofstream(bad) << "neighbors: 4\nlocal:\n  lift_hieght: 0.02\n";
+  const CliResult r = RunCli({"plan", kSphere, "--options", bad.string(), "--quiet"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr(bad.string() + ":3"));
+  EXPECT_THAT(r.err, HasSubstr("'lift_hieght'"));
+  const fs::path range = dir_ / "range.yaml";
+  std::ofstream(range) << "max_nodes: 1\n";
+  EXPECT_EQ(RunCli({"plan", kSphere, "--options", range.string()}).code, kExitBadInput);
+  // The options reach the planner: a node cap of 2 (start and goal) stops it at once unless
+  // start and goal connect directly.
+  const fs::path cap = dir_ / "cap.yaml";
+  std::ofstream(cap) << "max_nodes: 2\n";
+  const CliResult capped =
+      RunCli({"plan", kSphere, "--options", cap.string(), "--quiet", "--seed", "3"});
+  EXPECT_THAT(capped.out, HasSubstr("graph       2 nodes")) << capped.out << capped.err;
+}
+
+}  // namespace
+}  // namespace dexplan::cli
