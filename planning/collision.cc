@@ -62,6 +62,9 @@ struct CollisionWorld::Impl {
     bool tip_fully_excluded = false;
     Eigen::Isometry3d X_LG_short = Eigen::Isometry3d::Identity();
     std::unique_ptr<fcl::CollisionObjectd> object_short;
+    // The object only: its mesh with OBBRSS bounding volumes, for distance queries (FCL's
+    // mesh distance needs RSS); `object` holds the mesh with OBBs for collision queries.
+    std::unique_ptr<fcl::CollisionObjectd> object_distance;
   };
   struct Pair {
     int a;
@@ -114,7 +117,10 @@ struct CollisionWorld::Impl {
     fcl::DistanceRequestd request(true);
     request.enable_signed_distance = true;
     fcl::DistanceResultd result;
-    fcl::distance(ObjectFor(a, b), ObjectFor(b, a), request, result);
+    auto for_distance = [this](const Body& body, const Body& other) {
+      return body.object_distance ? body.object_distance.get() : ObjectFor(body, other);
+    };
+    fcl::distance(for_distance(a, b), for_distance(b, a), request, result);
     if (result.min_distance < best->distance) {
       best->distance = result.min_distance;
       best->a = a.id;
@@ -130,18 +136,24 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
     : hand_(&hand), impl_(std::make_unique<Impl>()) {
   DEXPLAN_DEMAND(link_margin >= 0.0 && std::isfinite(link_margin));
   Impl& w = *impl_;
-  // The object mesh as a BVH.
-  auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  // The object mesh as a BVH: with OBBs for collision, with OBBRSS for distance. Collision
+  // of a capsule with an OBBRSS mesh makes FCL fit an RSS to the capsule on every query
+  // (an eigen-decomposition; 9 % of the sphere's planning time, measured with perf); with
+  // OBBs the capsule's box is closed-form. FCL's mesh distance needs RSS.
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(object.num_triangles());
   for (const Eigen::Vector3i& t : object.mesh().triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  mesh->beginModel();
-  mesh->addSubModel(object.mesh().vertices, triangles);
-  mesh->endModel();
+  auto make_mesh = [&](auto mesh) {
+    mesh->beginModel();
+    mesh->addSubModel(object.mesh().vertices, triangles);
+    mesh->endModel();
+    return std::make_unique<fcl::CollisionObjectd>(mesh, Eigen::Isometry3d::Identity());
+  };
   {
     Impl::Body body;
     body.id = {BodyId::Type::kObject, -1, -1};
-    body.object = std::make_unique<fcl::CollisionObjectd>(mesh, Eigen::Isometry3d::Identity());
+    body.object = make_mesh(std::make_shared<fcl::BVHModel<fcl::OBBd>>());
+    body.object_distance = make_mesh(std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>());
     w.bodies.push_back(std::move(body));
   }
   if (hand.palm().size.minCoeff() > 0.0) {
@@ -214,9 +226,11 @@ CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
 void CollisionWorld::SetObjectPose(const Eigen::Isometry3d& X_WO) {
-  fcl::CollisionObjectd& object = *impl_->bodies[0].object;
-  object.setTransform(X_WO);
-  object.computeAABB();
+  for (fcl::CollisionObjectd* object :
+       {impl_->bodies[0].object.get(), impl_->bodies[0].object_distance.get()}) {
+    object->setTransform(X_WO);
+    object->computeAABB();
+  }
 }
 
 void CollisionWorld::SetFinger(int finger, const FingerData& data, bool grasping) {

@@ -870,6 +870,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   Impl& m = *impl_;
   m.t0 = Clock::now();
   m.termination = termination;
+  m.local.SetStop([&m] { return m.TimeUp(); });
   PlanResult result;
   Plan& plan = result.plan;
   plan.problem = m.problem.name;

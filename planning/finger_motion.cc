@@ -94,7 +94,8 @@ bool FingerSegmentIsFree(const HandModel& hand, int finger, const FingerJointVec
 FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
                                     const FingerJointVector& q_start,
                                     const FingerJointVector& q_goal, CollisionWorld* world,
-                                    std::uint64_t seed, const FingerMotionOptions& options) {
+                                    std::uint64_t seed, const FingerMotionOptions& options,
+                                    const std::function<bool()>& stop) {
   DEXPLAN_DEMAND(finger >= 0 && finger < hand.num_fingers());
   const int n = hand.num_joints(finger);
   DEXPLAN_DEMAND(q_start.size() == n && q_goal.size() == n);
@@ -152,7 +153,9 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
     // so the result does not depend on the machine's speed (or on a sanitizer's slowdown).
     int iterations = 0;
     const ob::PlannerStatus status = planner->solve(ob::PlannerTerminationCondition(
-        [&iterations, &options] { return ++iterations > options.max_iterations; }));
+        [&iterations, &options, &stop] {
+          return ++iterations > options.max_iterations || (stop && stop());
+        }));
     if (status == ob::PlannerStatus::EXACT_SOLUTION) {
       auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
       if (options.simplification != FingerMotionOptions::Simplification::kNone) {

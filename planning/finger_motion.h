@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,10 +57,13 @@ struct FingerMotionResult {
 /// object, the palm and the other fingers (CollisionWorld::CheckFinger). Random choices are
 /// fixed by `seed`: the same inputs and seed give the same path.
 /// Precondition: q_start and q_goal have the finger's joint count and lie within its limits.
+/// `stop` (optional), polled once per RRT-Connect iteration, ends the search early (a
+/// caller's deadline): the motion then fails.
 FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
                                     const FingerJointVector& q_start,
                                     const FingerJointVector& q_goal, CollisionWorld* world,
-                                    std::uint64_t seed, const FingerMotionOptions& options);
+                                    std::uint64_t seed, const FingerMotionOptions& options,
+                                    const std::function<bool()>& stop = {});
 
 /// True if the straight joint-space segment from q_a to q_b is collision-free for the free
 /// finger `finger`, checked at `resolution` (rad, max-norm), both ends included.

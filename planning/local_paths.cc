@@ -323,7 +323,7 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   checker_->PlaceInWorld(held);
   const FingerMotionResult motion =
       PlanFingerMotion(checker_->hand(), finger, lift.back(), land.front(),
-                       &checker_->collision_world(), seed, options_.finger_motion);
+                       &checker_->collision_world(), seed, options_.finger_motion, stop_);
   motion_checks = motion.collision_checks;
   if (!motion.solved) {
     result.reason.failure = ValidityFailure::kCollision;

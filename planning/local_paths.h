@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planning/configuration.h"
@@ -113,6 +115,9 @@ class LocalPlanner {
   int NumSteps(double contact_travel, double translation, double rotation,
                double contact_radius) const;
 
+  /// A condition polled inside long searches (RRT-Connect) that ends them early: a
+  /// query's deadline. Empty (never) by default.
+  void SetStop(std::function<bool()> stop) { stop_ = std::move(stop); }
   const LocalPlannerOptions& options() const { return options_; }
   ValidityChecker& checker() { return *checker_; }
 
@@ -126,6 +131,7 @@ class LocalPlanner {
   ValidityChecker* checker_;
   SurfacePathFactory* paths_;
   LocalPlannerOptions options_;
+  std::function<bool()> stop_;
 };
 
 }  // namespace dexplan
