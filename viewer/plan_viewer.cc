@@ -2,6 +2,7 @@
 #include "viewer/plan_viewer.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -106,12 +107,14 @@ json Pose(const Eigen::Isometry3d& X) {
 
 // "</script" would end the inline <script> element early; "<\/script" means the same in JS
 // strings, regular expressions and comments, the only places it can occur.
-std::string EscapeScriptText(std::string text, std::string_view what) {
+// "<!--" inside a script changes how HTML parsers look for its end; none of the embedded
+// files has one (checked, DEMAND).
+std::string EscapeScriptText(std::string text) {
   DEXPLAN_DEMAND(text.find("<!--") == std::string::npos);
-  (void)what;
   for (std::size_t pos = 0; (pos = text.find("</", pos)) != std::string::npos; pos += 2) {
     std::string tail = text.substr(pos + 2, 6);
-    std::transform(tail.begin(), tail.end(), tail.begin(), ::tolower);
+    std::transform(tail.begin(), tail.end(), tail.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (tail == "script") text.replace(pos, 2, "<\\/");
   }
   return text;
@@ -394,13 +397,11 @@ std::string PlanSceneToHtml(const Problem& problem, const PlanScene& scene) {
       {"TITLE", HtmlEscape(scene.title)},
       {"CSS", EmbeddedWebFile("viewer.css")},
       {"SCENE", escaped_json},
-      {"THREE_CORE", EscapeScriptText(EmbeddedWebFile("three.core.js"), "three.core.js")},
-      {"THREE_MODULE",
-       EscapeScriptText(ReplaceImport(EmbeddedWebFile("three.module.js"), "./three.core.js",
-                                      "three/core"),
-                        "three.module.js")},
-      {"ORBIT_CONTROLS", EscapeScriptText(EmbeddedWebFile("OrbitControls.js"), "OrbitControls.js")},
-      {"VIEWER_JS", EscapeScriptText(EmbeddedWebFile("viewer.js"), "viewer.js")},
+      {"THREE_CORE", EscapeScriptText(EmbeddedWebFile("three.core.js"))},
+      {"THREE_MODULE", EscapeScriptText(ReplaceImport(EmbeddedWebFile("three.module.js"),
+                                                      "./three.core.js", "three/core"))},
+      {"ORBIT_CONTROLS", EscapeScriptText(EmbeddedWebFile("OrbitControls.js"))},
+      {"VIEWER_JS", EscapeScriptText(EmbeddedWebFile("viewer.js"))},
   };
   const std::string page = EmbeddedWebFile("viewer.html");
   DEXPLAN_DEMAND(!page.empty());

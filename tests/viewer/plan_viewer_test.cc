@@ -196,6 +196,14 @@ TEST_F(PlanViewerTest, HtmlIsSelfContained) {
   EXPECT_THAT(html, HasSubstr("from 'three/core'"));
   EXPECT_EQ(html.find("from './three.core.js'"), std::string::npos);
   EXPECT_EQ(html.find("{{DEXPLAN_"), std::string::npos);
+  // Every <script> element ends where the template ends it: no embedded file closes one early.
+  auto count = [&](const std::string& key) {
+    int n = 0;
+    for (std::size_t pos = 0; (pos = html.find(key, pos)) != std::string::npos; ++pos) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<script"), 6);
+  EXPECT_EQ(count("</script>"), 6);
   // Nothing is fetched: no http(s) URL in a src or href attribute, no <link>.
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("<link"), std::string::npos);
