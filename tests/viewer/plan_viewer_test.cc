@@ -48,6 +48,12 @@ class PlanViewerTest : public ::testing::Test {
 Problem* PlanViewerTest::problem_ = nullptr;
 Plan* PlanViewerTest::plan_ = nullptr;
 
+int Occurrences(const std::string& text, const std::string& key) {
+  int n = 0;
+  for (std::size_t pos = 0; (pos = text.find(key, pos)) != std::string::npos; ++pos) ++n;
+  return n;
+}
+
 double PoseGap(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
   return (A.translation() - B.translation()).norm() +
          RotationAngle(A.linear().transpose() * B.linear());
@@ -169,11 +175,7 @@ TEST_F(PlanViewerTest, JsonEmbedsTheMeshesOnce) {
   ASSERT_EQ(root["fingers"].size(), static_cast<std::size_t>(problem_->hand.num_fingers()));
   // Meshes once: one "vertices" and one "capsules" per finger in the whole text, and each
   // frame holds only poses (7 numbers each) and contacts.
-  auto count = [&](const std::string& key) {
-    int n = 0;
-    for (std::size_t pos = 0; (pos = text.find(key, pos)) != std::string::npos; ++pos) ++n;
-    return n;
-  };
+  auto count = [&](const std::string& key) { return Occurrences(text, key); };
   EXPECT_EQ(count("\"vertices\""), 1);
   EXPECT_EQ(count("\"triangles\""), 1);
   EXPECT_EQ(count("\"capsules\""), problem_->hand.num_fingers());
@@ -197,11 +199,7 @@ TEST_F(PlanViewerTest, HtmlIsSelfContained) {
   EXPECT_EQ(html.find("from './three.core.js'"), std::string::npos);
   EXPECT_EQ(html.find("{{DEXPLAN_"), std::string::npos);
   // Every <script> element ends where the template ends it: no embedded file closes one early.
-  auto count = [&](const std::string& key) {
-    int n = 0;
-    for (std::size_t pos = 0; (pos = html.find(key, pos)) != std::string::npos; ++pos) ++n;
-    return n;
-  };
+  auto count = [&](const std::string& key) { return Occurrences(html, key); };
   EXPECT_EQ(count("<script"), 6);
   EXPECT_EQ(count("</script>"), 6);
   // Nothing is fetched: no http(s) URL in a src or href attribute, no <link>.
