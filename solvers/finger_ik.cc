@@ -176,6 +176,12 @@ FastFingerIk::FastFingerIk(const HandModel& hand, int finger, const FingerIkOpti
       J_(kTaskDim, hand.num_joints(finger)) {
   static constexpr std::array<int, kMaxFingerJoints> kPrimes = {2, 3, 5, 7, 11, 13, 17, 19};
   const int n = hand.num_joints(finger);
+  // Revolute joints: the first joint's origin does not move, and the tip is at most the
+  // sum of the link offsets from it.
+  const FingerModel& model = hand.finger(finger);
+  p_WJ0_ = (hand.X_WH() * model.X_HB * model.joints[0].X_PJ).translation();
+  max_reach_ = model.p_LT.norm();
+  for (int k = 1; k < n; ++k) max_reach_ += model.joints[k].X_PJ.translation().norm();
   restart_seeds_.reserve(options_.max_restarts);
   for (int s = 1; s <= options_.max_restarts; ++s) {
     FingerJointVector seed(n);
@@ -289,6 +295,14 @@ FingerIkResult FastFingerIk::Solve(const Eigen::Vector3d& p_WT_target,
     result.q = hand_->MidConfiguration(finger_);
     result.status = SolverStatus::kNumericalFailure;
     result.residual = std::numeric_limits<double>::infinity();
+    return result;
+  }
+  // Beyond the chain's reach from its first joint no attempt can succeed: return at once
+  // with that lower bound on the residual (FingerIkOptions::quick_out_of_reach).
+  const double beyond = (p_WT_target - p_WJ0_).norm() - max_reach_;
+  if (options_.quick_out_of_reach && beyond > options_.tolerance) {
+    result.status = SolverStatus::kInfeasible;
+    result.residual = beyond;
     return result;
   }
   FingerJointVector q = q_ref;

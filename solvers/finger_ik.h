@@ -43,6 +43,13 @@ struct FingerIkOptions {
   /// fallback rescued none of ~2200 failed fast solves (docs/BENCHMARKS.md, "IK fallback"),
   /// while each cost a full Ipopt solve. Infinity always runs the fallback.
   double fallback_max_residual = 1e-4;
+  /// Fast backend: a target farther from the finger's first joint than the chain can reach
+  /// (the sum of its link offsets) fails at once, with `q` = the clamped reference and
+  /// `residual` = the distance beyond reach (a lower bound on the closest residual), instead
+  /// of ~17 attempts that find the closest configuration. Transfer and regrasp checks ask
+  /// for many such targets (28 % of a sphere plan's instructions, callgrind). false: always
+  /// the closest configuration.
+  bool quick_out_of_reach = true;
 
   /// Throws InputError naming the bad field if a value is non-positive or non-finite, or
   /// `max_damping` < `initial_damping`.
@@ -127,6 +134,8 @@ class FastFingerIk final : public FingerIkSolver {
   FingerJointVector lower_;
   FingerJointVector upper_;
   std::vector<FingerJointVector> restart_seeds_;
+  Eigen::Vector3d p_WJ0_;  // world position of the first joint's origin (fixed)
+  double max_reach_ = 0;   // upper bound on the tip's distance from it (m)
   FingerData data_;
   FingerJacobian J_;
 };

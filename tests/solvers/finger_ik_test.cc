@@ -135,12 +135,44 @@ TEST(FastFingerIkTest, TargetOutOfReachIsInfeasibleWithTheClosestResidual) {
   const int finger = 3;
   const Eigen::Vector3d p_WB = (hand.X_WH() * hand.finger(finger).X_HB).translation();
   const Eigen::Vector3d p_WT_target = p_WB + Eigen::Vector3d(0, 0, 0.2);
-  FastFingerIk ik(hand, finger);
+  FingerIkOptions options;
+  options.quick_out_of_reach = false;
+  FastFingerIk ik(hand, finger, options);
   const FingerIkResult result = ik.Solve(p_WT_target, hand.MidConfiguration(finger));
   EXPECT_EQ(result.status, SolverStatus::kInfeasible);
   EXPECT_NEAR(result.residual, 0.095, 1e-6);
   EXPECT_LT(result.q.norm(), 1e-2);
   EXPECT_TRUE(hand.WithinLimits(finger, result.q));
+}
+
+// The quick answer for a target beyond reach: infeasible at once (no attempt), with a
+// residual that bounds the closest one from below and the reference configuration. The
+// full search agrees that it is out of reach and finds a residual at least as large.
+TEST(FastFingerIkTest, QuickOutOfReachIsALowerBoundOfTheClosestResidual) {
+  const HandModel hand = FourFingerHand();
+  RandomGenerator rng(7);
+  FingerIkOptions full_options;
+  full_options.quick_out_of_reach = false;
+  int quick_answers = 0;
+  for (int finger = 0; finger < hand.num_fingers(); ++finger) {
+    FastFingerIk quick(hand, finger);
+    FastFingerIk full(hand, finger, full_options);
+    const Eigen::Vector3d p_WB = (hand.X_WH() * hand.finger(finger).X_HB).translation();
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector3d target = p_WB + rng.UnitVector() * rng.Uniform(0.13, 0.3);
+      const FingerIkResult a = quick.Solve(target, hand.MidConfiguration(finger));
+      const FingerIkResult b = full.Solve(target, hand.MidConfiguration(finger));
+      EXPECT_NE(b.status, SolverStatus::kSuccess);
+      EXPECT_NE(a.status, SolverStatus::kSuccess);
+      EXPECT_LE(a.residual, b.residual + 1e-9);
+      if (a.attempts == 0) {
+        ++quick_answers;
+        EXPECT_GT(a.residual, 0.0);
+        EXPECT_TRUE(a.q == hand.MidConfiguration(finger));
+      }
+    }
+  }
+  EXPECT_GT(quick_answers, 40);  // most of these targets are beyond the chain's reach
 }
 
 // A target in the workspace of the unlimited chain but not of the limited one (behind the
