@@ -107,9 +107,11 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
   }
 
   Assimp::Importer importer;
+  // No aiProcess_Triangulate: assimp 5.2 (Debian 12) aborts in it (ai_assert) on some
+  // malformed OFF files (fuzz/regressions/mesh/triangulate_assert); polygons are split into
+  // triangle fans below instead.
   const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices);
+      file.string(), aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     throw InputError(fmt::format("{}: cannot read mesh file: {}", file.string(),
                                  importer.GetErrorString()));
@@ -123,13 +125,22 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
       const aiVector3D& p = part->mVertices[i];
       mesh.vertices.emplace_back(p.x, p.y, p.z);
     }
-    // Triangulate leaves points and lines as they are; they are not part of a surface.
+    // Polygons become triangle fans (exact for the convex faces mesh files hold); points
+    // and lines are not part of a surface.
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
-                                  offset + static_cast<int>(face.mIndices[1]),
-                                  offset + static_cast<int>(face.mIndices[2]));
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= part->mNumVertices) {
+          throw InputError(fmt::format(
+              "{}: face {} has vertex index {} out of range (the mesh has {} vertices)",
+              file.string(), f, face.mIndices[k], part->mNumVertices));
+        }
+      }
+      for (unsigned k = 2; k < face.mNumIndices; ++k) {
+        mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
+                                    offset + static_cast<int>(face.mIndices[k - 1]),
+                                    offset + static_cast<int>(face.mIndices[k]));
+      }
     }
   }
   if (mesh.triangles.empty()) {

@@ -58,6 +58,14 @@ TEST_P(DeterminismTest, SameSeedSameBytesInOneProcess) {
   const std::string second = PlanJson(problem, GetParam().seed);
   EXPECT_THAT(first, ::testing::Not(::testing::HasSubstr("time_")));
   EXPECT_GT(first.size(), 1000u);
+  // A plan without timings reads back with every time 0 and writes the same bytes.
+  const Plan back = PlanFromJson(first, problem.hand, "first");
+  EXPECT_EQ(back.stats.time_total, 0.0);
+  EXPECT_EQ(back.stats.time_smooth, 0.0);
+  PlanJsonOptions no_timings;
+  no_timings.timings = false;
+  EXPECT_EQ(PlanToJson(back, problem.hand, no_timings), first);
+  EXPECT_THAT(PlanToJson(back, problem.hand), ::testing::HasSubstr("\"time_total\": 0.0"));
   EXPECT_TRUE(first == second) << "the two plans differ; first difference at byte "
                                << std::mismatch(first.begin(), first.end(), second.begin(),
                                                 second.end()).first - first.begin();
