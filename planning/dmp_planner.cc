@@ -52,8 +52,8 @@ void DmpPlannerOptions::Validate(const std::string& where) const {
   if (smoothing_attempts < 0) {
     throw InputError(fmt::format("{}: smoothing_attempts: expected >= 0", where));
   }
-  if (!(smoothing_time >= 0.0) || !std::isfinite(smoothing_time)) {
-    throw InputError(fmt::format("{}: smoothing_time: expected a number of seconds >= 0", where));
+  if (!(smoothing_time >= 0.0)) {
+    throw InputError(fmt::format("{}: smoothing_time: expected a number of seconds >= 0 (or inf)", where));
   }
   validity.Validate(where + ".validity");
   local.Validate(where + ".local");

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -93,8 +94,10 @@ struct DmpPlannerOptions {
   int smoothing_attempts = 40;
   /// ... of at most this many consecutive steps ...
   int smoothing_window = 5;
-  /// ... and this wall-clock budget (s) caps it (as does the query's time limit).
-  double smoothing_time = 2.0;
+  /// ... and this wall-clock budget (s) caps it (as does the query's time limit). The
+  /// default, no cap, leaves the result to smoothing_attempts alone, so that a plan does
+  /// not depend on the machine's speed (under valgrind the sphere's 40 attempts took 3.5 s).
+  double smoothing_time = std::numeric_limits<double>::infinity();
   /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
   /// per-solve workspaces in the heap; ~25 % less sampling time) when the planner is built.
   bool tune_allocator = true;
