@@ -3,9 +3,7 @@
 
 #include <fnmatch.h>
 
-#include <cmath>
 #include <map>
-#include <optional>
 #include <set>
 
 #include <fmt/format.h>
