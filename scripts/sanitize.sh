@@ -5,18 +5,33 @@
 #
 #   scripts/sanitize.sh [CTEST ARGS...]        e.g. scripts/sanitize.sh -R errors
 #
-# Environment: BUILD_DIR (default build-asan), JOBS (default 2). docs/errors.md, "Sanitizers".
+# Environment: BUILD_DIR (default build-asan), JOBS (default 2); TEST_BINARIES (e.g.
+# "dexplan_core_tests dexplan_grasp_tests"): build and run only these test executables
+# instead of the whole suite (what .ci/run does until the whole suite has been run under the
+# sanitizers on a CI-like machine). docs/errors.md, "Sanitizers".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-asan}
 jobs=${JOBS:-2}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXPLAN_WERROR=ON \
   -DDEXPLAN_SANITIZE=address,undefined >/dev/null
-cmake --build "$build" -j"$jobs"
+if [[ -n ${TEST_BINARIES:-} ]]; then
+  read -r -a binaries <<<"$TEST_BINARIES"
+  cmake --build "$build" -j"$jobs" --target "${binaries[@]}"
+else
+  cmake --build "$build" -j"$jobs"
+fi
 # Ipopt, MUMPS, OMPL, FCL, assimp and the other Debian libraries are not instrumented: ASan
 # still checks every access dexplan makes; cmake/lsan.supp lists the leak reports that come
 # from inside those libraries (each with the reason).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/cmake/lsan.supp:print_suppressions=0}
-ctest --test-dir "$build" -j"$jobs" --output-on-failure "$@"
+if [[ -n ${TEST_BINARIES:-} ]]; then
+  for b in "${binaries[@]}"; do
+    echo "sanitize.sh: $b"
+    "$build/tests/$b" --gtest_brief=1
+  done
+else
+  ctest --test-dir "$build" -j"$jobs" --output-on-failure "$@"
+fi
