@@ -138,6 +138,20 @@ std::vector<int> ManipulationGraph::Nearest(const ManipulationConfiguration& con
   if (k <= 0 || nodes_.empty()) return out;
   index_->query = &config;
   index_->gnat.nearestK(-1, static_cast<std::size_t>(k), out);
+  if (!out.empty()) {
+    // GNAT's order among nodes at equal distances depends on its tree, whose pivots come
+    // from OMPL's process-wide RNG: take every node within the k-th distance and order
+    // them by (distance, id), so that ties (coinciding nodes) break the same way every run.
+    const double radius = metric_.Distance(config, nodes_[out.back()]);
+    index_->gnat.nearestR(-1, radius, out);
+    std::vector<std::pair<double, int>> ranked;
+    ranked.reserve(out.size());
+    for (int i : out) ranked.emplace_back(metric_.Distance(config, nodes_[i]), i);
+    std::sort(ranked.begin(), ranked.end());
+    if (ranked.size() > static_cast<std::size_t>(k)) ranked.resize(static_cast<std::size_t>(k));
+    out.clear();
+    for (const auto& [distance, i] : ranked) out.push_back(i);
+  }
   index_->query = nullptr;
   return out;
 }

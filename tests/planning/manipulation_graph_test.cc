@@ -65,6 +65,26 @@ TEST(ManipulationGraphTest, NearestAgreesWithBruteForce) {
   EXPECT_TRUE(graph.Nearest(RandomNode(&rng), 0).empty());
 }
 
+// Coinciding nodes (partial connections can reach the same configuration twice) come out in
+// ascending id order whatever GNAT's tree looks like: runs are reproducible.
+TEST(ManipulationGraphTest, NearestBreaksTiesByIdAmongCoincidingNodes) {
+  RandomGenerator rng(3);
+  ManipulationGraph graph;
+  const ManipulationConfiguration twin = RandomNode(&rng);
+  std::vector<int> twins;
+  for (int i = 0; i < 300; ++i) {
+    if (i % 10 == 3) {
+      twins.push_back(graph.AddNode(twin));
+    } else {
+      graph.AddNode(RandomNode(&rng));
+    }
+  }
+  ASSERT_EQ(twins.size(), 30u);
+  const std::vector<int> nearest = graph.Nearest(twin, 12);
+  ASSERT_EQ(nearest.size(), 12u);
+  for (int k = 0; k < 12; ++k) EXPECT_EQ(nearest[k], twins[k]);
+}
+
 TEST(ManipulationGraphTest, MetricIsSymmetricAndZeroOnItself) {
   RandomGenerator rng(3);
   const NodeMetric metric;
