@@ -122,8 +122,12 @@ struct DmpPlanner::Impl {
   Clock::time_point t0;
   Termination termination;
 
+  // The planner stops min(50 ms, a quarter of the limit) early: that is the room the last
+  // motion check or sample projection may take (up to ~80 ms on the pencil) before Solve
+  // returns, so that it returns within the limit plus 5 % plus 50 ms.
   bool TimeUp() const {
-    return Seconds(t0) >= termination.time_limit ||
+    const double reserve = std::min(0.05, 0.25 * termination.time_limit);
+    return Seconds(t0) >= termination.time_limit - reserve ||
            (termination.stop != nullptr && termination.stop->load());
   }
 
@@ -315,19 +319,24 @@ struct DmpPlanner::Impl {
     }
   }
 
+  // A candidate for a new edge from node `id`: another node, in another component (checked
+  // again after every new edge), within max_connection_distance, not blocked, with time left.
+  bool Connectable(int id, int other) {
+    if (other == id || TimeUp() || graph.SameComponent(id, other)) return false;
+    if (graph.metric().Distance(graph.node(id), graph.node(other)) >
+        options.max_connection_distance) {
+      return false;
+    }
+    return !blocked.count({std::min(id, other), std::max(id, other)});
+  }
+
   // The classic PRM's local planner (seed paper, Section III): node `id` is joined to those
   // `candidates` in other components within max_connection_distance by one transfer and
   // the relocations, in either order (TransferRegraspEitherOrder); only complete sequences
   // make edges.
   void ConnectByTransferRegrasp(int id, const std::vector<int>& candidates) {
     for (int other : candidates) {
-      if (other == id || TimeUp()) continue;
-      if (graph.SameComponent(id, other)) continue;
-      if (graph.metric().Distance(graph.node(id), graph.node(other)) >
-          options.max_connection_distance) {
-        continue;
-      }
-      if (blocked.count({std::min(id, other), std::max(id, other)})) continue;
+      if (!Connectable(id, other)) continue;
       Sequence sequence = TransferRegraspEitherOrder(graph.node(other), graph.node(id));
       if (sequence.complete) AddSequenceEdge(other, id, std::move(sequence));
     }
@@ -337,11 +346,8 @@ struct DmpPlanner::Impl {
   // components (re-checked after every new edge) within max_connection_distance.
   void ConnectByLinearPaths(int id, const std::vector<int>& candidates) {
     for (int other : candidates) {
-      if (other == id || TimeUp()) continue;
-      if (graph.SameComponent(id, other)) continue;
+      if (!Connectable(id, other)) continue;
       const double distance = graph.metric().Distance(graph.node(id), graph.node(other));
-      if (distance > options.max_connection_distance) continue;
-      if (blocked.count({std::min(id, other), std::max(id, other)})) continue;
       LocalPathResult path = local.CheckLinearPath(graph.node(other), graph.node(id));
       if (!path.valid) continue;
       gs_paths.push_back(std::move(path.configurations));

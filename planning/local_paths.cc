@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <optional>
 
 #include <fmt/format.h>
@@ -37,7 +38,7 @@ double ContactRadius(const ManipulationConfiguration& config) {
 template <typename Make, typename Check>
 bool CheckInBisectionOrder(int n, Make make, Check check,
                            std::vector<ManipulationConfiguration>* out, int* failed_index,
-                           ValidityReport* reason) {
+                           ValidityReport* reason, const std::function<bool()>& stop) {
   std::deque<std::pair<int, int>> intervals;
   intervals.emplace_back(0, n);
   while (!intervals.empty()) {
@@ -45,6 +46,10 @@ bool CheckInBisectionOrder(int n, Make make, Check check,
     intervals.pop_front();
     if (hi - lo < 2) continue;
     const int mid = (lo + hi) / 2;
+    if (stop && stop()) {  // the caller's deadline: the path counts as not valid
+      *failed_index = mid;
+      return false;
+    }
     (*out)[mid] = make(mid, (*out)[lo]);
     const ValidityReport report = check(&(*out)[mid]);
     if (!report.valid()) {
@@ -148,7 +153,7 @@ LocalPathResult LocalPlanner::CheckLinearPath(const ManipulationConfiguration& a
   int failed = -1;
   const bool ok = CheckInBisectionOrder(
       n, make, [&](ManipulationConfiguration* c) { return checker_->Check(c); }, &configs,
-      &failed, &result.reason);
+      &failed, &result.reason, stop_);
   result.valid = ok;
   if (!ok) {
     result.invalid_s = static_cast<double>(failed) / n;
@@ -197,7 +202,7 @@ LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
     failed = n;
     result.reason = end_report;
   } else {
-    ok = CheckInBisectionOrder(n, make, check, &configs, &failed, &result.reason);
+    ok = CheckInBisectionOrder(n, make, check, &configs, &failed, &result.reason, stop_);
   }
   result.valid = ok;
   if (!ok) {
