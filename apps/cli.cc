@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -28,6 +29,21 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   AddBenchCommand(&app, out, err);
 
   try {
+    // CLI11 would say "A subcommand is required" for a mistyped command: name it instead.
+    if (!args.empty() && !args.front().empty() && args.front()[0] != '-') {
+      std::string names;
+      bool known = false;
+      for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+        names += (names.empty() ? "" : ", ") + command->get_name();
+        known = known || command->check_name(args.front());
+      }
+      if (!known) {
+        err << "dexplan: error: unknown command '" << args.front() << "' (commands: " << names
+            << ")\n"
+            << "Run 'dexplan --help' for usage.\n";
+        return kExitBadInput;
+      }
+    }
     // CLI11 takes the arguments in reverse order.
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);

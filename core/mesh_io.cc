@@ -1,11 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -75,37 +81,153 @@ void MergeVertices(TriangleMesh* mesh) {
   mesh->vertices = std::move(vertices);
 }
 
-double ReadPositive(const ConfigNode& node, std::string_view key) {
-  const ConfigNode child = node.Child(key);
-  const double value = child.AsDouble();
-  if (!(value > 0.0)) child.Fail("a positive number (m)");
-  return value;
-}
+// ---------------------------------------------------------------- OFF
 
-}  // namespace
-
-TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
-  if (!std::isfinite(scale) || !(scale > 0.0)) {
-    throw InputError(fmt::format("{}: mesh scale must be a positive finite number, got {}",
-                                 file.string(), scale));
-  }
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) {
-    throw InputError(fmt::format("{}: cannot open mesh file (no such file)", file.string()));
-  }
-  // Only the formats whose assimp readers are fuzzed (fuzz/mesh_fuzzer.cc): assimp 5.2's
-  // PLY reader loops forever on some truncated files (fuzz/regressions/mesh/), and the
-  // others are untested.
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension != ".stl" && extension != ".obj" && extension != ".off") {
-    throw InputError(fmt::format(
-        "{}: expected a mesh file named *.stl, *.obj or *.off (the formats dexplan reads), "
-        "got '{}'",
-        file.string(), file.extension().string()));
+// dexplan reads OFF files itself, strictly, instead of through assimp: assimp 5.2's
+// (Debian 12) OFF reader reads out of bounds and crashes (SEGV inside libassimp) on some
+// malformed files (found by the mesh fuzzer: fuzz/regressions/mesh/off_reader_segv), and
+// its Triangulate step aborts on others (fuzz/regressions/mesh/triangulate_assert).
+//
+// The format read: the line `OFF`; the line `V F E` (vertex, face and edge counts; E is not
+// used); V lines `x y z`; F lines `n i0 ... i(n-1)` (n >= 3 vertex indices from 0, a polygon
+// split into a triangle fan). `#` starts a comment to the end of its line; blank lines are
+// skipped. Anything else (colours, normals, the COFF/NOFF/4OFF variants, text after the
+// last face) is bad input, reported as `FILE:LINE: expected ..., got '...'`.
+class OffReader {
+ public:
+  explicit OffReader(const std::filesystem::path& file) : file_(file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+      throw InputError(fmt::format("{}: cannot open mesh file", file.string()));
+    }
+    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
 
+  TriangleMesh Read() {
+    std::vector<std::string_view> tokens = NextLine("the header 'OFF'");
+    if (tokens.size() != 1 || tokens[0] != "OFF") Fail("the header 'OFF'");
+    tokens = NextLine("the counts 'VERTICES FACES EDGES'");
+    if (tokens.size() != 3) Fail("the counts 'VERTICES FACES EDGES' (3 integers)");
+    const std::int64_t num_vertices = Integer(tokens[0], "the counts 'VERTICES FACES EDGES'");
+    const std::int64_t num_faces = Integer(tokens[1], "the counts 'VERTICES FACES EDGES'");
+    Integer(tokens[2], "the counts 'VERTICES FACES EDGES'");
+
+    TriangleMesh mesh;
+    for (std::int64_t i = 0; i < num_vertices; ++i) {
+      const std::string what = fmt::format("vertex {} of {}: 'x y z'", i, num_vertices);
+      tokens = NextLine(what);
+      if (tokens.size() != 3) Fail(what);
+      mesh.vertices.emplace_back(Number(tokens[0], what), Number(tokens[1], what),
+                                 Number(tokens[2], what));
+    }
+    for (std::int64_t f = 0; f < num_faces; ++f) {
+      const std::string what = fmt::format("face {} of {}: 'N I0 ... I(N-1)'", f, num_faces);
+      tokens = NextLine(what);
+      const std::int64_t n = Integer(tokens[0], what);
+      if (n < 3 || static_cast<std::int64_t>(tokens.size()) != n + 1) {
+        Fail(fmt::format("{} with N >= 3 followed by exactly N vertex indices", what));
+      }
+      std::vector<int> indices;
+      for (std::int64_t k = 1; k <= n; ++k) {
+        const std::int64_t index = Integer(tokens[k], what);
+        if (index >= num_vertices) {
+          Fail(fmt::format("face {}: vertex indices in [0, {}) (the file has {} vertices)", f,
+                           num_vertices, num_vertices),
+               tokens[k]);
+        }
+        indices.push_back(static_cast<int>(index));
+      }
+      for (std::size_t k = 2; k < indices.size(); ++k) {
+        mesh.triangles.emplace_back(indices[0], indices[k - 1], indices[k]);
+      }
+    }
+    if (!NextLine("").empty()) Fail(fmt::format("the end of the file after {} faces", num_faces));
+    return mesh;
+  }
+
+ private:
+  // The next line that holds something besides a comment, split at blanks; empty at the end
+  // of the file (then `what` is what the caller expected, for the error).
+  std::vector<std::string_view> NextLine(std::string_view what) {
+    std::vector<std::string_view> tokens;
+    while (tokens.empty() && position_ < text_.size()) {
+      ++line_number_;
+      const std::size_t end = std::min(text_.find('\n', position_), text_.size());
+      line_ = std::string_view(text_).substr(position_, end - position_);
+      position_ = end + 1;
+      std::string_view content = line_.substr(0, line_.find('#'));
+      std::size_t i = 0;
+      while (i < content.size()) {
+        if (IsBlank(content[i])) {
+          ++i;
+          continue;
+        }
+        std::size_t j = i;
+        while (j < content.size() && !IsBlank(content[j])) ++j;
+        tokens.push_back(content.substr(i, j - i));
+        i = j;
+      }
+    }
+    if (tokens.empty() && !what.empty()) {
+      // The line after the last one.
+      const bool ends_line = text_.empty() || text_.back() == '\n';
+      Throw(line_number_ + (ends_line ? 1 : 0), what, "the end of the file");
+    }
+    return tokens;
+  }
+
+  static bool IsBlank(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+  }
+
+  std::int64_t Integer(std::string_view token, std::string_view what) {
+    std::int64_t value = 0;
+    const auto [ptr, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    // At most 2^31 - 1: vertex indices are ints.
+    if (error != std::errc() || ptr != token.data() + token.size() || value < 0 ||
+        value > std::numeric_limits<int>::max()) {
+      Fail(fmt::format("{} (integers in [0, 2^31))", what), token);
+    }
+    return value;
+  }
+
+  double Number(std::string_view token, std::string_view what) {
+    double value = 0.0;
+    const char* begin = token.data();
+    const char* end = token.data() + token.size();
+    if (begin != end && *begin == '+') ++begin;
+    const auto [ptr, error] = std::from_chars(begin, end, value);
+    if (error != std::errc() || ptr != end || !std::isfinite(value)) {
+      Fail(fmt::format("{} (finite numbers)", what), token);
+    }
+    return value;
+  }
+
+  // Throws `FILE:LINE: expected WHAT, got 'TOKEN'` (the whole line by default; control bytes
+  // escaped, cut at 60 characters).
+  [[noreturn]] void Fail(std::string_view what) const { Fail(what, line_); }
+  [[noreturn]] void Fail(std::string_view what, std::string_view token) const {
+    std::string quoted = "'";
+    for (const char c : token.substr(0, 60)) {
+      const auto byte = static_cast<unsigned char>(c);
+      quoted += byte < 0x20 || byte >= 0x7f ? fmt::format("\\x{:02x}", byte) : std::string(1, c);
+    }
+    quoted += token.size() > 60 ? "...'" : "'";
+    Throw(line_number_, what, quoted);
+  }
+  [[noreturn]] void Throw(int line, std::string_view what, std::string_view got) const {
+    throw InputError(fmt::format("{}:{}: expected {}, got {}", file_.string(), line, what, got));
+  }
+
+  const std::filesystem::path& file_;
+  std::string text_;
+  std::size_t position_ = 0;
+  int line_number_ = 0;
+  std::string_view line_;
+};
+
+// STL and OBJ through assimp; polygons become triangle fans.
+TriangleMesh ReadWithAssimp(const std::filesystem::path& file) {
   Assimp::Importer importer;
   // No aiProcess_Triangulate: assimp 5.2 (Debian 12) aborts in it (ai_assert) on some
   // malformed OFF files (fuzz/regressions/mesh/triangulate_assert); polygons are split into
@@ -143,6 +265,41 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
       }
     }
   }
+  return mesh;
+}
+
+double ReadPositive(const ConfigNode& node, std::string_view key) {
+  const ConfigNode child = node.Child(key);
+  const double value = child.AsDouble();
+  if (!(value > 0.0)) child.Fail("a positive number (m)");
+  return value;
+}
+
+}  // namespace
+
+TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
+  if (!std::isfinite(scale) || !(scale > 0.0)) {
+    throw InputError(fmt::format("{}: mesh scale must be a positive finite number, got {}",
+                                 file.string(), scale));
+  }
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) {
+    throw InputError(fmt::format("{}: cannot open mesh file (no such file)", file.string()));
+  }
+  // Only the formats whose readers are fuzzed (fuzz/mesh_fuzzer.cc): STL and OBJ through
+  // assimp, OFF through OffReader above; assimp 5.2's PLY reader loops forever on some
+  // truncated files (fuzz/regressions/mesh/), and the others are untested.
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".stl" && extension != ".obj" && extension != ".off") {
+    throw InputError(fmt::format(
+        "{}: expected a mesh file named *.stl, *.obj or *.off (the formats dexplan reads), "
+        "got '{}'",
+        file.string(), file.extension().string()));
+  }
+
+  TriangleMesh mesh = extension == ".off" ? OffReader(file).Read() : ReadWithAssimp(file);
   if (mesh.triangles.empty()) {
     throw InputError(fmt::format("{}: the mesh file holds no triangles", file.string()));
   }

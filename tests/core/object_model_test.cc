@@ -8,12 +8,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -784,6 +786,140 @@ TEST_F(MeshFileTest, OpenMeshFileIsRejectedByTheModel) {
   const TriangleMesh loaded = LoadMeshFile(file);
   EXPECT_THAT(InputErrorMessage([&] { ObjectModel("open", loaded, file.string()); }),
               ::testing::AllOf(StartsWith(file.string()), HasSubstr("open")));
+}
+
+// ---------------------------------------------------------------- OFF files
+
+// The mesh as an OFF file: `N i0 ... i(N-1)` faces, with comments and blank lines between.
+std::string OffText(const TriangleMesh& mesh) {
+  std::string out = "OFF\n# written by the test\n";
+  out += fmt::format("{} {} 0\n\n", mesh.vertices.size(), mesh.triangles.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    out += fmt::format("{} {} {}\n", v.x(), v.y(), v.z());
+  }
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    out += fmt::format("3 {} {} {}  # a triangle\n", t[0], t[1], t[2]);
+  }
+  return out;
+}
+
+// Each triangle as its 3 corner positions, started at its smallest corner (the orientation
+// kept), sorted: equal for two meshes with the same oriented triangles, whatever the vertex
+// numbering.
+std::vector<std::vector<double>> OrientedTriangles(const TriangleMesh& mesh) {
+  std::vector<std::vector<double>> out;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    std::vector<std::vector<double>> corners;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& p = mesh.vertices[t[k]];
+      corners.push_back({p.x(), p.y(), p.z()});
+    }
+    const auto first = std::min_element(corners.begin(), corners.end()) - corners.begin();
+    std::vector<double> row;
+    for (int k = 0; k < 3; ++k) {
+      const std::vector<double>& c = corners[(first + k) % 3];
+      row.insert(row.end(), c.begin(), c.end());
+    }
+    out.push_back(row);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+constexpr const char* kCubeCorners =
+    "-1 -1 -1\n1 -1 -1\n-1 1 -1\n1 1 -1\n-1 -1 1\n1 -1 1\n-1 1 1\n1 1 1\n";
+
+TEST_F(MeshFileTest, OffCubeEqualsTheSameCubeReadByAssimp) {
+  // The same quads as ObjQuadsAreTriangulated, OBJ (assimp, 1-based) and OFF (0-based).
+  const TriangleMesh from_obj = LoadMeshFile(Write(
+      "cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\n"
+                  "v -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
+                  "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n"));
+  const TriangleMesh from_off =
+      LoadMeshFile(Write("cube.off", std::string("OFF\n8 6 12\n") + kCubeCorners +
+                                         "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n"
+                                         "4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n"));
+  EXPECT_EQ(from_off.vertices, from_obj.vertices);
+  EXPECT_EQ(from_off.triangles, from_obj.triangles);
+  EXPECT_NEAR(ObjectModel("cube", from_off).volume(), 8.0, 1e-14);
+}
+
+TEST_F(MeshFileTest, OffRoundTripsAMesh) {
+  const TriangleMesh box = MakeBox({0.3, 0.2, 0.1});
+  const std::filesystem::path file = Write("box.off", OffText(box));
+  const TriangleMesh loaded = LoadMeshFile(file);
+  EXPECT_EQ(OrientedTriangles(loaded), OrientedTriangles(box));
+  const TriangleMesh scaled = LoadMeshFile(file, 2.0);
+  EXPECT_EQ(OrientedTriangles(scaled), OrientedTriangles(MakeBox({0.6, 0.4, 0.2})));
+  // CRLF line ends, tabs, '+' signs, exponents and a header comment are fine too.
+  const TriangleMesh crlf = LoadMeshFile(Write(
+      "tet.off", "# a tetrahedron\r\nOFF\r\n4\t4 6\r\n0 0 0\r\n+1e0 0 0\r\n0 1 0\r\n"
+                 "0 0 0.1e1\r\n3 0 2 1\r\n3 0 1 3\r\n3 0 3 2\r\n3 1 2 3"));
+  EXPECT_NEAR(ObjectModel("tet", crlf).volume(), 1.0 / 6.0, 1e-15);
+}
+
+TEST_F(MeshFileTest, MalformedOffFilesGiveTheLineAndWhatWasExpected) {
+  const std::string tet_vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string tet_faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const struct {
+    std::string text;
+    std::string message;  // after "FILE"
+  } cases[] = {
+      {"", ":1: expected the header 'OFF', got the end of the file"},
+      {"# only a comment\n\n", ":3: expected the header 'OFF', got the end of the file"},
+      {"COFF\n", ":1: expected the header 'OFF', got 'COFF'"},
+      {"OFF 4 4 0\n", ":1: expected the header 'OFF', got 'OFF 4 4 0'"},
+      {"OFF\x01\n", ":1: expected the header 'OFF', got 'OFF\\x01'"},
+      {"OFF\n4 4\n", ":2: expected the counts 'VERTICES FACES EDGES' (3 integers), got '4 4'"},
+      {"OFF\n4 -4 0\n",
+       ":2: expected the counts 'VERTICES FACES EDGES' (integers in [0, 2^31)), got '-4'"},
+      {"OFF\n4 99999999999 0\n",
+       ":2: expected the counts 'VERTICES FACES EDGES' (integers in [0, 2^31)), got "
+       "'99999999999'"},
+      {"OFF\n4 4 0\n0 0 0\n1 0 0\n", ":5: expected vertex 2 of 4: 'x y z', got the end of the file"},
+      {"OFF\n4 4 0\n0 0 0\n1 0 0 1\n", ":4: expected vertex 1 of 4: 'x y z', got '1 0 0 1'"},
+      {"OFF\n4 4 0\n0 0 0\n1 nan 0\n",
+       ":4: expected vertex 1 of 4: 'x y z' (finite numbers), got 'nan'"},
+      {"OFF\n4 4 0\n0 0 0\n1 1e999 0\n",
+       ":4: expected vertex 1 of 4: 'x y z' (finite numbers), got '1e999'"},
+      {"OFF\n4 4 0\n" + tet_vertices + "3 0 2\n",
+       ":7: expected face 0 of 4: 'N I0 ... I(N-1)' with N >= 3 followed by exactly N vertex "
+       "indices, got '3 0 2'"},
+      {"OFF\n4 4 0\n" + tet_vertices + "2 0 2\n",
+       ":7: expected face 0 of 4: 'N I0 ... I(N-1)' with N >= 3 followed by exactly N vertex "
+       "indices, got '2 0 2'"},
+      {"OFF\n4 4 0\n" + tet_vertices + "3 0 2 1 0.5 0.5 0.5\n",
+       ":7: expected face 0 of 4: 'N I0 ... I(N-1)' with N >= 3 followed by exactly N vertex "
+       "indices, got '3 0 2 1 0.5 0.5 0.5'"},
+      {"OFF\n4 4 0\n" + tet_vertices + "3 0 2 4\n",
+       ":7: expected face 0: vertex indices in [0, 4) (the file has 4 vertices), got '4'"},
+      {"OFF\n4 4 0\n" + tet_vertices + "3 0 -2 1\n",
+       ":7: expected face 0 of 4: 'N I0 ... I(N-1)' (integers in [0, 2^31)), got '-2'"},
+      {"OFF\n4 4 0\n" + tet_vertices + "3 0 2 1\n",
+       ":8: expected face 1 of 4: 'N I0 ... I(N-1)', got the end of the file"},
+      {"OFF\n4 4 0\n" + tet_vertices + tet_faces + "\n3 0 1 2\n",
+       ":12: expected the end of the file after 4 faces, got '3 0 1 2'"},
+      {"OFF\n0 0 0\n", ": the mesh file holds no triangles"},
+  };
+  for (const auto& c : cases) {
+    const std::filesystem::path file = Write("bad.off", c.text);
+    EXPECT_EQ(InputErrorMessage([&] { LoadMeshFile(file); }), file.string() + c.message)
+        << c.text;
+  }
+}
+
+TEST_F(MeshFileTest, OffFileThatCrashedAssimpIsBadInput) {
+  // fuzz/regressions/mesh/off_reader_segv without its first byte (the fuzzer's choice of
+  // extension): assimp 5.2's OFF reader crashed on it (SEGV).
+  std::ifstream in(std::filesystem::path(DEXPLAN_SOURCE_DIR) /
+                       "fuzz/regressions/mesh/off_reader_segv",
+                   std::ios::binary);
+  ASSERT_TRUE(in);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  const std::filesystem::path file = Write("segv.off", text.substr(1));
+  EXPECT_EQ(InputErrorMessage([&] { LoadMeshFile(file); }),
+            file.string() + ":3: expected vertex 0 of 8: 'x y z', got '0 0 0 1'");
 }
 
 // ---------------------------------------------------------------- LoadObject

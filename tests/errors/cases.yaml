@@ -168,6 +168,11 @@
   args: ["inspect", "tests/data/bad/problems/mesh_open_tetra.yaml"]
   exit: 2
   stderr: "dexplan: error: tests/data/bad/problems/mesh_open_tetra.yaml:6: object.file (tests/data/bad/meshes/open_tetra.obj): the mesh is open: edge (1, 2) is used only by triangle 0, expected a closed surface (every edge shared by exactly 2 triangles)"
+- id: mesh_off_malformed
+  input: "an OFF file whose face names a vertex it does not have"
+  args: ["inspect", "tests/data/bad/problems/mesh_off_bad_face.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/mesh_off_bad_face.yaml:6: object.file: tests/data/bad/meshes/face_index_out_of_range.off:11: expected face 3: vertex indices in [0, 4) (the file has 4 vertices), got '4'"
 - id: mesh_non_manifold
   input: "an edge shared by three triangles"
   args: ["inspect", "tests/data/bad/problems/mesh_non_manifold.yaml"]
@@ -237,7 +242,7 @@
   input: "an unknown subcommand"
   args: ["frobnicate"]
   exit: 2
-  stderr: "dexplan: error: A subcommand is required\nRun 'dexplan --help' for usage."
+  stderr: "dexplan: error: unknown command 'frobnicate' (commands: inspect, quality, plan, validate, view, bench)\nRun 'dexplan --help' for usage."
 - id: cli_unknown_option
   input: "an unknown option"
   args: ["plan", "configs/problems/sphere_reorientation.yaml", "--bogus"]
