@@ -94,12 +94,13 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
-// Problems in order of first appearance in the (sorted) summaries.
-std::vector<std::string> Problems(const std::vector<ExperimentSummary>& summaries) {
+// Problems in order of first appearance in the runs (the benchmark file's order, e.g. the
+// seed's Tables I-III: sphere, box, pencil), not alphabetically.
+std::vector<std::string> Problems(const std::vector<RunRecord>& records) {
   std::vector<std::string> problems;
-  for (const ExperimentSummary& s : summaries) {
-    if (std::find(problems.begin(), problems.end(), s.problem) == problems.end()) {
-      problems.push_back(s.problem);
+  for (const RunRecord& r : records) {
+    if (std::find(problems.begin(), problems.end(), r.problem) == problems.end()) {
+      problems.push_back(r.problem);
     }
   }
   return problems;
@@ -167,7 +168,7 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
       "counts as a failure in the success rate and is left out of those statistics; "
       "\"mean, all runs\" counts every failed run with the time it ran (about its time "
       "limit), which is a lower bound of the mean time to solve.\n";
-  for (const std::string& problem : Problems(summaries)) {
+  for (const std::string& problem : Problems(records)) {
     std::vector<const ExperimentSummary*> cols;
     for (const ExperimentSummary& s : summaries) {
       if (s.problem == problem) cols.push_back(&s);
@@ -302,8 +303,7 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
   const bool have_gnuplot = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
   if (!have_gnuplot) warnings.push_back("gnuplot not found: plots/*.svg not drawn (data and "
                                         "scripts written)");
-  const std::vector<ExperimentSummary> summaries = Summarise(records);
-  for (const std::string& problem : Problems(summaries)) {
+  for (const std::string& problem : Problems(records)) {
     std::string data, plot;
     int block = 0;
     for (const auto& [name, runs] : by_experiment) {

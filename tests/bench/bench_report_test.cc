@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "bench/bench_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -78,6 +79,23 @@ TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
   EXPECT_THAT(md, HasSubstr("| solved | 1/2 | 50 % | | 2/4 | 50 % | |"));
   EXPECT_THAT(md, HasSubstr("classic / dmp mean time (default): 10.0x over solved runs"));
   EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | 0 | 1 | 1 |"));
+}
+
+TEST(BenchReportTest, ProblemsAreInTheOrderOfTheRunsNotAlphabetical) {
+  std::vector<RunRecord> records = Records();  // sphere
+  RunRecord box = dexplan::Run("dmp", 0, "solved", 2, 20, 4);
+  box.experiment = "box.dmp";
+  box.problem = "box";
+  records.push_back(box);
+  const std::string md = SummaryMarkdown(records);
+  const std::size_t sphere = md.find("## Problem: sphere");
+  const std::size_t box_at = md.find("## Problem: box");
+  ASSERT_NE(sphere, std::string::npos);
+  ASSERT_NE(box_at, std::string::npos);
+  EXPECT_LT(sphere, box_at);
+  std::rotate(records.begin(), records.end() - 1, records.end());  // box first
+  const std::string md_box_first = SummaryMarkdown(records);
+  EXPECT_LT(md_box_first.find("## Problem: box"), md_box_first.find("## Problem: sphere"));
 }
 
 TEST(BenchReportTest, OmplLogHasOneValueLinePerRunWithEveryProperty) {
