@@ -6,15 +6,18 @@
 #   scripts/sanitize.sh [CTEST ARGS...]        e.g. scripts/sanitize.sh -R errors
 #
 # Environment: BUILD_DIR (default build-asan), JOBS (default 2); TEST_BINARIES (e.g.
-# "dexplan_core_tests dexplan_grasp_tests"): build and run only these test executables
+# "dexplan_core_tests dexplan_solvers_tests dexplan_grasp_tests"): build and run only these
+# test executables
 # instead of the whole suite (what .ci/run does until the whole suite has been run under the
 # sanitizers on a CI-like machine). docs/errors.md, "Sanitizers".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-asan}
 jobs=${JOBS:-2}
+# No Google Benchmark micro-benchmarks (bench/micro): no test runs them, and their sanitizer
+# build is CI time for nothing.
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXPLAN_WERROR=ON \
-  -DDEXPLAN_SANITIZE=address,undefined >/dev/null
+  -DDEXPLAN_SANITIZE=address,undefined -DDEXPLAN_BUILD_BENCHMARKS=OFF >/dev/null
 if [[ -n ${TEST_BINARIES:-} ]]; then
   read -r -a binaries <<<"$TEST_BINARIES"
   cmake --build "$build" -j"$jobs" --target "${binaries[@]}"
