@@ -94,15 +94,21 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
-// Problems in order of first appearance in the runs (the benchmark file's order, e.g. the
-// seed's Tables I-III: sphere, box, pencil), not alphabetically.
+// Problems in the order their first run started (start_time, ISO 8601 UTC, compares as
+// text; ties by name): the benchmark file's order when it ran as one batch, e.g. the seed's
+// Tables I-III, sphere, box, pencil. The records themselves are sorted by experiment name
+// (SortRecords), which would put the box first.
 std::vector<std::string> Problems(const std::vector<RunRecord>& records) {
-  std::vector<std::string> problems;
+  std::map<std::string, std::string> first_start;
   for (const RunRecord& r : records) {
-    if (std::find(problems.begin(), problems.end(), r.problem) == problems.end()) {
-      problems.push_back(r.problem);
-    }
+    const auto [it, inserted] = first_start.emplace(r.problem, r.start_time);
+    if (!inserted && r.start_time < it->second) it->second = r.start_time;
   }
+  std::vector<std::pair<std::string, std::string>> order;  // (start, problem)
+  for (const auto& [problem, start] : first_start) order.emplace_back(start, problem);
+  std::sort(order.begin(), order.end());
+  std::vector<std::string> problems;
+  for (const auto& entry : order) problems.push_back(entry.second);
   return problems;
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "bench/bench_report.h"
+#include "bench/run_record.h"
 
 #include <algorithm>
 #include <cmath>
@@ -81,19 +82,22 @@ TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
   EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | 0 | 1 | 1 |"));
 }
 
-TEST(BenchReportTest, ProblemsAreInTheOrderOfTheRunsNotAlphabetical) {
-  std::vector<RunRecord> records = Records();  // sphere
+TEST(BenchReportTest, ProblemsAreInTheOrderTheirFirstRunStartedNotAlphabetical) {
+  std::vector<RunRecord> records = Records();  // sphere, started 21:00:00-21:00:03
   RunRecord box = dexplan::Run("dmp", 0, "solved", 2, 20, 4);
   box.experiment = "box.dmp";
   box.problem = "box";
+  box.start_time = "2026-12-13T21:05:00Z";
   records.push_back(box);
+  SortRecords(&records);  // as dexplan bench and bench merge do: box.dmp first
+  ASSERT_EQ(records.front().problem, "box");
   const std::string md = SummaryMarkdown(records);
   const std::size_t sphere = md.find("## Problem: sphere");
   const std::size_t box_at = md.find("## Problem: box");
   ASSERT_NE(sphere, std::string::npos);
   ASSERT_NE(box_at, std::string::npos);
   EXPECT_LT(sphere, box_at);
-  std::rotate(records.begin(), records.end() - 1, records.end());  // box first
+  records.front().start_time = "2026-12-13T20:59:00Z";  // now the box ran first
   const std::string md_box_first = SummaryMarkdown(records);
   EXPECT_LT(md_box_first.find("## Problem: box"), md_box_first.find("## Problem: sphere"));
 }
