@@ -79,8 +79,11 @@ struct DmpPlannerOptions {
   /// angle of the horizontal direction from the object to each finger's base (the side each
   /// finger can reach and approach from outside).
   double contact_cone_angle = 1.0471975511965976;  // 60 degrees
-  /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it.
-  int max_nodes = 5000;
+  /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
+  /// default leaves the time limit to end long pencil runs (about 7000 nodes in 60 s on one
+  /// core; 141 MiB at 5000 nodes), where a cap of 5000 stopped runs that would have solved
+  /// (docs/BENCHMARKS.md).
+  int max_nodes = 20000;
   /// A* edge cost = metric distance + regrasp_cost * regrasps of the edge (m per regrasp).
   double regrasp_cost = 0.01;
   DecompositionMethod decomposition = DecompositionMethod::kLazy;
