@@ -56,10 +56,21 @@ void Finish(const fs::path& dir, std::vector<RunRecord> records, std::ostream& o
   for (const std::string& warning : WriteReports(dir, records)) {
     err << "dexplan bench: warning: " << warning << "\n";
   }
-  int solved = 0;
-  for (const RunRecord& r : records) solved += r.solved() ? 1 : 0;
-  out << fmt::format("{} runs ({} solved) in {}: runs.csv, summary.md, ompl/*.log, plots/\n",
-                     records.size(), solved, dir.string());
+  int solved = 0, validated = 0, invalid = 0;
+  for (const RunRecord& r : records) {
+    solved += r.solved() ? 1 : 0;
+    validated += r.valid.empty() ? 0 : 1;
+    invalid += r.invalid() ? 1 : 0;
+  }
+  out << fmt::format(
+      "{} runs ({} solved; {} plans re-checked, {} invalid) in {}: runs.csv, summary.md, "
+      "ompl/*.log, plots/\n",
+      records.size(), solved, validated, invalid, dir.string());
+  if (invalid > 0) {
+    err << fmt::format("dexplan bench: warning: {} solved plans failed validation (runs.csv "
+                       "column 'valid', the failure in 'message')\n",
+                       invalid);
+  }
 }
 
 void Merge(const BenchArgs& args, std::ostream& out, std::ostream& err) {
@@ -108,6 +119,9 @@ void RunBench(const BenchArgs& args, std::ostream& out, std::ostream& err) {
                                    "batch, or choose another --out",
                                    csv.string(), records.size()));
     }
+    // In this version's columns (a runs.csv from before the `valid` column reads with it
+    // empty), so the rows appended below match the header.
+    WriteRunsCsv(csv, records);
   } else {
     WriteRunsCsv(csv, {});
   }
@@ -165,13 +179,14 @@ void RunBench(const BenchArgs& args, std::ostream& out, std::ostream& err) {
     appender.Append(r);
     records.push_back(r);
     ++finished;
-    if (!r.solved()) ++failed;
+    if (!r.solved() || r.invalid()) ++failed;
     const std::string line = fmt::format(
-        "[{}/{}] {} run {}: {} in {:.2f} s{}{}", finished, total, r.experiment, r.run,
-        r.status, r.time_s, r.has_stats ? fmt::format(", {} nodes", r.nodes) : "",
-        r.message.empty() || r.solved() ? "" : " (" + r.message + ")");
+        "[{}/{}] {} run {}: {}{} in {:.2f} s{}{}", finished, total, r.experiment, r.run,
+        r.status, r.invalid() ? " but INVALID" : "", r.time_s,
+        r.has_stats ? fmt::format(", {} nodes", r.nodes) : "",
+        r.message.empty() || (r.solved() && !r.invalid()) ? "" : " (" + r.message + ")");
     if (tty) {
-      if (!r.solved()) err << "\r\033[K" << line << "\n";
+      if (!r.solved() || r.invalid()) err << "\r\033[K" << line << "\n";
     } else {
       err << fmt::format("{} | {} failed, elapsed {}, ETA {}\n", line, failed, Clock(elapsed()),
                          eta())

@@ -22,6 +22,7 @@ struct RunSettings {
   double time_limit = 60.0;
   double memory_limit = 4096.0;
   double kill_grace = 10.0;
+  bool validate = true;
 };
 
 void ReadRunSettings(const ConfigNode& node, RunSettings* s) {
@@ -46,6 +47,7 @@ void ReadRunSettings(const ConfigNode& node, RunSettings* s) {
     s->kill_grace = n->AsDouble();
     if (!(s->kill_grace >= 0.0)) n->Fail("a grace time >= 0 (s)");
   }
+  if (const auto n = node.Find("validate")) s->validate = n->AsBool();
 }
 
 // A list of names, or one name.
@@ -61,7 +63,7 @@ BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
   const ConfigNode root = ConfigNode::LoadFile(file);
   if (!root.IsMap()) root.Fail("a benchmark mapping (docs/bench-format.md)");
   root.ExpectKeys({"name", "runs", "base_seed", "time_limit", "memory_limit", "kill_grace",
-                   "problems", "parameter_sets", "experiments"});
+                   "validate", "problems", "parameter_sets", "experiments"});
   BenchConfig config;
   config.source = file;
   config.name = root.GetString("name", file.stem().string());
@@ -95,7 +97,7 @@ BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
   for (const ConfigNode& entry : experiments.Elements()) {
     if (!entry.IsMap()) entry.Fail("an experiment mapping");
     entry.ExpectKeys({"problems", "planners", "parameters", "runs", "base_seed", "time_limit",
-                      "memory_limit", "kill_grace"});
+                      "memory_limit", "kill_grace", "validate"});
     RunSettings settings = defaults;
     ReadRunSettings(entry, &settings);
     std::vector<ConfigNode> param_names;
@@ -126,6 +128,7 @@ BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
           e.time_limit = settings.time_limit;
           e.memory_limit = settings.memory_limit;
           e.kill_grace = settings.kill_grace;
+          e.validate = settings.validate;
           if (!names.insert(e.name).second) {
             throw InputError(fmt::format("{}: experiment '{}' is listed twice", entry.Where(),
                                          e.name));

@@ -27,6 +27,9 @@ struct BenchExperiment {
   double memory_limit = 4096;  ///< MiB of address space per run (RLIMIT_AS); 0: no limit
   /// s after time_limit before a run that has not returned is killed (status `timeout`).
   double kill_grace = 10.0;
+  /// Re-check the plan of every solved run with ValidatePlan() in the run's process, after
+  /// the planner returned (not part of `time_s`); the result is runs.csv's `valid` column.
+  bool validate = true;
 };
 
 /// A benchmark file: experiments = problems × planners × parameter sets.

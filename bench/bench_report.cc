@@ -70,6 +70,15 @@ std::string Count(double n, int decimals = 0) {
   return fmt::format("{:.{}f}", n, decimals);
 }
 
+// "passed / re-checked" for the solved runs' plans; "–" when none was re-checked; a note
+// when some solved plans were not (validate: false, or rows from an older dexplan).
+std::string ValidPlans(const ExperimentSummary& s) {
+  if (s.validated == 0) return "–";
+  std::string text = fmt::format("{}/{}", s.validated - s.invalid, s.validated);
+  if (s.validated < s.solved) text += fmt::format(" ({} not checked)", s.solved - s.validated);
+  return text;
+}
+
 // The column label of an experiment within its problem's table.
 std::string MethodLabel(const ExperimentSummary& s) {
   return s.params == "default" ? s.planner : s.planner + " (" + s.params + ")";
@@ -132,6 +141,8 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
       s.time_limit = std::max(s.time_limit, r->time_limit_s);
       if (r->solved()) {
         ++s.solved;
+        if (!r->valid.empty()) ++s.validated;
+        if (r->invalid()) ++s.invalid;
         times.push_back(r->time_s);
         nodes.push_back(r->nodes);
         regrasps.push_back(r->regrasps);
@@ -173,7 +184,9 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
       "**solved** runs only. A run that did not solve (timeout, crash or another failure) "
       "counts as a failure in the success rate and is left out of those statistics; "
       "\"mean, all runs\" counts every failed run with the time it ran (about its time "
-      "limit), which is a lower bound of the mean time to solve.\n";
+      "limit), which is a lower bound of the mean time to solve. \"Valid plans\" counts the "
+      "solved runs whose plan passed `ValidatePlan` (the checks of `dexplan validate`), out "
+      "of those re-checked.\n";
   for (const std::string& problem : Problems(records)) {
     std::vector<const ExperimentSummary*> cols;
     for (const ExperimentSummary& s : summaries) {
@@ -200,13 +213,14 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
                              100.0 * s->solved / std::max(1, s->runs));
     }
     md += time + "\n" + nodes + "\n" + regrasps + "\n" + success + "\n\n";
-    md += "| experiment | runs | solved | timeout | crash | other failures | median time (s) | "
-          "mean time, all runs (s) | time limit (s) |\n";
-    md += "| :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    md += "| experiment | runs | solved | valid plans | timeout | crash | other failures | "
+          "median time (s) | mean time, all runs (s) | time limit (s) |\n";
+    md += "| :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const ExperimentSummary* s : cols) {
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s->experiment,
-                        s->runs, s->solved, s->timeouts, s->crashes, s->other_failures,
-                        Time(s->time_median), Time(s->time_mean_all), Time(s->time_limit));
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s->experiment,
+                        s->runs, s->solved, ValidPlans(*s), s->timeouts, s->crashes,
+                        s->other_failures, Time(s->time_median), Time(s->time_mean_all),
+                        Time(s->time_limit));
     }
     // classic / dmp ratios of mean times, per parameter set.
     for (const ExperimentSummary* c : cols) {

@@ -20,6 +20,8 @@ struct ExperimentSummary {
   int timeouts = 0;
   int crashes = 0;
   int other_failures = 0;  ///< graph_limit, invalid_start, ... (not timeout, not crash)
+  int validated = 0;       ///< solved runs whose plan was re-checked (`valid` not empty)
+  int invalid = 0;         ///< of those, the plans that failed the re-check
   /// Resolution time (s) over the solved runs; NaN when none solved.
   double time_min = 0.0, time_mean = 0.0, time_median = 0.0, time_max = 0.0;
   /// Mean time over every run, each failed run counted with the time it ran (about its

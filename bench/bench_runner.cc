@@ -25,6 +25,7 @@
 #include "core/errors.h"
 #include "planning/classic_planner.h"
 #include "planning/dmp_planner.h"
+#include "planning/plan_validator.h"
 
 namespace dexplan {
 namespace {
@@ -189,6 +190,15 @@ RunRecord ExecuteRun(const BenchTask& task) {
   r.samples = s.samples;
   r.time_graph_s = s.time_graph;
   r.time_search_s = s.time_search;
+  if (e.validate && result.status == PlannerStatus::kSolved) {
+    const PlanValidationReport report = ValidatePlan(*task.problem, result.plan);
+    r.valid = report.passed ? "true" : "false";
+    if (!report.passed) {
+      r.message = fmt::format(
+          "plan validation failed ({} failures), first: {}", report.failures.size(),
+          report.failures.empty() ? std::string("?") : report.failures.front().Describe());
+    }
+  }
   return r;
 }
 

@@ -67,8 +67,9 @@ const std::vector<std::string>& RunCsvColumns() {
   static const std::vector<std::string> kColumns = {
       "experiment", "problem", "planner", "run", "seed", "status", "time_s", "nodes", "edges",
       "components", "regrasps", "regrasps_before_min", "ik_solves", "fc_tests",
-      "collision_checks", "path_length", "params", "samples", "time_graph_s", "time_search_s",
-      "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time", "message"};
+      "collision_checks", "path_length", "valid", "params", "samples", "time_graph_s",
+      "time_search_s", "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
+      "message"};
   return kColumns;
 }
 
@@ -85,7 +86,7 @@ std::string ToCsvRow(const RunRecord& r) {
       fmt::format("{}", r.seed), r.status, fmt::format("{}", r.time_s), stat(r.nodes),
       stat(r.edges), stat(r.components), stat(r.regrasps), stat(r.regrasps_before_min),
       stat(r.ik_solves), stat(r.fc_tests), stat(r.collision_checks), stat(r.path_length),
-      Quote(r.params), stat(r.samples), stat(r.time_graph_s), stat(r.time_search_s),
+      r.valid, Quote(r.params), stat(r.samples), stat(r.time_graph_s), stat(r.time_search_s),
       fmt::format("{}", r.time_limit_s), fmt::format("{}", r.memory_limit_mb),
       fmt::format("{}", r.max_rss_mb), Quote(r.host), Quote(r.start_time),
       Quote(OneLine(r.message))};
@@ -97,8 +98,14 @@ std::string ToCsvRow(const RunRecord& r) {
 std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot read the file", file.string()));
+  // The current header, or the header of a dexplan from before the `valid` column.
+  const std::vector<std::string>& current = RunCsvColumns();
+  std::vector<std::string> legacy = current;
+  legacy.erase(std::find(legacy.begin(), legacy.end(), "valid"));
   std::string line;
-  if (!std::getline(in, line) || line + "\n" != RunCsvHeader()) {
+  std::vector<std::string> header;
+  if (std::getline(in, line)) header = SplitCsv(line);
+  if (header != current && header != legacy) {
     throw InputError(fmt::format("{}:1: expected the runs.csv header '{}'", file.string(),
                                  RunCsvHeader().substr(0, RunCsvHeader().size() - 1)));
   }
@@ -108,72 +115,84 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
     ++line_number;
     if (line.empty()) continue;
     const std::vector<std::string> f = SplitCsv(line);
-    const auto where = [&](std::size_t column) {
-      return fmt::format("{}:{}: column {}", file.string(), line_number,
-                         column < RunCsvColumns().size() ? RunCsvColumns()[column] : "?");
-    };
-    if (f.size() != RunCsvColumns().size()) {
+    if (f.size() != header.size()) {
       throw InputError(fmt::format("{}:{}: expected {} columns, got {}", file.string(),
-                                   line_number, RunCsvColumns().size(), f.size()));
+                                   line_number, header.size(), f.size()));
     }
-    auto number = [&](std::size_t column) {
+    // The field of a column by name ("" for `valid` in a legacy file).
+    auto field = [&](const std::string& name) -> const std::string& {
+      static const std::string kEmpty;
+      const auto it = std::find(header.begin(), header.end(), name);
+      return it == header.end() ? kEmpty : f[static_cast<std::size_t>(it - header.begin())];
+    };
+    const auto where = [&](const std::string& name) {
+      return fmt::format("{}:{}: column {}", file.string(), line_number, name);
+    };
+    auto number = [&](const std::string& name) {
+      const std::string& text = field(name);
       try {
         std::size_t used = 0;
-        const double v = std::stod(f[column], &used);
-        if (used != f[column].size()) throw std::invalid_argument("trailing");
+        const double v = std::stod(text, &used);
+        if (used != text.size()) throw std::invalid_argument("trailing");
         return v;
       } catch (const std::exception&) {
-        throw InputError(fmt::format("{}: expected a number, got '{}'", where(column), f[column]));
+        throw InputError(fmt::format("{}: expected a number, got '{}'", where(name), text));
       }
     };
-    auto integer = [&](std::size_t column) {
+    auto integer = [&](const std::string& name) {
+      const std::string& text = field(name);
       try {
         std::size_t used = 0;
-        const long long v = std::stoll(f[column], &used);
-        if (used != f[column].size()) throw std::invalid_argument("trailing");
+        const long long v = std::stoll(text, &used);
+        if (used != text.size()) throw std::invalid_argument("trailing");
         return v;
       } catch (const std::exception&) {
-        throw InputError(
-            fmt::format("{}: expected an integer, got '{}'", where(column), f[column]));
+        throw InputError(fmt::format("{}: expected an integer, got '{}'", where(name), text));
       }
     };
     RunRecord r;
-    r.experiment = f[0];
-    r.problem = f[1];
-    r.planner = f[2];
-    r.run = static_cast<int>(integer(3));
+    r.experiment = field("experiment");
+    r.problem = field("problem");
+    r.planner = field("planner");
+    r.run = static_cast<int>(integer("run"));
+    const std::string& seed = field("seed");
     try {
       std::size_t used = 0;
-      r.seed = std::stoull(f[4], &used);
-      if (used != f[4].size()) throw std::invalid_argument("trailing");
+      r.seed = std::stoull(seed, &used);
+      if (used != seed.size()) throw std::invalid_argument("trailing");
     } catch (const std::exception&) {
-      throw InputError(fmt::format("{}: expected a seed, got '{}'", where(4), f[4]));
+      throw InputError(fmt::format("{}: expected a seed, got '{}'", where("seed"), seed));
     }
-    r.status = f[5];
-    if (r.status.empty()) throw InputError(fmt::format("{}: expected a status", where(5)));
-    r.time_s = number(6);
-    r.has_stats = !f[7].empty();
+    r.status = field("status");
+    if (r.status.empty()) throw InputError(fmt::format("{}: expected a status", where("status")));
+    r.valid = field("valid");
+    if (!r.valid.empty() && r.valid != "true" && r.valid != "false") {
+      throw InputError(
+          fmt::format("{}: expected true, false or nothing, got '{}'", where("valid"), r.valid));
+    }
+    r.time_s = number("time_s");
+    r.has_stats = !field("nodes").empty();
     if (r.has_stats) {
-      r.nodes = static_cast<int>(integer(7));
-      r.edges = static_cast<int>(integer(8));
-      r.components = static_cast<int>(integer(9));
-      r.regrasps = static_cast<int>(integer(10));
-      r.regrasps_before_min = static_cast<int>(integer(11));
-      r.ik_solves = integer(12);
-      r.fc_tests = integer(13);
-      r.collision_checks = integer(14);
-      r.path_length = number(15);
-      r.samples = static_cast<int>(integer(17));
-      r.time_graph_s = number(18);
-      r.time_search_s = number(19);
+      r.nodes = static_cast<int>(integer("nodes"));
+      r.edges = static_cast<int>(integer("edges"));
+      r.components = static_cast<int>(integer("components"));
+      r.regrasps = static_cast<int>(integer("regrasps"));
+      r.regrasps_before_min = static_cast<int>(integer("regrasps_before_min"));
+      r.ik_solves = integer("ik_solves");
+      r.fc_tests = integer("fc_tests");
+      r.collision_checks = integer("collision_checks");
+      r.path_length = number("path_length");
+      r.samples = static_cast<int>(integer("samples"));
+      r.time_graph_s = number("time_graph_s");
+      r.time_search_s = number("time_search_s");
     }
-    r.params = f[16];
-    r.time_limit_s = number(20);
-    r.memory_limit_mb = number(21);
-    r.max_rss_mb = number(22);
-    r.host = f[23];
-    r.start_time = f[24];
-    r.message = f[25];
+    r.params = field("params");
+    r.time_limit_s = number("time_limit_s");
+    r.memory_limit_mb = number("memory_limit_mb");
+    r.max_rss_mb = number("max_rss_mb");
+    r.host = field("host");
+    r.start_time = field("start_time");
+    r.message = field("message");
     out.push_back(std::move(r));
   }
   return out;
@@ -219,6 +238,7 @@ std::string ToJsonLine(const RunRecord& r) {
                       {"run", r.run},
                       {"seed", r.seed},
                       {"status", r.status},
+                      {"valid", r.valid},
                       {"time_s", r.time_s},
                       {"has_stats", r.has_stats},
                       {"nodes", r.nodes},
@@ -253,6 +273,7 @@ RunRecord FromJsonLine(const std::string& line) {
     j.at("run").get_to(r.run);
     j.at("seed").get_to(r.seed);
     j.at("status").get_to(r.status);
+    j.at("valid").get_to(r.valid);
     j.at("time_s").get_to(r.time_s);
     j.at("has_stats").get_to(r.has_stats);
     j.at("nodes").get_to(r.nodes);

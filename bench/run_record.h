@@ -19,6 +19,11 @@ struct RunRecord {
   /// whose process died, was killed by a signal other than the time-limit kill, or exited
   /// with an error. A run killed at its time limit + grace is a `timeout`.
   std::string status;
+  /// The plan of a solved run re-checked by ValidatePlan() (docs/plan-format.md,
+  /// "Validation"): `true` (passed), `false` (failed; `message` names the first failure), or
+  /// empty (not solved, the experiment has `validate: false`, or a runs.csv written before
+  /// this column existed).
+  std::string valid;
   double time_s = 0.0;  ///< wall-clock planning time (the killed process's lifetime if killed)
   /// False when the run's process reported no statistics (crash, killed); the statistics
   /// columns are then empty.
@@ -45,6 +50,8 @@ struct RunRecord {
   std::string message;           ///< why it failed, when it failed
 
   bool solved() const { return status == "solved"; }
+  /// Solved, and its plan failed validation.
+  bool invalid() const { return valid == "false"; }
 };
 
 /// The runs.csv header line's columns, in order.
@@ -54,8 +61,9 @@ std::string RunCsvHeader();
 /// One CSV line (RFC 4180 quoting where needed, with newline). Numbers in the shortest
 /// form that reads back exactly.
 std::string ToCsvRow(const RunRecord& record);
-/// Reads a runs.csv file (its header must be RunCsvHeader()'s). Throws InputError naming the
-/// file and line for a malformed row.
+/// Reads a runs.csv file. Its header must be RunCsvHeader()'s, or that of an older dexplan
+/// (the same columns without `valid`; those rows read with an empty `valid`). Throws
+/// InputError naming the file and line for a malformed row.
 std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file);
 /// Writes a complete runs.csv (header + rows) atomically: to a temporary file, fsync, rename.
 void WriteRunsCsv(const std::filesystem::path& file, const std::vector<RunRecord>& records);

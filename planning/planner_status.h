@@ -7,7 +7,7 @@ namespace dexplan {
 
 /// Outcome of a planning query, in the manner of OMPL's PlannerStatus.
 enum class PlannerStatus {
-  kSolved,        ///< a plan from start to goal was found and validated
+  kSolved,        ///< a plan from start to goal was found (each step passed the planner's checks)
   kTimeout,       ///< the time limit ran out before start and goal were connected
   kInvalidStart,  ///< the start configuration fails a validity check
   kInvalidGoal,   ///< the goal configuration fails a validity check

@@ -51,6 +51,37 @@ TEST_F(BenchCommandTest, RunsABatchAndWritesItsFiles) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "ompl" / "sphere.dmp.log"));
 }
 
+// A runs.csv from before the `valid` column: --resume keeps its rows (with `valid` empty) and
+// the file ends with the current header. (That the header is rewritten before the first
+// append, so a batch killed by SIGKILL leaves a consistent file, this does not see: the end
+// of the batch rewrites the file anyway.)
+TEST_F(BenchCommandTest, ResumeIntoARunsCsvWithoutTheValidColumnKeepsItsRows) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli({"bench", kTiny, "--out", out.string(), "--runs", "1"}).code, kExitSuccess);
+  // Drop column 17 (`valid`; no earlier field holds a comma) of every line.
+  std::ifstream in(out / "runs.csv");
+  std::string legacy, line;
+  while (std::getline(in, line)) {
+    std::size_t start = 0;
+    for (int i = 0; i < 16; ++i) start = line.find(',', start) + 1;
+    legacy += line.erase(start, line.find(',', start) + 1 - start) + "\n";
+  }
+  in.close();
+  ASSERT_EQ(legacy.find("valid"), std::string::npos);
+  std::ofstream(out / "runs.csv") << legacy;
+  ASSERT_EQ(ReadRunsCsv(out / "runs.csv").front().valid, "");
+
+  const CliResult r = RunCli({"bench", kTiny, "--out", out.string(), "--runs", "2", "--resume"});
+  ASSERT_EQ(r.code, kExitSuccess) << r.out << r.err;
+  std::ifstream again(out / "runs.csv");
+  std::getline(again, line);
+  EXPECT_EQ(line + "\n", RunCsvHeader());
+  const auto records = ReadRunsCsv(out / "runs.csv");
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].valid, "");  // the old row: never re-checked
+  EXPECT_EQ(records[1].valid, records[1].solved() ? "true" : "") << records[1].message;
+}
+
 TEST_F(BenchCommandTest, BadArgumentsAndFilesExitTwo) {
   const std::string out = (dir_ / "out").string();
   EXPECT_EQ(RunCli({"bench", kTiny}).code, kExitBadInput);  // no --out

@@ -68,6 +68,7 @@ experiments:
     parameters: [few, fast]
     runs: 2
     memory_limit: 0
+    validate: false
 )"));
   EXPECT_EQ(config.name, "bench");
   ASSERT_EQ(config.experiments.size(), 6u);
@@ -89,6 +90,8 @@ experiments:
   EXPECT_EQ(few.options.max_nodes, 100);
   EXPECT_EQ(few.runs, 2);
   EXPECT_EQ(few.memory_limit, 0.0);
+  EXPECT_FALSE(few.validate);
+  EXPECT_TRUE(box.validate);  // the default
   EXPECT_EQ(few.time_limit, 12.0);
   EXPECT_EQ(config.experiments[5].options.neighbors, 4);
 }
@@ -115,6 +118,9 @@ TEST_F(BenchConfigTest, ErrorsNameFileLineAndKey) {
                                    "experiments:\n  - {problems: sphere, planners: dmp}\n"),
               HasSubstr("'alpha_strat'"));
   EXPECT_THAT(ErrorOf(Problems()), HasSubstr("experiments"));
+  EXPECT_THAT(ErrorOf(Problems() + "validate: sometimes\nexperiments:\n  - {problems: sphere, "
+                                   "planners: dmp}\n"),
+              HasSubstr("validate"));
 }
 
 TEST_F(BenchConfigTest, SelectsByGlobAndRejectsPatternsThatMatchNothing) {

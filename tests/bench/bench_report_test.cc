@@ -79,7 +79,24 @@ TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
   EXPECT_THAT(md, HasSubstr("| generated nodes | 300 | 300 | 300 | 10 | 20 | 30 |"));
   EXPECT_THAT(md, HasSubstr("| solved | 1/2 | 50 % | | 2/4 | 50 % | |"));
   EXPECT_THAT(md, HasSubstr("classic / dmp mean time (default): 10.0x over solved runs"));
-  EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | 0 | 1 | 1 |"));
+  EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | – | 0 | 1 | 1 |"));
+}
+
+TEST(BenchReportTest, ValidPlansCountTheSolvedRunsWhosePlanPassedTheReCheck) {
+  std::vector<RunRecord> records = Records();
+  records[2].valid = "true";   // dmp run 0
+  records[3].valid = "false";  // dmp run 1
+  records[0].valid = "true";   // classic run 0
+  const auto summaries = Summarise(records);
+  EXPECT_EQ(summaries[0].validated, 1);
+  EXPECT_EQ(summaries[0].invalid, 0);
+  EXPECT_EQ(summaries[1].validated, 2);
+  EXPECT_EQ(summaries[1].invalid, 1);
+  const std::string md = SummaryMarkdown(records);
+  EXPECT_THAT(md, HasSubstr("| sphere.classic | 2 | 1 | 1/1 | 1 | 0 | 0 |"));
+  EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | 1/2 | 0 | 1 | 1 |"));
+  records[3].valid = "";  // not re-checked (validate: false)
+  EXPECT_THAT(SummaryMarkdown(records), HasSubstr("| sphere.dmp | 4 | 2 | 1/1 (1 not checked) |"));
 }
 
 TEST(BenchReportTest, ProblemsAreInTheOrderTheirFirstRunStartedNotAlphabetical) {

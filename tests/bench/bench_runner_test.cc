@@ -66,6 +66,8 @@ TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
     EXPECT_GE(r.nodes, 2);
     EXPECT_GT(r.max_rss_mb, 0.0);
     EXPECT_EQ(r.time_limit_s, 20.0);
+    // Every solved plan is re-checked by ValidatePlan in the run's process.
+    EXPECT_EQ(r.valid, r.solved() ? "true" : "") << r.message;
   }
   EXPECT_EQ(runs, (std::set<int>{0, 1, 2}));
 }
@@ -130,6 +132,19 @@ TEST_F(BenchRunnerTest, AStopRequestLaunchesNothingMore) {
   EXPECT_TRUE(outcome.stopped);
   EXPECT_EQ(outcome.finished, 0);
   EXPECT_EQ(recorded, 0);
+}
+
+TEST_F(BenchRunnerTest, ValidateFalseLeavesTheValidColumnEmpty) {
+  BenchExperiment e = Experiment();
+  e.validate = false;
+  const RunRecord unchecked = ExecuteRun(Tasks(e, 1).front());
+  ASSERT_TRUE(unchecked.solved()) << unchecked.message;
+  EXPECT_EQ(unchecked.valid, "");
+  e.validate = true;
+  const RunRecord checked = ExecuteRun(Tasks(e, 1).front());
+  ASSERT_TRUE(checked.solved()) << checked.message;
+  EXPECT_EQ(checked.valid, "true") << checked.message;
+  EXPECT_EQ(checked.nodes, unchecked.nodes);  // validation does not touch the run
 }
 
 TEST_F(BenchRunnerTest, ZeroJobsIsAnInputError) {

@@ -35,6 +35,7 @@ RunRecord Sample() {
   r.fc_tests = 55;
   r.collision_checks = 66;
   r.path_length = 1.0 / 3.0;
+  r.valid = "true";
   r.params = "default";
   r.samples = 80;
   r.time_graph_s = 0.125;
@@ -55,6 +56,7 @@ void ExpectSame(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.run, b.run);
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.valid, b.valid);
   EXPECT_EQ(a.time_s, b.time_s);
   EXPECT_EQ(a.has_stats, b.has_stats);
   EXPECT_EQ(a.nodes, b.nodes);
@@ -97,6 +99,7 @@ TEST_F(RunRecordTest, CsvRoundTripIsExactAndMessagesStayOnOneLine) {
   crashed.regrasps_before_min = crashed.samples = 0;
   crashed.ik_solves = crashed.fc_tests = crashed.collision_checks = 0;
   crashed.path_length = crashed.time_graph_s = crashed.time_search_s = 0.0;
+  crashed.valid = "";
   crashed.message = "killed by signal 11";
   WriteRunsCsv(dir_ / "runs.csv", {Sample(), crashed});
   const auto back = ReadRunsCsv(dir_ / "runs.csv");
@@ -130,6 +133,46 @@ TEST_F(RunRecordTest, MalformedFilesNameTheLine) {
     EXPECT_THAT(e.what(), HasSubstr("bad_number.csv:2: column nodes"));
   }
   EXPECT_THROW(ReadRunsCsv(dir_ / "missing.csv"), InputError);
+}
+
+TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeTheValidColumn) {
+  // The header and a row as dexplan wrote them before `valid` existed (the seed tables of
+  // docs/results/seed-tables/runs.csv are such a file).
+  std::ofstream(dir_ / "old.csv")
+      << "experiment,problem,planner,run,seed,status,time_s,nodes,edges,components,regrasps,"
+         "regrasps_before_min,ik_solves,fc_tests,collision_checks,path_length,params,samples,"
+         "time_graph_s,time_search_s,time_limit_s,memory_limit_mb,max_rss_mb,host,start_time,"
+         "message\n"
+         "box.dmp,box,dmp,7,42,solved,0.5,46,80,1,12,20,1000,200,3000,0.75,default,90,0.25,"
+         "0.125,60,4096,30.5,h,2026-12-13T21:00:00Z,\n";
+  const auto back = ReadRunsCsv(dir_ / "old.csv");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].experiment, "box.dmp");
+  EXPECT_EQ(back[0].seed, 42u);
+  EXPECT_EQ(back[0].nodes, 46);
+  EXPECT_EQ(back[0].path_length, 0.75);
+  EXPECT_EQ(back[0].params, "default");
+  EXPECT_EQ(back[0].samples, 90);
+  EXPECT_EQ(back[0].max_rss_mb, 30.5);
+  EXPECT_EQ(back[0].valid, "");
+  EXPECT_FALSE(back[0].invalid());
+}
+
+TEST_F(RunRecordTest, AValidFieldOtherThanTrueFalseOrEmptyIsAnError) {
+  RunRecord r = Sample();
+  r.valid = "maybe";
+  std::ofstream(dir_ / "bad_valid.csv") << RunCsvHeader() << ToCsvRow(r);
+  try {
+    ReadRunsCsv(dir_ / "bad_valid.csv");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad_valid.csv:2: column valid"));
+  }
+  r.valid = "false";
+  std::ofstream(dir_ / "invalid.csv") << RunCsvHeader() << ToCsvRow(r);
+  const auto back = ReadRunsCsv(dir_ / "invalid.csv");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_TRUE(back[0].invalid());
 }
 
 TEST_F(RunRecordTest, JsonLineRoundTrip) {
