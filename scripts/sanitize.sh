@@ -5,7 +5,8 @@
 #
 #   scripts/sanitize.sh [CTEST ARGS...]        e.g. scripts/sanitize.sh -R errors
 #
-# Environment: BUILD_DIR (default build-asan), JOBS (default 2); TEST_BINARIES (e.g.
+# Environment: BUILD_DIR (default build-asan), JOBS (default 2), DEXPLAN_TEST_TIME_SCALE
+# (default 4: the factor on the tests' time limits, see below); TEST_BINARIES (e.g.
 # "dexplan_core_tests dexplan_solvers_tests dexplan_grasp_tests"): build and run only these
 # test executables
 # instead of the whole suite (what .ci/run does until the whole suite has been run under the
@@ -30,6 +31,10 @@ fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/cmake/lsan.supp:print_suppressions=0}
+# The planner runs several times slower under the sanitizers: the tests scale the time
+# limits of the queries they expect to solve, and the slack of their time bounds, by this
+# factor (tests/test_utils.h, TimeScale(); docs/errors.md, "Sanitizers").
+export DEXPLAN_TEST_TIME_SCALE=${DEXPLAN_TEST_TIME_SCALE:-4}
 if [[ -n ${TEST_BINARIES:-} ]]; then
   for b in "${binaries[@]}"; do
     echo "sanitize.sh: $b"

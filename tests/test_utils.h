@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <numbers>
 #include <string>
@@ -16,6 +18,31 @@
 #include "core/random.h"
 
 namespace dexplan::test {
+
+/// The factor on the time limits and the time slack of the tests: the environment variable
+/// DEXPLAN_TEST_TIME_SCALE (a number >= 1; default 1). scripts/sanitize.sh sets it, because
+/// the planner runs several times slower under AddressSanitizer + UndefinedBehaviorSanitizer
+/// and a query that solves in 1 s in Release can miss a 15 s limit there. It scales the
+/// limits of queries a test expects to solve and the slack of time bounds (never a limit a
+/// test expects to end in timeout), so a sanitizer build checks the same facts
+/// (docs/errors.md, "Sanitizers"). Any other value aborts the test binary with a message.
+inline double TimeScale() {
+  static const double scale = [] {
+    const char* text = std::getenv("DEXPLAN_TEST_TIME_SCALE");
+    if (text == nullptr || *text == '\0') return 1.0;
+    char* end = nullptr;
+    const double value = std::strtod(text, &end);
+    if (*end != '\0' || !std::isfinite(value) || value < 1.0) {
+      std::fprintf(stderr, "DEXPLAN_TEST_TIME_SCALE: expected a number >= 1, got '%s'\n", text);
+      std::abort();
+    }
+    return value;
+  }();
+  return scale;
+}
+
+/// `seconds` times TimeScale().
+inline double Scaled(double seconds) { return seconds * TimeScale(); }
 
 /// The seed hand, configs/hands/four_finger_hand.yaml.
 inline HandModel FourFingerHand() {

@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
@@ -28,7 +29,7 @@ class BenchRunnerTest : public ::testing::Test {
     e.problem = "sphere";
     e.planner = "dmp";
     e.params = "default";
-    e.time_limit = 20.0;
+    e.time_limit = test::Scaled(20.0);
     e.kill_grace = 5.0;
     return e;
   }
@@ -65,7 +66,7 @@ TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
     EXPECT_TRUE(r.has_stats);
     EXPECT_GE(r.nodes, 2);
     EXPECT_GT(r.max_rss_mb, 0.0);
-    EXPECT_EQ(r.time_limit_s, 20.0);
+    EXPECT_EQ(r.time_limit_s, e.time_limit);
     // Every solved plan is re-checked by ValidatePlan in the run's process.
     EXPECT_EQ(r.valid, r.solved() ? "true" : "") << r.message;
   }

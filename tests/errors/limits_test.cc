@@ -10,6 +10,7 @@
 #include "core/problem.h"
 #include "planning/dmp_planner.h"
 #include "planning/planner_status.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
@@ -33,7 +34,9 @@ TEST_P(TimeLimitTest, PencilStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50M
   const double elapsed = Seconds(t0);
   // Pencil seed 1 needs several seconds (docs/BENCHMARKS.md): these limits end in timeout.
   EXPECT_EQ(result.status, PlannerStatus::kTimeout) << result.message;
-  EXPECT_LE(elapsed, limit * 1.05 + 0.05) << "status " << ToString(result.status);
+  // The bound; under the sanitizers (test::TimeScale() > 1) its slack is scaled.
+  EXPECT_LE(elapsed, limit + test::Scaled(limit * 0.05 + 0.05))
+      << "status " << ToString(result.status);
   EXPECT_LE(result.plan.stats.time_total, elapsed);
 }
 
@@ -49,7 +52,7 @@ TEST(GraphLimitTest, TheNodeCapStopsTheQueryWithGraphLimit) {
   options.max_nodes = 6;  // start, goal and four more
   DmpPlanner planner(problem, options, 1);
   Termination termination;
-  termination.time_limit = 120.0;
+  termination.time_limit = test::Scaled(120.0);
   const PlanResult result = planner.Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kGraphLimit) << result.message;
   EXPECT_EQ(result.plan.stats.nodes, options.max_nodes);
@@ -66,7 +69,7 @@ TEST(StopFlagTest, ASetStopFlagEndsTheQueryAsInterrupted) {
   const auto t0 = std::chrono::steady_clock::now();
   const PlanResult result = planner.Solve(termination);
   EXPECT_EQ(result.status, PlannerStatus::kInterrupted) << result.message;
-  EXPECT_LE(Seconds(t0), 1.0);
+  EXPECT_LE(Seconds(t0), test::Scaled(1.0));
 }
 
 }  // namespace

@@ -14,9 +14,11 @@ namespace {
 
 using test::SeedProblem;
 
+// A time limit for a query the test expects to solve: `seconds`, times the sanitizer
+// builds' test::TimeScale().
 Termination Limit(double seconds) {
   Termination termination;
-  termination.time_limit = seconds;
+  termination.time_limit = test::Scaled(seconds);
   return termination;
 }
 
@@ -187,12 +189,14 @@ TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
 TEST(DmpPlannerTest, TimeoutIsAStatusWithinTheLimit) {
   const Problem problem = SeedProblem("pencil_inverting");
   DmpPlanner planner(problem, {}, 1);
-  const PlanResult r = planner.Solve(Limit(0.5));
+  Termination termination;
+  termination.time_limit = 0.5;  // not scaled: the query must end in timeout
+  const PlanResult r = planner.Solve(termination);
   if (r.status == PlannerStatus::kSolved) GTEST_SKIP() << "solved within 0.5 s";
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   // Within the limit plus the longest single local plan (a regrasp's RRT time limit) and
   // some slack: the loop checks the clock between local plans.
-  EXPECT_LT(r.plan.stats.time_total, 0.5 + 0.25 + 0.5);
+  EXPECT_LT(r.plan.stats.time_total, 0.5 + test::Scaled(0.25 + 0.5));
 }
 
 TEST(DmpPlannerOptionsTest, RejectsNonsense) {

@@ -112,7 +112,7 @@ TEST(FiveFingerTest, PlansWithFourFingersHoldingDuringEveryRegrasp) {
   // Seeds 1-5 solve in 0.3-1.2 s on this machine (seed 1: 1.1 s, 16 regrasps).
   DmpPlanner planner(problem, {}, 1);
   Termination termination;
-  termination.time_limit = 15.0;  // s
+  termination.time_limit = test::Scaled(15.0);  // s
   const PlanResult result = planner.Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   const PlanValidationReport report = ValidatePlan(problem, result.plan);
@@ -147,7 +147,7 @@ TEST(ThreeFingerTest, SoftFingersRegraspWithTwoFingersHolding) {
   options.validity.contact = SoftFingers();
   DmpPlanner planner(problem, options, 2);
   Termination termination;
-  termination.time_limit = 15.0;  // s
+  termination.time_limit = test::Scaled(15.0);  // s
   const PlanResult result = planner.Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   PlanValidationOptions validation;

@@ -17,6 +17,7 @@
 #include "planning/dmp_planner.h"
 #include "planning/plan.h"
 #include "viewer/web_assets_internal.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
@@ -33,7 +34,7 @@ class PlanViewerTest : public ::testing::Test {
   static void SetUpTestSuite() {
     problem_ = new Problem(LoadProblem(kSphere));
     Termination termination;
-    termination.time_limit = 60.0;
+    termination.time_limit = test::Scaled(60.0);
     const PlanResult result = DmpPlanner(*problem_, DmpPlannerOptions{}, 1).Solve(termination);
     ASSERT_EQ(result.status, PlannerStatus::kSolved);
     plan_ = new Plan(result.plan);

@@ -12,6 +12,7 @@
 #include "planning/dmp_planner.h"
 #include "planning/plan.h"
 #include "tests/apps/cli_test_utils.h"
+#include "tests/test_utils.h"
 
 namespace dexplan::cli {
 namespace {
@@ -58,7 +59,7 @@ TEST(ViewCommandTest, MissingOptionsAndBadMaxFramesAreBadInput) {
 TEST(ViewCommandTest, WritesThePageOfAPlan) {
   const Problem problem = LoadProblem(kSphere);
   Termination termination;
-  termination.time_limit = 60.0;
+  termination.time_limit = dexplan::test::Scaled(60.0);
   const PlanResult result = DmpPlanner(problem, DmpPlannerOptions{}, 1).Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kSolved);
   const std::string plan = (TempDir() / "sphere.json").string();
