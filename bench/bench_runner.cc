@@ -32,6 +32,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// AddressSanitizer reserves terabytes of address space for its shadow memory at start-up and
+// maps more as the process runs, so under any RLIMIT_AS a run's process dies at once
+// ("ERROR: Failed to mmap"). A sanitizer build therefore runs without memory limits.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSpaceLimits = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSpaceLimits = false;
+#else
+constexpr bool kAddressSpaceLimits = true;
+#endif
+#else
+constexpr bool kAddressSpaceLimits = true;
+#endif
+
 std::string HostName() {
   char name[256] = {};
   if (::gethostname(name, sizeof(name) - 1) != 0) return "unknown";
@@ -88,7 +103,7 @@ bool ReadAvailable(int fd, std::string* buffer) {
   ::signal(SIGINT, SIG_IGN);
   ::signal(SIGTERM, SIG_DFL);
   const double limit_mb = task.experiment->memory_limit;
-  if (limit_mb > 0.0) {
+  if (limit_mb > 0.0 && kAddressSpaceLimits) {
     const auto bytes = static_cast<rlim_t>(limit_mb * 1024.0 * 1024.0);
     const struct rlimit limit = {bytes, bytes};
     ::setrlimit(RLIMIT_AS, &limit);
@@ -163,6 +178,8 @@ RunRecord RecordOfExitedRun(const BenchTask& task, const RunningRun& run, int wa
 }
 
 }  // namespace
+
+bool MemoryLimitsEnforced() { return kAddressSpaceLimits; }
 
 RunRecord ExecuteRun(const BenchTask& task) {
   const BenchExperiment& e = *task.experiment;

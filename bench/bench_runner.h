@@ -39,6 +39,10 @@ struct BatchOutcome {
   bool stopped = false;      ///< the stop flag ended the batch
 };
 
+/// False in an AddressSanitizer build: its shadow memory cannot live under RLIMIT_AS, so
+/// RunBatch() sets no memory limit there (docs/bench-format.md, `memory_limit`).
+bool MemoryLimitsEnforced();
+
 /// Runs one task in this process, as a run's process does: the planner the experiment
 /// names with its options, the run's seed and the experiment's time limit. Exceptions other
 /// than std::bad_alloc propagate. Does not set limits or fork.

@@ -91,6 +91,7 @@ TEST_F(BenchRunnerTest, SameSeedGivesTheSameRunInAnotherProcess) {
 }
 
 TEST_F(BenchRunnerTest, ARunOverItsMemoryLimitIsACrashAndTheBatchGoesOn) {
+  if (!MemoryLimitsEnforced()) GTEST_SKIP() << "no RLIMIT_AS under AddressSanitizer";
   BenchExperiment starved = Experiment();
   starved.memory_limit = 1.0;  // MiB of address space: nothing fits
   const BenchExperiment fine = Experiment();

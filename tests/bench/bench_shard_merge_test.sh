@@ -22,8 +22,9 @@ parallel --halt now,fail=1 -j2 "$dexplan" bench "$bench" --out "$work/shard{}" -
 for d in shard1 shard2; do
   [[ $(($(wc -l < "$work/$d/runs.csv") - 1)) -eq 2 ]] || fail "$d has not 2 of the 4 runs"
 done
-# experiment..status, nodes..samples with valid (not time_s, time_graph_s, time_search_s, max_rss_mb,
-# host, start_time).
+! grep -q ',crash,' "$work/whole/runs.csv" || fail "a run crashed: $(grep ',crash,' "$work/whole/runs.csv")"
+# experiment..status, nodes..samples with valid (not time_s, time_graph_s, time_search_s,
+# max_rss_mb, host, start_time).
 deterministic() { cut -d, -f1-6,8-19,22-23 "$1"; }
 deterministic "$work/whole/runs.csv" > "$work/whole.cols"
 deterministic "$work/merged/runs.csv" > "$work/merged.cols"

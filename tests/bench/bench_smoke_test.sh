@@ -22,12 +22,13 @@ header=$(head -1 "$out/runs.csv")
   fail "runs.csv header: $header"
 rows=$(($(wc -l < "$out/runs.csv") - 1))
 [[ $rows -eq 10 ]] || fail "runs.csv has $rows rows, expected 10 (5 experiments x 2 runs)"
-# Every row: a known status, a non-negative time, a passed re-check when solved, and sorted
-# by experiment, run.
+# Every row: a known status other than crash, a non-negative time, a passed re-check when
+# solved, and sorted by experiment, run.
 awk -F, 'NR > 1 {
   if ($6 !~ /^(solved|timeout|invalid_start|invalid_goal|graph_limit|interrupted|failure|crash)$/) {
     print "bad status " $6; exit 1 }
   if ($7 + 0 < 0 || $7 == "") { print "bad time " $7; exit 1 }
+  if ($6 == "crash") { print "run " $1 " " $4 " crashed"; exit 1 }
   # Column 17, valid: every solved plan re-checked by ValidatePlan and passed.
   if (($6 == "solved") != ($17 == "true") || ($6 != "solved" && $17 != "")) {
     print "run " $1 " " $4 ": status " $6 ", valid \"" $17 "\""; exit 1 }
