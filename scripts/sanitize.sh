@@ -6,11 +6,9 @@
 #   scripts/sanitize.sh [CTEST ARGS...]        e.g. scripts/sanitize.sh -R errors
 #
 # Environment: BUILD_DIR (default build-asan), JOBS (default 2), DEXPLAN_TEST_TIME_SCALE
-# (default 4: the factor on the tests' time limits, see below); TEST_BINARIES (e.g.
-# "dexplan_core_tests dexplan_solvers_tests dexplan_grasp_tests"): build and run only these
-# test executables
-# instead of the whole suite (what .ci/run does until the whole suite has been run under the
-# sanitizers on a CI-like machine). docs/errors.md, "Sanitizers".
+# (default 8: the factor on the tests' time limits, see below); TEST_BINARIES (e.g.
+# "dexplan_core_tests dexplan_solvers_tests"): build and run only these test executables
+# instead of the whole suite (.ci/run runs the whole suite). docs/errors.md, "Sanitizers".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-asan}
@@ -34,7 +32,7 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/cmake/lsan.supp:print_supp
 # The planner runs several times slower under the sanitizers: the tests scale the time
 # limits of the queries they expect to solve, and the slack of their time bounds, by this
 # factor (tests/test_utils.h, TimeScale(); docs/errors.md, "Sanitizers").
-export DEXPLAN_TEST_TIME_SCALE=${DEXPLAN_TEST_TIME_SCALE:-4}
+export DEXPLAN_TEST_TIME_SCALE=${DEXPLAN_TEST_TIME_SCALE:-8}
 if [[ -n ${TEST_BINARIES:-} ]]; then
   for b in "${binaries[@]}"; do
     echo "sanitize.sh: $b"
