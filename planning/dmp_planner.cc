@@ -55,6 +55,15 @@ void DmpPlannerOptions::Validate(const std::string& where) const {
   if (!(smoothing_time >= 0.0)) {
     throw InputError(fmt::format("{}: smoothing_time: expected a number of seconds >= 0 (or inf)", where));
   }
+  // NodeMetric must be a metric (nearest neighbours, the A* heuristic and the pruning of
+  // ManipulationGraph::NearestOutside rely on its terms being >= 0).
+  if (!(metric.length_scale >= 0.0) || !std::isfinite(metric.length_scale)) {
+    throw InputError(
+        fmt::format("{}: metric.length_scale: expected a number >= 0 (m per rad)", where));
+  }
+  if (!(metric.contact_weight >= 0.0) || !std::isfinite(metric.contact_weight)) {
+    throw InputError(fmt::format("{}: metric.contact_weight: expected a number >= 0", where));
+  }
   validity.Validate(where + ".validity");
   local.Validate(where + ".local");
   projection.Validate();

@@ -65,6 +65,26 @@ bool CheckInBisectionOrder(int n, Make make, Check check,
 
 }  // namespace
 
+bool LocalPlanner::Identical(const ManipulationConfiguration& a,
+                             const ManipulationConfiguration& b) {
+  if (!(a.X_WO.matrix() == b.X_WO.matrix()) || a.q.size() != b.q.size() ||
+      a.contacts.size() != b.contacts.size()) {
+    return false;
+  }
+  for (std::size_t f = 0; f < a.q.size(); ++f) {
+    if (a.q[f].size() != b.q[f].size() || !(a.q[f] == b.q[f])) return false;
+  }
+  for (std::size_t f = 0; f < a.contacts.size(); ++f) {
+    const auto& ca = a.contacts[f];
+    const auto& cb = b.contacts[f];
+    if (ca.has_value() != cb.has_value()) return false;
+    if (ca && (ca->p_OS != cb->p_OS || ca->n_O != cb->n_O || ca->face != cb->face)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 void PathResolution::Validate(const std::string& where) const {
   for (const auto& [name, value] :
        {std::pair<const char*, double>{"contact_step", contact_step},
@@ -294,11 +314,9 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
     }
     return false;
   };
-  std::vector<FingerJointVector> lift, land;
-  if (!off_the_surface(a.q[finger], p_from, n_from, &lift)) {
-    return finish("the fingertip cannot lift off its contact: " +
-                  result.reason.Describe(checker_->hand()));
-  }
+  // The landing side first: the lift-off and the landing are independent, and on the pencil
+  // the landing fails about ten times as often (19 285 against 1 997 in 30 s of a query), so
+  // this order reaches the same verdict with less work.
   // Warm-start the landing from the configuration that solves the new contact itself.
   ManipulationConfiguration landing = held;
   landing.q[finger] = a.q[finger];
@@ -307,11 +325,35 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
     return finish("the new contact is out of reach: " + result.reason.Describe(checker_->hand()));
   }
   const FingerJointVector q_at_new = landing.q[finger];
+  std::vector<FingerJointVector> lift, land;
   if (!off_the_surface(q_at_new, p_to, n_to, &land)) {
     return finish("the fingertip cannot reach above its new contact: " +
                   result.reason.Describe(checker_->hand()));
   }
   std::reverse(land.begin(), land.end());
+  // The lift-off depends only on `a` and the finger: the planner tries one finger of one
+  // configuration towards several new contacts in a row (about a quarter of the lift-offs
+  // on the pencil repeat one of the last few), so recent ones are reused.
+  const LiftOff* cached = nullptr;
+  for (const LiftOff& entry : recent_lift_offs_) {
+    if (entry.finger == finger && Identical(entry.from, a)) cached = &entry;
+  }
+  if (cached == nullptr) {
+    LiftOff entry;
+    entry.finger = finger;
+    entry.from = a;
+    entry.ok = off_the_surface(a.q[finger], p_from, n_from, &entry.path);
+    entry.reason = result.reason;
+    if (recent_lift_offs_.size() >= kRecentLiftOffs) recent_lift_offs_.pop_front();
+    recent_lift_offs_.push_back(std::move(entry));
+    cached = &recent_lift_offs_.back();
+  }
+  result.reason = cached->reason;
+  if (!cached->ok) {
+    return finish("the fingertip cannot lift off its contact: " +
+                  result.reason.Describe(checker_->hand()));
+  }
+  lift = cached->path;
 
   // The configuration after the regrasp must be valid as a whole (checked before the free
   // motion, which costs more).

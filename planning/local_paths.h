@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <string>
 #include <utility>
@@ -128,10 +129,24 @@ class LocalPlanner {
                      const Eigen::Vector3d& to, std::vector<FingerJointVector>* path,
                      ValidityReport* reason);
 
+  // Bitwise equality of pose, joints and contacts.
+  static bool Identical(const ManipulationConfiguration& a, const ManipulationConfiguration& b);
+
   ValidityChecker* checker_;
   SurfacePathFactory* paths_;
   LocalPlannerOptions options_;
   std::function<bool()> stop_;
+  // PlanRegrasp's most recent lift-offs (a pure function of the configuration and the
+  // finger), oldest first.
+  struct LiftOff {
+    int finger = -1;
+    ManipulationConfiguration from;
+    bool ok = false;
+    std::vector<FingerJointVector> path;
+    ValidityReport reason;
+  };
+  static constexpr std::size_t kRecentLiftOffs = 8;
+  std::deque<LiftOff> recent_lift_offs_;
 };
 
 }  // namespace dexplan

@@ -158,17 +158,42 @@ std::vector<int> ManipulationGraph::Nearest(const ManipulationConfiguration& con
 
 std::vector<int> ManipulationGraph::NearestOutside(int node, int k) {
   DEXPLAN_DEMAND(node >= 0 && node < num_nodes());
+  std::vector<int> out;
+  if (k <= 0) return out;
   const int own = Component(node);
-  std::vector<std::pair<double, int>> candidates;
+  const ManipulationConfiguration& from = nodes_[node];
+  // The k smallest (distance, id) pairs so far, as a max-heap. A node whose translation and
+  // contact terms alone exceed the k-th distance cannot enter: the rotation term is >= 0.
+  // Skipping the rotation (a 3x3 product and an atan2) there halves the scan's cost on the
+  // pencil (profile: this scan was 7.7 % of a long query). The margin covers the different
+  // rounding of the partial sum; the result is that of the full scan.
+  std::vector<std::pair<double, int>> best;
+  best.reserve(static_cast<std::size_t>(k) + 1);
   for (int i = 0; i < num_nodes(); ++i) {
     if (Component(i) == own) continue;
-    candidates.emplace_back(metric_.Distance(nodes_[node], nodes_[i]), i);
+    const ManipulationConfiguration& to = nodes_[i];
+    if (best.size() == static_cast<std::size_t>(k)) {
+      double lower = (from.X_WO.translation() - to.X_WO.translation()).norm();
+      const int n = std::min(from.num_fingers(), to.num_fingers());
+      for (int f = 0; f < n; ++f) {
+        if (from.contacts[f] && to.contacts[f]) {
+          lower += metric_.contact_weight * (from.contacts[f]->p_OS - to.contacts[f]->p_OS).norm();
+        }
+      }
+      if (lower > best.front().first * (1.0 + 1e-9)) continue;
+    }
+    const std::pair<double, int> candidate(metric_.Distance(from, to), i);
+    if (best.size() < static_cast<std::size_t>(k)) {
+      best.push_back(candidate);
+      std::push_heap(best.begin(), best.end());
+    } else if (candidate < best.front()) {
+      std::pop_heap(best.begin(), best.end());
+      best.back() = candidate;
+      std::push_heap(best.begin(), best.end());
+    }
   }
-  const std::size_t count = std::min(candidates.size(), static_cast<std::size_t>(std::max(k, 0)));
-  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count),
-                    candidates.end());
-  std::vector<int> out;
-  for (std::size_t i = 0; i < count; ++i) out.push_back(candidates[i].second);
+  std::sort_heap(best.begin(), best.end());
+  for (const auto& [distance, i] : best) out.push_back(i);
   return out;
 }
 

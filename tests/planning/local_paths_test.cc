@@ -196,6 +196,51 @@ TEST_F(SphereLocalPathTest, RegraspAroundTheObjectStaysOutsideIt) {
   }
 }
 
+// PlanRegrasp reuses the lift-off of a recent regrasp of the same finger from the same
+// configuration; the results must be those of a planner that computes everything afresh.
+TEST_F(SphereLocalPathTest, RegraspsThatReuseALiftOffEqualFreshOnes) {
+  const int east = problem_.hand.FindFinger("east");
+  const int north = problem_.hand.FindFinger("north");
+  std::vector<SurfacePoint> targets;
+  for (double degrees : {20.0, 40.0, -25.0}) {
+    const std::optional<SurfacePoint> t = problem_.object.RadialRayCast(Eigen::Vector3d(
+        0.9397 * std::cos(degrees * kDeg), 0.9397 * std::sin(degrees * kDeg), -0.342));
+    ASSERT_TRUE(t.has_value());
+    targets.push_back(*t);
+  }
+  // The same finger of one configuration towards three contacts, another finger, and a
+  // configuration whose object is 1 nm away, with the same joints and contacts (which must
+  // not reuse anything: its fingertip lines start 1 nm away).
+  ManipulationConfiguration nudged = start_;
+  nudged.X_WO.translation().x() += 1e-9;
+  struct Query {
+    const ManipulationConfiguration* from;
+    int finger;
+    SurfacePoint to;
+  };
+  const std::vector<Query> queries = {{&start_, east, targets[0]}, {&start_, east, targets[1]},
+                                      {&start_, north, targets[0]}, {&start_, east, targets[2]},
+                                      {&nudged, east, targets[1]}, {&start_, east, targets[1]}};
+  int valid = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Query& q = queries[i];
+    const RegraspResult reused = planner_.PlanRegrasp(*q.from, q.finger, q.to, 5 + i);
+    ValidityChecker checker(problem_.hand, problem_.object);
+    LocalPlanner fresh_planner(&checker, &paths_);
+    const RegraspResult fresh = fresh_planner.PlanRegrasp(*q.from, q.finger, q.to, 5 + i);
+    EXPECT_EQ(reused.valid, fresh.valid) << "query " << i;
+    EXPECT_EQ(reused.message, fresh.message) << "query " << i;
+    EXPECT_EQ(reused.lift_end, fresh.lift_end) << "query " << i;
+    EXPECT_EQ(reused.land_start, fresh.land_start) << "query " << i;
+    ASSERT_EQ(reused.joint_path.size(), fresh.joint_path.size()) << "query " << i;
+    for (std::size_t k = 0; k < fresh.joint_path.size(); ++k) {
+      EXPECT_EQ(reused.joint_path[k], fresh.joint_path[k]) << "query " << i << ", waypoint " << k;
+    }
+    valid += reused.valid;
+  }
+  EXPECT_GE(valid, 4);  // the comparison is of real regrasps, not of failures
+}
+
 TEST_F(SphereLocalPathTest, RegraspNeedsTheOtherFingersToHold) {
   // With north and south free, east and west alone are not force closure: west cannot move.
   ManipulationConfiguration two = start_;

@@ -229,5 +229,38 @@ TEST(ManipulationGraphTest, NearestOutsideSkipsTheOwnComponent) {
   EXPECT_TRUE(graph.NearestOutside(0, 100).size() == 20u);
 }
 
+// NearestOutside skips the rotation term of nodes that cannot be among the k nearest; the
+// result must be that of the plain scan: the k smallest (distance, id) pairs, in order.
+TEST(ManipulationGraphTest, NearestOutsideEqualsTheFullScan) {
+  RandomGenerator rng(11);
+  ManipulationGraph graph;
+  for (int i = 0; i < 400; ++i) graph.AddNode(RandomNode(&rng));
+  // Duplicated nodes give ties, broken by the lower id.
+  for (int i = 0; i < 20; ++i) graph.AddNode(graph.node(i));
+  for (int i = 0; i < 120; ++i) {
+    const int a = static_cast<int>(rng.UniformIndex(420));
+    const int b = static_cast<int>(rng.UniformIndex(420));
+    if (a != b) graph.AddEdge({a, b, GraphEdgeType::kGsPath, 1.0, -1});
+  }
+  int checked = 0;
+  for (int node = 0; node < 420; node += 7) {
+    for (int k : {1, 3, 8, 50}) {
+      std::vector<std::pair<double, int>> all;
+      for (int i = 0; i < graph.num_nodes(); ++i) {
+        if (graph.SameComponent(node, i)) continue;
+        all.emplace_back(graph.metric().Distance(graph.node(node), graph.node(i)), i);
+      }
+      std::sort(all.begin(), all.end());
+      all.resize(std::min(all.size(), static_cast<std::size_t>(k)));
+      std::vector<int> expected;
+      for (const auto& [distance, i] : all) expected.push_back(i);
+      ASSERT_EQ(graph.NearestOutside(node, k), expected) << "node " << node << ", k " << k;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 240);
+  EXPECT_TRUE(graph.NearestOutside(0, 0).empty());
+}
+
 }  // namespace
 }  // namespace dexplan

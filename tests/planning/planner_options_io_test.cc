@@ -108,6 +108,9 @@ TEST(PlannerOptionsIoTest, OutOfRangeValuesFailValidation) {
   EXPECT_THAT(ErrorOf("projection: {max_iterations: 0}\n"), HasSubstr("max_iterations"));
   EXPECT_THAT(ErrorOf("projection: {max_iterations: 0}\n"), HasSubstr("opts.yaml"));
   EXPECT_THAT(ErrorOf("validity: {contact: {mu: -1}}\n"), HasSubstr("mu"));
+  EXPECT_THAT(ErrorOf("metric: {contact_weight: -0.5}\n"), HasSubstr("metric.contact_weight"));
+  EXPECT_THAT(ErrorOf("metric: {length_scale: -1}\n"), HasSubstr("metric.length_scale"));
+  EXPECT_THAT(ErrorOf("metric: {length_scale: .nan}\n"), HasSubstr("metric.length_scale"));
 }
 
 TEST(PlannerOptionsIoTest, MissingFileIsAnInputError) {
