@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -114,6 +115,8 @@ struct DmpPlanner::Impl {
   // Node pairs whose edge could not be turned into elementary motions (a GS_n edge that
   // cannot be decomposed, a transfer-regrasp edge that cannot be re-planned backwards).
   std::set<std::pair<int, int>> blocked;
+  // connect_components() attempts made, as ConnectionKey(from, towards).
+  std::unordered_set<std::uint64_t> tried_connections;
   // The lazy decomposition of the last A* path, edge by edge from the start, as far as it
   // got: after path edge k the plan had decomposed_prefix[k].steps_end steps of
   // decomposed_steps and reached node decomposed_prefix[k].node in configuration .end.
@@ -397,6 +400,9 @@ struct DmpPlanner::Impl {
     for (int v : graph.NearestOutside(u, options.connect_neighbors)) {
       if (TimeUp()) return;
       if (blocked.count({std::min(u, v), std::max(u, v)})) continue;
+      // A pair tried before would give the same motions again (only the finger paths'
+      // random seeds differ): on the pencil most attempts were such repeats.
+      if (!tried_connections.insert(ConnectionKey(u, v)).second) continue;
       Sequence sequence = TransferRegraspEitherOrder(graph.node(u), graph.node(v));
       if (sequence.complete) {
         AddSequenceEdge(u, v, std::move(sequence));
@@ -405,13 +411,29 @@ struct DmpPlanner::Impl {
       if (options.keep_partial_connections && !sequence.steps.empty() && !TimeUp() &&
           graph.metric().Distance(graph.node(u), sequence.end) > 1e-9) {
         // The motions that succeeded reach a valid GS_n configuration nearer v: keep it as
-        // a node of u's component and try to join it to the others by GS_n paths.
+        // a node of u's component and try to join it to the others by GS_n paths. Where
+        // that configuration is a node already (the same motions from another node of the
+        // same stuck stretch: 80 % of these ends on the pencil), no node is added: it would
+        // repeat that node's GS_n paths and their failures. The sequence then joins the
+        // node only if it lies in another component.
+        const std::vector<int> nearest = graph.Nearest(sequence.end, 1);
+        if (!nearest.empty() &&
+            graph.metric().Distance(graph.node(nearest[0]), sequence.end) <= 1e-9) {
+          if (graph.SameComponent(u, nearest[0])) continue;
+          AddSequenceEdge(u, nearest[0], std::move(sequence));
+          return;
+        }
         const int w = graph.AddNode(sequence.end);
         AddSequenceEdge(u, w, std::move(sequence));
         ConnectByLinearPaths(w, graph.NearestOutside(w, options.neighbors));
         return;
       }
     }
+  }
+
+  static std::uint64_t ConnectionKey(int u, int v) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(u)) << 32) |
+           static_cast<std::uint32_t>(v);
   }
 
   // ---- decomposition ----------------------------------------------------------------
