@@ -77,6 +77,20 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
+// The hardest seed task end to end: the two pinches of the thin pencil leave no finger free
+// in most GS_4 configurations (seed 4: about 2.5 s in Release on one core).
+TEST(DmpPlannerTest, SolvesThePencilTaskWithAValidPlan) {
+  const Problem problem = SeedProblem("pencil_inverting");
+  DmpPlanner planner(problem, {}, 4);
+  const PlanResult result = planner.Solve(Limit(60.0));
+  ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
+  ExpectChained(problem, result.plan);
+  EXPECT_GT(result.plan.stats.regrasps, 0);
+  EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
+  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+}
+
 TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
   ClassicPlanner planner(problem, {}, 1);
