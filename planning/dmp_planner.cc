@@ -742,6 +742,25 @@ struct DmpPlanner::Impl {
     return true;
   }
 
+  // Makes re-planned steps end exactly where the next step of the plan starts, if they end
+  // at its pose (and contacts) with joints within 1e-7 rad; false otherwise. The joints
+  // differ because IK of the same contacts ran from other warm starts: near ill-conditioned
+  // configurations by up to ~1e-6 rad, a jump at the step boundary that ValidatePlan
+  // rejects (a classic sphere plan of the benchmark seeds did that, 2.1e-6 rad). A last
+  // transfer takes the next step's joints; a last regrasp takes them for its finger only
+  // (the others hold still during it, within 1e-7 rad of the next step's).
+  static bool StitchTo(const PlanWaypoint& next, std::vector<PlanStep>* replayed) {
+    PlanStep& last = replayed->back();
+    PlanWaypoint& end = last.waypoints.back();
+    if (!end.X_WO.isApprox(next.X_WO, 1e-12) || !SameJoints(end, next, 1e-7)) return false;
+    if (last.type == PlanStep::Type::kTransfer) {
+      end.q = next.q;
+    } else {
+      end.q[last.finger] = next.q[last.finger];
+    }
+    return true;
+  }
+
   // Removes relocations that are not needed: a regrasp of finger f followed later by another
   // regrasp of f is dropped when the steps in between, re-planned with f still on its old
   // contact, and the later regrasp (now from the old contact) all remain valid.
@@ -760,11 +779,7 @@ struct DmpPlanner::Impl {
       }
       std::vector<PlanStep> replayed;
       if (Replay(*steps, k + 1, m + 1, StartOf(first), &replayed) &&
-          // The next step starts where the replay ends: the same pose and contacts, and the
-          // same joints up to the IK tolerance (IK of a non-redundant finger is unique).
-          (m + 1 >= steps->size() ||
-           (replayed.back().waypoints.back().X_WO.isApprox(
-               (*steps)[m + 1].waypoints.front().X_WO, 1e-12)))) {
+          (m + 1 >= steps->size() || StitchTo((*steps)[m + 1].waypoints.front(), &replayed))) {
         steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(k),
                      steps->begin() + static_cast<std::ptrdiff_t>(m) + 1);
         steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(k), replayed.begin(),

@@ -69,8 +69,9 @@ struct DmpPlannerOptions {
   int connect_neighbors = 3;
   /// connect_components(): when a transfer-regrasp sequence towards another component fails
   /// part-way, keep the configuration its successful motions reached as a new node (it is
-  /// in GS_n and nearer the other component) and try GS_n paths from it. An extension of the
-  /// seed paper's connect_components() (docs/planning.md); false gives the paper's.
+  /// in GS_n and nearer the other component) and try GS_n paths from it, unless it is a node
+  /// already. An extension of the seed paper's connect_components() (docs/planning.md);
+  /// false gives the paper's. Either way a pair of nodes is tried once.
   bool keep_partial_connections = true;
   /// Object positions are sampled uniformly in the box spanned by the start and goal
   /// positions, grown by this margin on every side; orientations uniformly.

@@ -103,6 +103,20 @@ TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
+// A regression: with this seed (run 11 of the seed tables' classic sphere experiment), the
+// removal of a redundant regrasp re-solved a landing whose joints ended 2.1e-6 rad from those
+// the next step starts with, a jump the validator rejects (tolerance 1e-6).
+TEST(ClassicPlannerTest, RemovedRegraspsLeaveNoJumpAtStepBoundaries) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  ClassicPlanner planner(problem, {}, 11168034603498703870u);
+  const PlanResult result = planner.Solve(Limit(60.0));
+  ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
+  EXPECT_LT(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
+  ExpectChained(problem, result.plan);
+  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+}
+
 TEST(DmpPlannerTest, PlansOfSeveralSeedsPassTheValidator) {
   const Problem problem = SeedProblem("sphere_reorientation");
   int solved = 0;
