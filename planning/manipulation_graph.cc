@@ -142,7 +142,11 @@ std::vector<int> ManipulationGraph::Nearest(const ManipulationConfiguration& con
     // GNAT's order among nodes at equal distances depends on its tree, whose pivots come
     // from OMPL's process-wide RNG: take every node within the k-th distance and order
     // them by (distance, id), so that ties (coinciding nodes) break the same way every run.
-    const double radius = metric_.Distance(config, nodes_[out.back()]);
+    // The radius is widened by a hair: GNAT prunes with the triangle inequality in floating
+    // point, and at exactly the k-th distance it could drop that node itself, depending on
+    // its tree. Then the result was short or empty at random (found when the same seed gave
+    // different plans in different processes); the nodes the margin adds are cut below.
+    const double radius = metric_.Distance(config, nodes_[out.back()]) * (1.0 + 1e-9) + 1e-12;
     index_->gnat.nearestR(-1, radius, out);
     std::vector<std::pair<double, int>> ranked;
     ranked.reserve(out.size());

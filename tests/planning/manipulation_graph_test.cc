@@ -65,6 +65,49 @@ TEST(ManipulationGraphTest, NearestAgreesWithBruteForce) {
   EXPECT_TRUE(graph.Nearest(RandomNode(&rng), 0).empty());
 }
 
+// As the planner uses it: nodes added one at a time (GNAT rebuilds its tree as it grows, with
+// pivots drawn from OMPL's process-wide RNG), queried between additions near existing nodes.
+// GNAT prunes with the triangle inequality in floating point; at exactly the k-th distance
+// it used to drop that very node now and then, so that Nearest came back short or empty.
+TEST(ManipulationGraphTest, NearestIsNeverShortWhileTheGraphGrows) {
+  int queries = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    RandomGenerator rng(seed);
+    ManipulationGraph graph;
+    for (int i = 0; i < 300; ++i) {
+      // Clustered like a planner's graph: most nodes are on an earlier one or a little away
+      // along one direction (as the stops of a transfer are), where the triangle inequality
+      // is tight.
+      const Eigen::Vector3d along = Eigen::Vector3d(1, 2, 3).normalized();
+      ManipulationConfiguration node = RandomNode(&rng);
+      if (i > 0 && rng.Uniform01() < 0.8) {
+        node = graph.node(static_cast<int>(rng.UniformIndex(i)));
+        if (rng.Uniform01() < 0.7) node.X_WO.translation() += rng.Uniform(-1e-3, 1e-3) * along;
+      }
+      graph.AddNode(node);
+      for (int trial = 0; trial < 3; ++trial) {
+        ManipulationConfiguration query = graph.node(static_cast<int>(rng.UniformIndex(i + 1)));
+        query.X_WO.translation() += rng.Uniform(-1e-3, 1e-3) * trial * along;
+        std::vector<std::pair<double, int>> all;
+        for (int n = 0; n < graph.num_nodes(); ++n) {
+          all.emplace_back(graph.metric().Distance(query, graph.node(n)), n);
+        }
+        std::sort(all.begin(), all.end());
+        for (int k : {1, 9}) {
+          const std::vector<int> nearest = graph.Nearest(query, k);
+          const std::size_t expected = std::min<std::size_t>(k, all.size());
+          ASSERT_EQ(nearest.size(), expected) << "seed " << seed << ", " << i + 1 << " nodes";
+          for (std::size_t j = 0; j < expected; ++j) {
+            ASSERT_EQ(nearest[j], all[j].second) << "seed " << seed << ", " << i + 1 << " nodes";
+          }
+          ++queries;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(queries, 6 * 300 * 3 * 2);
+}
+
 // Coinciding nodes (partial connections can reach the same configuration twice) come out in
 // ascending id order whatever GNAT's tree looks like: runs are reproducible.
 TEST(ManipulationGraphTest, NearestBreaksTiesByIdAmongCoincidingNodes) {
