@@ -168,9 +168,10 @@ std::vector<int> ManipulationGraph::NearestOutside(int node, int k) {
   const ManipulationConfiguration& from = nodes_[node];
   // The k smallest (distance, id) pairs so far, as a max-heap. A node whose translation and
   // contact terms alone exceed the k-th distance cannot enter: the rotation term is >= 0.
-  // Skipping the rotation (a 3x3 product and an atan2) there halves the scan's cost on the
-  // pencil (profile: this scan was 7.7 % of a long query). The margin covers the different
-  // rounding of the partial sum; the result is that of the full scan.
+  // Such nodes skip the rotation term (a 3x3 product and an atan2), most of a Distance()
+  // call; this scan was 7.7 % of a long pencil query in a profile (docs/BENCHMARKS.md). The
+  // margin covers the different rounding of the partial sum; the result is that of the full
+  // scan (tested).
   std::vector<std::pair<double, int>> best;
   best.reserve(static_cast<std::size_t>(k) + 1);
   for (int i = 0; i < num_nodes(); ++i) {
