@@ -10,6 +10,7 @@ dexplan_add_library(planning
     manipulation_graph.cc
     plan.cc
     plan_validator.cc
+    planner_options.cc
     planner_options_io.cc
     validity.cc
     planner_status.cc

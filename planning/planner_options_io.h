@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "core/config_node.h"
-#include "planning/dmp_planner.h"
+#include "planning/planner_options.h"
 
 namespace dexplan {
 

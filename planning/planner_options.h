@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <limits>
+#include <string>
+
+#include "planning/local_paths.h"
+#include "planning/manipulation_graph.h"
+#include "planning/validity.h"
+#include "solvers/gs_projection.h"
+
+namespace dexplan {
+
+/// How GS_n edges of the solution become transfers and regrasps (docs/planning.md).
+enum class DecompositionMethod {
+  /// The seed paper's dichotomic algorithm: a piece [s0, s1] of an edge is "transfer with
+  /// the contacts of s0, then relocate every finger to its contact at s1" (or the
+  /// relocations first); a piece that fails is split at its midpoint.
+  kDichotomic,
+  /// Transfer as far along the edge as the current contacts allow, relocate the finger that
+  /// blocked (to the edge's contact there), repeat; contacts are carried across edges and
+  /// only relocated where needed. Far fewer regrasps, and it does not need every finger to
+  /// be releasable at every piece boundary.
+  kLazy,
+};
+
+/// Options of the DMP planner. Lengths in m, angles in rad.
+struct DmpPlannerOptions {
+  /// Algorithm 1's alpha (probability of explore() over connect_components()) as the graph
+  /// grows: alpha(n) = alpha_end + (alpha_start - alpha_end) * 2^(-n / alpha_half_life) for n
+  /// nodes. The seed paper recommends starting close to 1 and decreasing it as the graph
+  /// grows; these defaults do that.
+  double alpha_start = 0.95;
+  double alpha_end = 0.3;
+  double alpha_half_life = 50.0;  ///< nodes
+  /// explore(): a new node is connected by GS_n linear paths to up to this many nearest
+  /// nodes of other components ...
+  int neighbors = 8;
+  /// ... within this metric distance (NodeMetric, m). The default is wide enough that, on the
+  /// seed tasks, it is the neighbour count that limits the connections.
+  double max_connection_distance = 0.3;
+  /// connect_components(): a node is tried against this many nearest nodes of other
+  /// components.
+  int connect_neighbors = 3;
+  /// connect_components(): when a transfer-regrasp sequence towards another component fails
+  /// part-way, keep the configuration its successful motions reached as a new node (it is
+  /// in GS_n and nearer the other component) and try GS_n paths from it, unless it is a node
+  /// already. An extension of the seed paper's connect_components() (docs/planning.md);
+  /// false gives the paper's. Either way a pair of nodes is tried once.
+  bool keep_partial_connections = true;
+  /// Object positions are sampled uniformly in the box spanned by the start and goal
+  /// positions, grown by this margin on every side; orientations uniformly.
+  double position_margin = 0.02;
+  /// Contact directions, and the outward surface normals there, are sampled within this
+  /// angle of the horizontal direction from the object to each finger's base (the side each
+  /// finger can reach and approach from outside).
+  double contact_cone_angle = 1.0471975511965976;  // 60 degrees
+  /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
+  /// default leaves the time limit to end long pencil runs (about 7000 nodes in 60 s on one
+  /// core; 141 MiB at 5000 nodes), where a cap of 5000 stopped runs that would have solved
+  /// (docs/BENCHMARKS.md).
+  int max_nodes = 20000;
+  /// A* edge cost = metric distance + regrasp_cost * regrasps of the edge (m per regrasp).
+  double regrasp_cost = 0.01;
+  DecompositionMethod decomposition = DecompositionMethod::kLazy;
+  /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
+  /// cannot be done by transfer + regrasps makes the edge fail.
+  double min_decomposition_fraction = 1.0 / 64.0;
+  /// Smoothing (shortcutting, docs/planning.md): windows of the plan tried; each replaces
+  /// a stretch of transfers and regrasps by the same relocations and one straight transfer
+  /// when that is valid and shortens the object path. The attempt count, not the clock,
+  /// decides the result (same seed, same plan) ...
+  int smoothing_attempts = 40;
+  /// ... of at most this many consecutive steps ...
+  int smoothing_window = 5;
+  /// ... and this wall-clock budget (s) caps it (as does the query's time limit). The
+  /// default, no cap, leaves the result to smoothing_attempts alone, so that a plan does
+  /// not depend on the machine's speed (under valgrind the sphere's 40 attempts took 3.5 s).
+  double smoothing_time = std::numeric_limits<double>::infinity();
+  /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
+  /// per-solve workspaces in the heap; ~25 % less sampling time) when the planner is built.
+  bool tune_allocator = true;
+  NodeMetric metric;
+  ValidityOptions validity;
+  LocalPlannerOptions local;
+  GsProjectionOptions projection;
+
+  /// Throws InputError naming `where` if a field is out of range.
+  void Validate(const std::string& where = "planner") const;
+};
+
+}  // namespace dexplan
