@@ -13,8 +13,7 @@
 #include "apps/signals.h"
 #include "core/errors.h"
 #include "core/problem.h"
-#include "planning/classic_planner.h"
-#include "planning/dmp_planner.h"
+#include "planning/planner.h"
 #include "planning/plan.h"
 #include "viewer/plan_viewer.h"
 #include "planning/planner_options_io.h"
@@ -61,7 +60,7 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("--planner", args->planner,
                   "dmp (the seed paper's method) or classic (its PRM baseline, transfer + "
                   "regrasp local planner)")
-      ->check(CLI::IsMember({"dmp", "classic"}))
+      ->check(CLI::IsMember(PlannerNames()))
       ->capture_default_str();
   cmd->add_option("--options", args->options,
                   "Planner options YAML (DmpPlannerOptions fields, docs/bench-format.md); "
@@ -93,21 +92,9 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
       };
     }
     const PlanResult result =
-        args->planner == "classic"
-            ? ClassicPlanner(problem, options, args->seed).Solve(termination)
-            : DmpPlanner(problem, options, args->seed).Solve(termination);
-    const PlanStatistics& s = result.plan.stats;
-    out << fmt::format("status      {}{}\n", ToString(result.status),
-                       result.message.empty() ? "" : " (" + result.message + ")");
-    out << fmt::format("time        {:.3f} s (graph {:.3f} of which sampling {:.3f}, search {:.3f}, "
-                       "decompose {:.3f}, minimise {:.3f}, smooth {:.3f})\n",
-                       s.time_total, s.time_graph, s.time_sampling, s.time_search,
-                       s.time_decompose, s.time_minimise, s.time_smooth);
-    out << fmt::format("graph       {} nodes, {} edges, {} components ({} samples tried)\n",
-                       s.nodes, s.edges, s.components, s.samples);
-    out << fmt::format("work        {} IK solves, {} force-closure tests, {} collision checks\n",
-                       s.counters.ik_solves, s.counters.fc_tests, s.counters.collision_checks);
-    if (result.status != PlannerStatus::kSolved) {
+        MakePlanner(args->planner, problem, options, args->seed)->Solve(termination);
+    out << result.BriefReport();
+    if (!result.solved()) {
       std::string why(ToString(result.status));
       if (result.status == PlannerStatus::kInterrupted && StopSignal() != 0) {
         why += StopSignal() == SIGINT ? " by SIGINT" : " by SIGTERM";
@@ -117,18 +104,15 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                                            ? ""
                                            : fmt::format("; {} not written", args->out)));
     }
-    out << fmt::format("plan        {} steps, {} regrasps ({} before minimisation), object path "
-                       "{:.3f} ({:.3f} before smoothing)\n",
-                       result.plan.steps.size(), s.regrasps, s.regrasps_before_minimisation,
-                       s.path_length, s.path_length_before_smoothing);
+    const Plan& plan = *result.plan;
     if (!args->out.empty()) {
       PlanJsonOptions json_options;
       json_options.timings = !args->no_timings;
-      SavePlan(result.plan, problem.hand, args->out, json_options);
+      SavePlan(plan, problem.hand, args->out, json_options);
       out << fmt::format("written     {}\n", args->out);
     }
     if (!args->html.empty()) {
-      WritePlanHtml(problem, result.plan, ViewerOptions{}, args->html);
+      WritePlanHtml(problem, plan, ViewerOptions{}, args->html);
       out << fmt::format("written     {}\n", args->html);
     }
   });

@@ -7,7 +7,7 @@ dexplan_add_library(bench
     bench_runner.cc
     run_list.cc
     run_record.cc
-  PUBLIC_DEPS dexplan::planning
+  PUBLIC_DEPS dexplan::planning dexplan::plan_validator
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 
 if(DEXPLAN_BUILD_BENCHMARKS)

@@ -3,13 +3,16 @@
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/config_node.h"
 #include "core/errors.h"
+#include "planning/planner.h"
 #include "planning/planner_options_io.h"
 
 namespace dexplan {
@@ -107,7 +110,10 @@ BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
       if (problems.count(problem_name) == 0) problem.Fail("a name from 'problems'");
       for (const ConfigNode& planner : NameList(entry.Child("planners"))) {
         const std::string planner_name = planner.AsString();
-        if (planner_name != "dmp" && planner_name != "classic") planner.Fail("dmp or classic");
+        const std::vector<std::string> planners = PlannerNames();
+        if (std::find(planners.begin(), planners.end(), planner_name) == planners.end()) {
+          planner.Fail(fmt::format("{}", fmt::join(planners, " or ")));
+        }
         const std::size_t num_params = param_names.empty() ? 1 : param_names.size();
         for (std::size_t k = 0; k < num_params; ++k) {
           const std::string param_name =

@@ -23,8 +23,7 @@
 
 #include "bench/io_internal.h"
 #include "core/errors.h"
-#include "planning/classic_planner.h"
-#include "planning/dmp_planner.h"
+#include "planning/planner.h"
 #include "planning/plan_validator.h"
 
 namespace dexplan {
@@ -187,10 +186,8 @@ RunRecord ExecuteRun(const BenchTask& task) {
   Termination termination;
   termination.time_limit = e.time_limit;
   const PlanResult result =
-      e.planner == "classic"
-          ? ClassicPlanner(*task.problem, e.options, task.spec.seed).Solve(termination)
-          : DmpPlanner(*task.problem, e.options, task.spec.seed).Solve(termination);
-  const PlanStatistics& s = result.plan.stats;
+      MakePlanner(e.planner, *task.problem, e.options, task.spec.seed)->Solve(termination);
+  const PlanStatistics& s = result.stats;
   r.status = std::string(ToString(result.status));
   r.message = result.message;
   r.time_s = s.time_total;
@@ -207,8 +204,8 @@ RunRecord ExecuteRun(const BenchTask& task) {
   r.samples = s.samples;
   r.time_graph_s = s.time_graph;
   r.time_search_s = s.time_search;
-  if (e.validate && result.status == PlannerStatus::kSolved) {
-    const PlanValidationReport report = ValidatePlan(*task.problem, result.plan);
+  if (e.validate && result.solved()) {
+    const PlanValidationReport report = ValidatePlan(*task.problem, *result.plan);
     r.valid = report.passed ? "true" : "false";
     if (!report.passed) {
       r.message = fmt::format(

@@ -61,19 +61,19 @@ int main(int argc, char** argv) {
     if (!result.message.empty()) std::cout << " (" << result.message << ")";
     std::cout << "\n";
     if (result.status != dexplan::PlannerStatus::kSolved) return 1;
-    std::cout << "plan      " << result.plan.steps.size() << " steps, "
-              << result.plan.num_regrasps() << " regrasps\n";
+    std::cout << "plan      " << result.plan->steps.size() << " steps, "
+              << result.plan->num_regrasps() << " regrasps\n";
 
     // Re-check the plan independently of the planner (own force-closure and collision
     // tests, denser sampling); every failure is reported, not only the first.
-    const dexplan::PlanValidationReport report = dexplan::ValidatePlan(problem, result.plan);
+    const dexplan::PlanValidationReport report = dexplan::ValidatePlan(problem, *result.plan);
     std::cout << "validated " << (report.passed ? "passed" : "FAILED") << " ("
               << report.samples << " configurations checked)\n";
     if (!report.passed) std::cerr << report.DescribeFailures();
 
     // The plan as JSON (docs/plan-format.md); `dexplan validate` reads it back.
     if (argc > 3) {
-      dexplan::SavePlan(result.plan, problem.hand, argv[3]);
+      dexplan::SavePlan(*result.plan, problem.hand, argv[3]);
       std::cout << "written   " << argv[3] << "\n";
     }
     return report.passed ? 0 : 1;

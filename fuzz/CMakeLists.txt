@@ -23,7 +23,7 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS seed_dirs.txt)
 set(dexplan_fuzz_deps_problem dexplan::core)
 set(dexplan_fuzz_deps_hand dexplan::core)
-set(dexplan_fuzz_deps_plan dexplan::planning)
+set(dexplan_fuzz_deps_plan dexplan::plan)
 set(dexplan_fuzz_deps_quality dexplan::grasp)
 set(dexplan_fuzz_deps_mesh dexplan::core)
 

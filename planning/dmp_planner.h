@@ -1,70 +1,58 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <functional>
-#include <limits>
 #include <memory>
-#include <string>
+#include <string_view>
 
 #include "core/problem.h"
-#include "planning/local_paths.h"
-#include "planning/manipulation_graph.h"
-#include "planning/plan.h"
-#include "planning/planner_status.h"
+#include "planning/planner.h"
 #include "planning/planner_options.h"
 
 namespace dexplan {
 
-/// A snapshot of a running query, for progress displays.
-struct PlannerProgress {
-  double elapsed = 0.0;  ///< s
-  int nodes = 0;
-  int edges = 0;
-  int components = 0;
-};
-
-/// When a planning query stops (whichever comes first), and how it reports progress.
-struct Termination {
-  double time_limit = 60.0;                ///< s of wall-clock time, > 0
-  const std::atomic<bool>* stop = nullptr;  ///< set to true to stop from another thread
-  /// Called from the planning thread about every `progress_interval` seconds while the
-  /// graph is built (optional).
-  std::function<void(const PlannerProgress&)> progress;
-  double progress_interval = 1.0;
-};
-
-/// Outcome of a planning query.
-struct PlanResult {
-  PlannerStatus status = PlannerStatus::kFailure;
-  std::string message;  ///< why, when not solved (e.g. the start's failing check)
-  Plan plan;            ///< the plan when solved; its statistics in any case
+/// How Algorithm 1 joins a new node to its neighbours.
+enum class ConnectionStrategy {
+  /// The seed paper's method: linear paths inside GS_n (explore()), with components joined
+  /// by transfer + regrasp sequences (connect_components()), alpha choosing between the two.
+  kGsPaths,
+  /// The classic PRM the seed paper compares against (Section III): every new node is
+  /// joined to its neighbours by one transfer and the relocations of the fingers whose
+  /// contacts differ, in either order; there are no GS_n edges and no
+  /// connect_components() (alpha, connect_neighbors, keep_partial_connections and the
+  /// decomposition method do not apply).
+  kTransferRegrasp,
 };
 
 /// The dexterous manipulation planner of Saut, Sahbani, El-Khoury and Perdereau (IROS 2007):
-/// a PRM-style graph over GS_n explored with linear paths inside GS_n (explore()), whose
-/// components are joined by transfer + regrasp sequences (connect_components()), built by
-/// Algorithm 1 until start and goal share a component; then A* on the graph and the
-/// dichotomic decomposition of every GS_n edge into transfers and regrasps.
-class DmpPlanner {
+/// a PRM-style graph over GS_n built by Algorithm 1 (GsNodeSampler samples, connected by
+/// the ConnectionStrategy) until start and goal share a component; then A* on the graph,
+/// the decomposition of the path's edges into transfers and regrasps (EdgeDecomposer; lazy
+/// by default, DmpPlannerOptions::decomposition), and post-processing (MinimiseRegrasps,
+/// RemoveRedundantRegrasps, Smooth). When a path's edge cannot be decomposed it is blocked
+/// and the graph grows further.
+///
+/// With ConnectionStrategy::kTransferRegrasp it is the seed paper's classic baseline
+/// (name `classic`); it shares every sampler, check, the graph, A* and the post-processing,
+/// so comparisons are fair. See Planner for reuse and thread-safety.
+class DmpPlanner final : public Planner {
  public:
-  /// Throws InputError if the options are invalid. `problem` must outlive the planner.
-  DmpPlanner(const Problem& problem, const DmpPlannerOptions& options, std::uint64_t seed);
-  ~DmpPlanner();
+  /// `problem` must outlive the planner.
+  /// @throws InputError if the options are invalid.
+  DmpPlanner(const Problem& problem, const DmpPlannerOptions& options, std::uint64_t seed,
+             ConnectionStrategy strategy = ConnectionStrategy::kGsPaths);
+  ~DmpPlanner() override;
 
-  /// Plans from the problem's start to its goal.
-  PlanResult Solve(const Termination& termination);
+  /// `dmp`, or `classic` with ConnectionStrategy::kTransferRegrasp.
+  std::string_view name() const override;
+
+  PlanResult Solve(const Termination& termination) override;
 
  private:
-  friend class ClassicPlanner;
-  // The classic PRM of the seed paper's comparison (ClassicPlanner) shares everything but
-  // the local planner.
-  DmpPlanner(const Problem& problem, const DmpPlannerOptions& options, std::uint64_t seed,
-             bool classic);
-
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  const Problem& problem_;
+  DmpPlannerOptions options_;
+  std::uint64_t seed_;
+  ConnectionStrategy strategy_;
 };
 
 }  // namespace dexplan

@@ -2,6 +2,7 @@
 // Plan JSON export and import (schema: docs/plan-format.md), with nlohmann-json.
 #include "planning/plan.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "core/se3.h"
 
 namespace dexplan {
 
@@ -25,10 +27,81 @@ std::string_view ToString(PlanStep::Type type) {
   return "unknown";
 }
 
-int Plan::num_regrasps() const {
+int Plan::num_regrasps() const { return CountRegrasps(steps); }
+
+std::vector<std::optional<SurfacePoint>> GraspBefore(const PlanStep& step) {
+  std::vector<std::optional<SurfacePoint>> grasp = step.contacts;
+  if (step.type == PlanStep::Type::kRegrasp) grasp[step.finger] = step.from;
+  return grasp;
+}
+
+std::vector<std::optional<SurfacePoint>> GraspAfter(const PlanStep& step) {
+  std::vector<std::optional<SurfacePoint>> grasp = step.contacts;
+  if (step.type == PlanStep::Type::kRegrasp) grasp[step.finger] = step.to;
+  return grasp;
+}
+
+ManipulationConfiguration StartOf(const PlanStep& step) {
+  ManipulationConfiguration c;
+  c.X_WO = step.waypoints.front().X_WO;
+  c.q = step.waypoints.front().q;
+  c.contacts = GraspBefore(step);
+  return c;
+}
+
+ManipulationConfiguration EndOf(const PlanStep& step) {
+  ManipulationConfiguration c;
+  c.X_WO = step.waypoints.back().X_WO;
+  c.q = step.waypoints.back().q;
+  c.contacts = GraspAfter(step);
+  return c;
+}
+
+PlanWaypoint WaypointOf(const ManipulationConfiguration& c) { return {c.X_WO, c.q}; }
+
+std::vector<PlanStep> Reversed(const std::vector<PlanStep>& steps) {
+  std::vector<PlanStep> reversed(steps.rbegin(), steps.rend());
+  for (PlanStep& step : reversed) {
+    std::reverse(step.waypoints.begin(), step.waypoints.end());
+    if (step.type == PlanStep::Type::kRegrasp) std::swap(step.from, step.to);
+  }
+  return reversed;
+}
+
+int CountRegrasps(const std::vector<PlanStep>& steps) {
   int count = 0;
   for (const PlanStep& step : steps) count += step.type == PlanStep::Type::kRegrasp ? 1 : 0;
   return count;
+}
+
+double ObjectPathLength(const std::vector<PlanStep>& steps, double length_scale) {
+  double length = 0.0;
+  for (const PlanStep& step : steps) {
+    if (step.type != PlanStep::Type::kTransfer) continue;
+    for (std::size_t k = 1; k < step.waypoints.size(); ++k) {
+      length += PoseDistance(step.waypoints[k - 1].X_WO, step.waypoints[k].X_WO, length_scale);
+    }
+  }
+  return length;
+}
+
+bool SameContact(const SurfacePoint& a, const SurfacePoint& b) {
+  return (a.p_OS - b.p_OS).norm() < 1e-12;
+}
+
+bool SameContacts(const ManipulationConfiguration& a, const ManipulationConfiguration& b) {
+  for (int f = 0; f < a.num_fingers(); ++f) {
+    if (a.contacts[f].has_value() != b.contacts[f].has_value()) return false;
+    if (a.contacts[f] && !SameContact(*a.contacts[f], *b.contacts[f])) return false;
+  }
+  return true;
+}
+
+bool SameJoints(const PlanWaypoint& a, const PlanWaypoint& b, double tolerance) {
+  for (std::size_t f = 0; f < a.q.size(); ++f) {
+    if ((a.q[f] - b.q[f]).lpNorm<Eigen::Infinity>() > tolerance) return false;
+  }
+  return true;
 }
 
 namespace {

@@ -68,6 +68,53 @@ struct PlanStatistics {
   double path_length_before_smoothing = 0.0;
 };
 
+/// @name Step helpers
+/// What a step starts from and ends in, shared by the planner, its post-processing, the
+/// validator and the tests. Each assumes a well-formed step (at least one waypoint; for a
+/// regrasp, `finger` indexes `contacts`).
+/// @{
+
+/// The contacts held just before the step: `step.contacts`, plus the regrasping finger on
+/// its `from` contact.
+std::vector<std::optional<SurfacePoint>> GraspBefore(const PlanStep& step);
+
+/// The contacts held just after the step: `step.contacts`, plus the regrasping finger on its
+/// `to` contact. The validator carries this grasp from step to step.
+std::vector<std::optional<SurfacePoint>> GraspAfter(const PlanStep& step);
+
+/// The configuration the step starts from (first waypoint, GraspBefore()).
+ManipulationConfiguration StartOf(const PlanStep& step);
+
+/// The configuration the step ends in (last waypoint, GraspAfter()).
+ManipulationConfiguration EndOf(const PlanStep& step);
+
+/// The waypoint of a configuration (its object pose and joints).
+PlanWaypoint WaypointOf(const ManipulationConfiguration& c);
+
+/// Steps run backwards: in reverse order, each with its waypoints reversed and, for a
+/// regrasp, `from` and `to` swapped. Every check of a motion is a check of the
+/// configurations it passes through, so the reverse of a valid sequence is valid.
+std::vector<PlanStep> Reversed(const std::vector<PlanStep>& steps);
+
+/// The number of regrasp steps.
+int CountRegrasps(const std::vector<PlanStep>& steps);
+
+/// The object's path length over the transfers: the sum of PoseDistance() between
+/// consecutive waypoints (m of translation + `length_scale` m per rad of rotation).
+double ObjectPathLength(const std::vector<PlanStep>& steps, double length_scale);
+
+/// True if the two contacts are the same point (within 1e-12 m in the object frame).
+bool SameContact(const SurfacePoint& a, const SurfacePoint& b);
+
+/// True if the two configurations hold the same fingers on the same contacts (SameContact).
+bool SameContacts(const ManipulationConfiguration& a, const ManipulationConfiguration& b);
+
+/// True if every joint of the two waypoints differs by at most `tolerance` rad.
+/// @pre both have the same fingers and joint counts.
+bool SameJoints(const PlanWaypoint& a, const PlanWaypoint& b, double tolerance);
+
+/// @}
+
 /// A manipulation plan: an ordered list of transfer and regrasp steps from the problem's
 /// start to its goal. The end of each step is the start of the next.
 struct Plan {

@@ -270,12 +270,7 @@ class Validator {
         CheckContinuity(plan_.steps[k - 1].waypoints.back(), step.waypoints.front());
       }
       CheckStep(step);
-      if (step.type == PlanStep::Type::kRegrasp) {
-        grasp = step.contacts;
-        grasp[step.finger] = step.to;
-      } else {
-        grasp = step.contacts;
-      }
+      grasp = GraspAfter(step);
     }
     CheckEnds(grasp);
     report_.passed = report_.failures.empty();

@@ -57,7 +57,7 @@ dexplan_add_tests(dexplan_planning_tests
     planning/planner_options_io_test.cc
     planning/planner_status_test.cc
     planning/validity_test.cc
-  DEPS dexplan::planning fmt::fmt)
+  DEPS dexplan::planning dexplan::plan_validator fmt::fmt)
 
 dexplan_add_tests(dexplan_bench_tests
   SOURCES

@@ -12,4 +12,4 @@ add_executable(kinematics_example ../kinematics_example.cc)
 target_link_libraries(kinematics_example PRIVATE dexplan::planning)
 
 add_executable(plan_example ../plan_example.cc)
-target_link_libraries(plan_example PRIVATE dexplan::planning)
+target_link_libraries(plan_example PRIVATE dexplan::planning dexplan::plan_validator)

@@ -35,7 +35,7 @@ std::string PlanJson(const Problem& problem, std::uint64_t seed) {
   EXPECT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   PlanJsonOptions options;
   options.timings = false;
-  return PlanToJson(result.plan, problem.hand, options);
+  return PlanToJson(*result.plan, problem.hand, options);
 }
 
 std::string ReadFile(const std::filesystem::path& file) {

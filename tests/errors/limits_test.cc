@@ -37,7 +37,7 @@ TEST_P(TimeLimitTest, PencilStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50M
   // The bound; under the sanitizers (test::TimeScale() > 1) its slack is scaled.
   EXPECT_LE(elapsed, limit + test::Scaled(limit * 0.05 + 0.05))
       << "status " << ToString(result.status);
-  EXPECT_LE(result.plan.stats.time_total, elapsed);
+  EXPECT_LE(result.stats.time_total, elapsed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Limits, TimeLimitTest, ::testing::Values(0.2, 1.0),
@@ -55,8 +55,8 @@ TEST(GraphLimitTest, TheNodeCapStopsTheQueryWithGraphLimit) {
   termination.time_limit = test::Scaled(120.0);
   const PlanResult result = planner.Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kGraphLimit) << result.message;
-  EXPECT_EQ(result.plan.stats.nodes, options.max_nodes);
-  EXPECT_TRUE(result.plan.steps.empty());
+  EXPECT_EQ(result.stats.nodes, options.max_nodes);
+  EXPECT_FALSE(result.plan.has_value());
 }
 
 TEST(StopFlagTest, ASetStopFlagEndsTheQueryAsInterrupted) {

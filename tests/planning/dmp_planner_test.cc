@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/dmp_planner.h"
-#include "planning/classic_planner.h"
+#include "planning/dmp_planner.h"
 
 #include <gtest/gtest.h>
 
@@ -66,14 +66,14 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   DmpPlanner planner(problem, {}, 1);
   const PlanResult result = planner.Solve(Limit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
-  ExpectChained(problem, result.plan);
-  EXPECT_GE(result.plan.stats.nodes, 2);
-  EXPECT_EQ(result.plan.stats.components >= 1, true);
-  EXPECT_EQ(result.plan.stats.regrasps, result.plan.num_regrasps());
-  EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
-  EXPECT_GT(result.plan.stats.counters.ik_solves, 0);
+  ExpectChained(problem, *result.plan);
+  EXPECT_GE(result.stats.nodes, 2);
+  EXPECT_EQ(result.stats.components >= 1, true);
+  EXPECT_EQ(result.stats.regrasps, result.plan->num_regrasps());
+  EXPECT_LE(result.stats.regrasps, result.stats.regrasps_before_minimisation);
+  EXPECT_GT(result.stats.counters.ik_solves, 0);
   // Every plan the planner returns passes the independent validator.
-  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
@@ -84,22 +84,22 @@ TEST(DmpPlannerTest, SolvesThePencilTaskWithAValidPlan) {
   DmpPlanner planner(problem, {}, 4);
   const PlanResult result = planner.Solve(Limit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
-  ExpectChained(problem, result.plan);
-  EXPECT_GT(result.plan.stats.regrasps, 0);
-  EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
-  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  ExpectChained(problem, *result.plan);
+  EXPECT_GT(result.stats.regrasps, 0);
+  EXPECT_LE(result.stats.regrasps, result.stats.regrasps_before_minimisation);
+  const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
 TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
-  ClassicPlanner planner(problem, {}, 1);
+  DmpPlanner planner(problem, {}, 1, ConnectionStrategy::kTransferRegrasp);
   const PlanResult result = planner.Solve(Limit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
-  EXPECT_EQ(result.plan.planner, "classic");
-  ExpectChained(problem, result.plan);
-  EXPECT_LE(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
-  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  EXPECT_EQ(result.plan->planner, "classic");
+  ExpectChained(problem, *result.plan);
+  EXPECT_LE(result.stats.regrasps, result.stats.regrasps_before_minimisation);
+  const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
@@ -108,12 +108,12 @@ TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
 // the next step starts with, a jump the validator rejects (tolerance 1e-6).
 TEST(ClassicPlannerTest, RemovedRegraspsLeaveNoJumpAtStepBoundaries) {
   const Problem problem = SeedProblem("sphere_reorientation");
-  ClassicPlanner planner(problem, {}, 11168034603498703870u);
+  DmpPlanner planner(problem, {}, 11168034603498703870u, ConnectionStrategy::kTransferRegrasp);
   const PlanResult result = planner.Solve(Limit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
-  EXPECT_LT(result.plan.stats.regrasps, result.plan.stats.regrasps_before_minimisation);
-  ExpectChained(problem, result.plan);
-  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  EXPECT_LT(result.stats.regrasps, result.stats.regrasps_before_minimisation);
+  ExpectChained(problem, *result.plan);
+  const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
@@ -125,7 +125,7 @@ TEST(DmpPlannerTest, PlansOfSeveralSeedsPassTheValidator) {
     const PlanResult result = planner.Solve(Limit(60.0));
     if (result.status != PlannerStatus::kSolved) continue;
     ++solved;
-    const PlanValidationReport report = ValidatePlan(problem, result.plan);
+    const PlanValidationReport report = ValidatePlan(problem, *result.plan);
     EXPECT_TRUE(report.passed) << "seed " << seed << ":\n" << report.DescribeFailures();
   }
   EXPECT_GE(solved, 2);
@@ -141,9 +141,9 @@ TEST(DmpPlannerTest, BothDecompositionsSolveTheBoxTask) {
     DmpPlanner planner(problem, options, 4);
     const PlanResult result = planner.Solve(Limit(60.0));
     ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
-    ExpectChained(problem, result.plan);
-    EXPECT_GT(result.plan.stats.regrasps, 0);  // the contacts change, and only regrasps do that
-    const PlanValidationReport report = ValidatePlan(problem, result.plan);
+    ExpectChained(problem, *result.plan);
+    EXPECT_GT(result.stats.regrasps, 0);  // the contacts change, and only regrasps do that
+    const PlanValidationReport report = ValidatePlan(problem, *result.plan);
     EXPECT_TRUE(report.passed) << report.DescribeFailures();
   }
 }
@@ -168,17 +168,17 @@ TEST(DmpPlannerTest, SmoothingShortensTheObjectPath) {
   DmpPlanner unsmoothed(problem, rough, 1);
   const PlanResult a = unsmoothed.Solve(Limit(60.0));
   ASSERT_EQ(a.status, PlannerStatus::kSolved) << a.message;
-  EXPECT_EQ(a.plan.stats.path_length, a.plan.stats.path_length_before_smoothing);
+  EXPECT_EQ(a.stats.path_length, a.stats.path_length_before_smoothing);
 
   DmpPlanner smoothed(problem, {}, 1);
   const PlanResult b = smoothed.Solve(Limit(60.0));
   ASSERT_EQ(b.status, PlannerStatus::kSolved) << b.message;
-  EXPECT_NEAR(b.plan.stats.path_length, length_of(b.plan), 1e-9);
-  EXPECT_NEAR(b.plan.stats.path_length_before_smoothing, length_of(a.plan), 1e-9);
-  EXPECT_LT(b.plan.stats.path_length, b.plan.stats.path_length_before_smoothing - 1e-4);
-  EXPECT_EQ(b.plan.stats.regrasps, a.plan.stats.regrasps);  // the same relocations
-  ExpectChained(problem, b.plan);
-  const PlanValidationReport report = ValidatePlan(problem, b.plan);
+  EXPECT_NEAR(b.stats.path_length, length_of(*b.plan), 1e-9);
+  EXPECT_NEAR(b.stats.path_length_before_smoothing, length_of(*a.plan), 1e-9);
+  EXPECT_LT(b.stats.path_length, b.stats.path_length_before_smoothing - 1e-4);
+  EXPECT_EQ(b.stats.regrasps, a.stats.regrasps);  // the same relocations
+  ExpectChained(problem, *b.plan);
+  const PlanValidationReport report = ValidatePlan(problem, *b.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
@@ -189,15 +189,15 @@ TEST(DmpPlannerTest, SameSeedSamePlan) {
   const PlanResult rb = b.Solve(Limit(60.0));
   ASSERT_EQ(ra.status, PlannerStatus::kSolved) << ra.message;
   ASSERT_EQ(rb.status, PlannerStatus::kSolved) << rb.message;
-  ASSERT_EQ(ra.plan.steps.size(), rb.plan.steps.size());
-  for (std::size_t i = 0; i < ra.plan.steps.size(); ++i) {
-    ASSERT_EQ(ra.plan.steps[i].waypoints.size(), rb.plan.steps[i].waypoints.size());
-    for (std::size_t k = 0; k < ra.plan.steps[i].waypoints.size(); ++k) {
-      EXPECT_TRUE(ra.plan.steps[i].waypoints[k].X_WO.isApprox(rb.plan.steps[i].waypoints[k].X_WO, 0.0));
-      EXPECT_EQ(ra.plan.steps[i].waypoints[k].q, rb.plan.steps[i].waypoints[k].q);
+  ASSERT_EQ(ra.plan->steps.size(), rb.plan->steps.size());
+  for (std::size_t i = 0; i < ra.plan->steps.size(); ++i) {
+    ASSERT_EQ(ra.plan->steps[i].waypoints.size(), rb.plan->steps[i].waypoints.size());
+    for (std::size_t k = 0; k < ra.plan->steps[i].waypoints.size(); ++k) {
+      EXPECT_TRUE(ra.plan->steps[i].waypoints[k].X_WO.isApprox(rb.plan->steps[i].waypoints[k].X_WO, 0.0));
+      EXPECT_EQ(ra.plan->steps[i].waypoints[k].q, rb.plan->steps[i].waypoints[k].q);
     }
   }
-  EXPECT_EQ(ra.plan.stats.nodes, rb.plan.stats.nodes);
+  EXPECT_EQ(ra.stats.nodes, rb.stats.nodes);
 }
 
 TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
@@ -224,7 +224,7 @@ TEST(DmpPlannerTest, TimeoutIsAStatusWithinTheLimit) {
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   // Within the limit plus the longest single local plan (a regrasp's RRT time limit) and
   // some slack: the loop checks the clock between local plans.
-  EXPECT_LT(r.plan.stats.time_total, 0.5 + test::Scaled(0.25 + 0.5));
+  EXPECT_LT(r.stats.time_total, 0.5 + test::Scaled(0.25 + 0.5));
 }
 
 TEST(DmpPlannerOptionsTest, RejectsNonsense) {

@@ -115,15 +115,15 @@ TEST(FiveFingerTest, PlansWithFourFingersHoldingDuringEveryRegrasp) {
   termination.time_limit = test::Scaled(15.0);  // s
   const PlanResult result = planner.Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
-  const PlanValidationReport report = ValidatePlan(problem, result.plan);
+  const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
-  for (const PlanStep& step : result.plan.steps) {
+  for (const PlanStep& step : result.plan->steps) {
     for (const PlanWaypoint& w : step.waypoints) ASSERT_EQ(w.q.size(), 5u);
   }
   // Point contacts with friction: at least 3 must hold; the planner keeps 4 of 5.
-  const int regrasps = ExpectRegraspsHeldBy(problem, result.plan, 4, ContactModelOptions{});
+  const int regrasps = ExpectRegraspsHeldBy(problem, *result.plan, 4, ContactModelOptions{});
   EXPECT_GE(regrasps, 1);
-  EXPECT_EQ(regrasps, result.plan.num_regrasps());
+  EXPECT_EQ(regrasps, result.plan->num_regrasps());
 }
 
 // Soft fingers, mu = 1.2 (rubber), gamma = 5 mm (about 2/3 mu a for a contact patch of radius
@@ -152,13 +152,13 @@ TEST(ThreeFingerTest, SoftFingersRegraspWithTwoFingersHolding) {
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   PlanValidationOptions validation;
   validation.contact = SoftFingers();
-  const PlanValidationReport report = ValidatePlan(problem, result.plan, validation);
+  const PlanValidationReport report = ValidatePlan(problem, *result.plan, validation);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
-  EXPECT_GE(ExpectRegraspsHeldBy(problem, result.plan, 2, SoftFingers()), 1);
+  EXPECT_GE(ExpectRegraspsHeldBy(problem, *result.plan, 2, SoftFingers()), 1);
   // The same plan is invalid with point contacts: two of them cannot resist every wrench.
   PlanValidationOptions point_contacts;
   point_contacts.contact.mu = 1.2;
-  EXPECT_TRUE(ValidatePlan(problem, result.plan, point_contacts).Has("force_closure"));
+  EXPECT_TRUE(ValidatePlan(problem, *result.plan, point_contacts).Has("force_closure"));
 }
 
 TEST(ThreeFingerTest, PointContactsCannotRegraspWithThreeFingers) {

@@ -37,7 +37,7 @@ class PlanViewerTest : public ::testing::Test {
     termination.time_limit = test::Scaled(60.0);
     const PlanResult result = DmpPlanner(*problem_, DmpPlannerOptions{}, 1).Solve(termination);
     ASSERT_EQ(result.status, PlannerStatus::kSolved);
-    plan_ = new Plan(result.plan);
+    plan_ = new Plan(*result.plan);
   }
   static void TearDownTestSuite() {
     delete plan_;

@@ -63,7 +63,7 @@ TEST(ViewCommandTest, WritesThePageOfAPlan) {
   const PlanResult result = DmpPlanner(problem, DmpPlannerOptions{}, 1).Solve(termination);
   ASSERT_EQ(result.status, PlannerStatus::kSolved);
   const std::string plan = (TempDir() / "sphere.json").string();
-  SavePlan(result.plan, problem.hand, plan);
+  SavePlan(*result.plan, problem.hand, plan);
   const std::string html = (TempDir() / "sphere.html").string();
   const CliResult r = RunCli({"view", plan, "--problem", kSphere, "-o", html, "--max-frames",
                               "100"});

@@ -1,0 +1,252 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/edge_decomposer.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace dexplan {
+
+EdgeDecomposer::EdgeDecomposer(Roadmap* roadmap, MotionSequencer* sequencer,
+                               DecompositionMethod method, double min_fraction)
+    : roadmap_(roadmap), sequencer_(sequencer), method_(method), min_fraction_(min_fraction) {}
+
+std::optional<std::vector<PlanStep>> EdgeDecomposer::StepsOf(const std::vector<int>& path) {
+  return method_ == DecompositionMethod::kLazy ? StepsOfLazily(path) : StepsOfDichotomic(path);
+}
+
+bool EdgeDecomposer::Decompose(const std::vector<ManipulationConfiguration>& configs, int i,
+                               int j, std::vector<PlanStep>* steps) {
+  if (sequencer_->TimeUp()) return false;
+  MotionSequence sequence = sequencer_->TransferRegraspEitherOrder(configs[i], configs[j]);
+  if (sequence.complete) {
+    steps->insert(steps->end(), sequence.steps.begin(), sequence.steps.end());
+    return true;
+  }
+  const int n = static_cast<int>(configs.size()) - 1;
+  if (j - i <= std::max(1, static_cast<int>(n * min_fraction_))) return false;
+  const int mid = (i + j) / 2;
+  return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
+}
+
+// From *current (at the path's first pose, with whatever contacts the plan has reached)
+// transfer as far along the path as the current contacts allow (the furthest reachable
+// checked pose, found by halving the remaining part), then relocate one finger (the one that
+// blocked the transfer first) to the path's contact at that pose (or, failing that, to the
+// path's contacts a little further on), and repeat. If no finger can be relocated there, the
+// transfer stops earlier (halving back towards its start) and the relocation is tried at
+// that pose instead. Leaves *current at the path's last pose.
+bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
+                                     ManipulationConfiguration* current,
+                                     std::vector<PlanStep>* steps) {
+  const int n = static_cast<int>(configs.size()) - 1;
+  int k = 0;
+  // Relocations in a row without moving on: each finger may be relocated back and forth
+  // between the targets below, so this bounds the loop.
+  int stalls = 0;
+  while (k < n) {
+    if (sequencer_->TimeUp()) return false;
+    const int k_before = k;
+    int furthest = k;
+    int blocking = -1;
+    LocalPathResult transfer;
+    for (int m = n; m > k; m = k + (m - k) / 2) {
+      transfer = sequencer_->CheckTransfer(*current, configs[m].X_WO);
+      if (transfer.valid) {
+        furthest = m;
+        break;
+      }
+      blocking = transfer.reason.finger;
+      if (sequencer_->TimeUp()) return false;
+    }
+    if (furthest == n) {
+      steps->push_back(TransferStep(transfer));
+      *current = transfer.configurations.back();
+      break;
+    }
+    // Stops to relocate at: the furthest pose reached, then halfway back, and so on; with no
+    // transfer possible, the current pose.
+    bool progressed = false;
+    for (int stop = furthest; !progressed; stop = k + (stop - k) / 2) {
+      ManipulationConfiguration at = *current;
+      std::vector<PlanStep> motions;
+      if (stop > k) {
+        if (stop != furthest) transfer = sequencer_->CheckTransfer(*current, configs[stop].X_WO);
+        if (!transfer.valid) continue;
+        motions.push_back(TransferStep(transfer));
+        at = transfer.configurations.back();
+      }
+      // Relocation targets: the path's contacts at this pose, then where they are further on
+      // (at this pose the current contacts may already be the path's own).
+      const int d = std::max(1, (n - stop) / 8);
+      for (int target : {stop, stop + d, stop + 2 * d, stop + 4 * d}) {
+        if (target > n || progressed) break;
+        int moves = 0;
+        std::vector<PlanStep> relocation;
+        ManipulationConfiguration relocated = at;
+        sequencer_->Relocate(&relocated, configs[target], blocking, 1, &relocation, &moves);
+        if (moves == 0) continue;
+        steps->insert(steps->end(), motions.begin(), motions.end());
+        steps->insert(steps->end(), relocation.begin(), relocation.end());
+        *current = relocated;
+        k = stop;
+        progressed = true;
+      }
+      if (stop == k || sequencer_->TimeUp()) break;
+    }
+    if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
+    stalls = k == k_before ? stalls + 1 : 0;
+    if (stalls > 2 * current->num_fingers()) return false;
+  }
+  return true;
+}
+
+bool Splice(std::vector<PlanStep> sequence, const ManipulationConfiguration& from,
+            const ManipulationConfiguration& to, ManipulationConfiguration* current,
+            std::vector<PlanStep>* steps) {
+  if (sequence.empty() || !SameContacts(*current, from) ||
+      !current->X_WO.isApprox(from.X_WO, 1e-12) ||
+      !SameJoints(WaypointOf(*current), sequence.front().waypoints.front(), 1e-7)) {
+    return false;
+  }
+  PlanStep& first = sequence.front();
+  if (first.type == PlanStep::Type::kTransfer) {
+    first.waypoints.front().q = current->q;
+  } else {
+    for (PlanWaypoint& w : first.waypoints) {
+      for (int f = 0; f < current->num_fingers(); ++f) {
+        if (f != first.finger) w.q[f] = current->q[f];
+      }
+    }
+    first.waypoints.front().q[first.finger] = current->q[first.finger];
+  }
+  steps->insert(steps->end(), sequence.begin(), sequence.end());
+  *current = to;
+  return true;
+}
+
+// The contacts the plan has reached are carried from edge to edge, and relocated to a
+// node's own only where a stored transfer-regrasp sequence starts and at the goal.
+std::optional<std::vector<PlanStep>> EdgeDecomposer::StepsOfLazily(const std::vector<int>& path) {
+  const ManipulationGraph& graph = roadmap_->graph();
+  std::vector<PlanStep> steps;
+  ManipulationConfiguration current = graph.node(0);
+  int at = 0;  // the start node
+  // The edges this path shares with the last decomposed one, from the start, are not
+  // decomposed again: their steps and the configuration they reach are reused.
+  std::size_t reused = 0;
+  while (reused < path.size() && reused < prefix_.size() && prefix_[reused].edge == path[reused]) {
+    ++reused;
+  }
+  prefix_.resize(reused);
+  if (reused > 0) {
+    const DecomposedEdge& last = prefix_.back();
+    steps.assign(prefix_steps_.begin(),
+                 prefix_steps_.begin() + static_cast<std::ptrdiff_t>(last.steps_end));
+    current = last.end;
+    at = last.node;
+  }
+  constexpr int kAll = std::numeric_limits<int>::max();
+  for (std::size_t i = reused; i < path.size(); ++i) {
+    const int e = path[i];
+    const GraphEdge edge = graph.edge(e);
+    const bool forward = edge.a == at;
+    const int next = forward ? edge.b : edge.a;
+    if (edge.type == GraphEdgeType::kGsPath) {
+      std::vector<ManipulationConfiguration> configs = roadmap_->gs_path(edge);
+      if (!forward) std::reverse(configs.begin(), configs.end());
+      const std::size_t steps_before = steps.size();
+      const ManipulationConfiguration reached = current;
+      bool ok = DecomposeLazily(configs, &current, &steps);
+      if (!ok && !SameContacts(reached, graph.node(at))) {
+        // From the contacts reached this edge does not decompose: relocate to the node's own
+        // contacts (those the edge was checked with) and decompose from there.
+        steps.resize(steps_before);
+        current = reached;
+        ok = sequencer_->Relocate(&current, graph.node(at), -1, kAll, &steps) &&
+             DecomposeLazily(configs, &current, &steps);
+      }
+      if (!ok) {
+        prefix_steps_ = std::move(steps);
+        roadmap_->Block(e);
+        return std::nullopt;
+      }
+    } else {
+      // The stored sequence, forwards or run backwards, from where it starts: the plan is
+      // there, or gets there by relocating the fingers whose carried contacts differ.
+      std::vector<PlanStep> stored =
+          forward ? roadmap_->sequence(edge) : Reversed(roadmap_->sequence(edge));
+      const ManipulationConfiguration& from = forward ? graph.node(at) : roadmap_->sequence_end(edge);
+      const ManipulationConfiguration& to = forward ? roadmap_->sequence_end(edge) : graph.node(next);
+      bool ok = Splice(stored, from, to, &current, &steps);
+      if (!ok && !SameContacts(current, from)) {
+        ManipulationConfiguration relocated = current;
+        std::vector<PlanStep> relocation;
+        if (sequencer_->Relocate(&relocated, from, -1, kAll, &relocation) &&
+            Splice(std::move(stored), from, to, &relocated, &relocation)) {
+          steps.insert(steps.end(), relocation.begin(), relocation.end());
+          current = relocated;
+          ok = true;
+        }
+      }
+      if (!ok) {
+        // Else from the contacts reached straight to the next node, planned afresh.
+        MotionSequence sequence = sequencer_->TransferRegraspEitherOrder(current, graph.node(next));
+        if (!sequence.complete) {
+          prefix_steps_ = std::move(steps);
+          roadmap_->Block(e);
+          return std::nullopt;
+        }
+        steps.insert(steps.end(), sequence.steps.begin(), sequence.steps.end());
+        current = sequence.end;
+      }
+    }
+    at = next;
+    prefix_.push_back({e, next, steps.size(), current});
+  }
+  prefix_steps_ = steps;
+  // The goal's own contacts.
+  if (!sequencer_->Relocate(&current, graph.node(1), -1, kAll, &steps)) {
+    if (!path.empty()) roadmap_->Block(path.back());
+    return std::nullopt;
+  }
+  return steps;
+}
+
+std::optional<std::vector<PlanStep>> EdgeDecomposer::StepsOfDichotomic(
+    const std::vector<int>& path) {
+  const ManipulationGraph& graph = roadmap_->graph();
+  std::vector<PlanStep> steps;
+  int at = 0;  // the start node
+  for (int e : path) {
+    const GraphEdge& edge = graph.edge(e);
+    const bool forward = edge.a == at;
+    const int next = forward ? edge.b : edge.a;
+    if (edge.type == GraphEdgeType::kTransferRegrasp) {
+      if (!forward) {
+        // Transfer-regrasp sequences are stored from a to b; plan the reverse afresh.
+        MotionSequence sequence =
+            sequencer_->TransferRegraspEitherOrder(graph.node(at), graph.node(next));
+        const bool ok = sequence.complete;
+        if (ok) steps.insert(steps.end(), sequence.steps.begin(), sequence.steps.end());
+        if (!ok) {
+          roadmap_->Block(e);
+          return std::nullopt;
+        }
+      } else {
+        const std::vector<PlanStep>& seq = roadmap_->sequence(edge);
+        steps.insert(steps.end(), seq.begin(), seq.end());
+      }
+    } else {
+      std::vector<ManipulationConfiguration> configs = roadmap_->gs_path(edge);
+      if (!forward) std::reverse(configs.begin(), configs.end());
+      if (!Decompose(configs, 0, static_cast<int>(configs.size()) - 1, &steps)) {
+        roadmap_->Block(e);
+        return std::nullopt;
+      }
+    }
+    at = next;
+  }
+  return steps;
+}
+
+}  // namespace dexplan

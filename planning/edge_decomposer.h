@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "planning/motion_sequences.h"
+#include "planning/planner_options.h"
+#include "planning/roadmap.h"
+
+namespace dexplan {
+
+/// Turns a path of the roadmap (from node 0, the start, to node 1, the goal) into
+/// elementary motions: every GS_n edge is decomposed into transfers and regrasps (seed paper
+/// §II.C), transfer-regrasp edges contribute their stored steps (docs/planning.md,
+/// "Decomposition").
+///
+/// An edge that cannot be decomposed is blocked in the roadmap (Roadmap::Block), so the
+/// next A* path avoids it. With the lazy method the decomposition of the last path is
+/// cached edge by edge from the start: a later path sharing those first edges reuses their
+/// steps. Not thread-safe.
+class EdgeDecomposer {
+ public:
+  /// `roadmap` and `sequencer` must outlive the decomposer. `min_fraction` is
+  /// DmpPlannerOptions::min_decomposition_fraction (dichotomic method only).
+  EdgeDecomposer(Roadmap* roadmap, MotionSequencer* sequencer, DecompositionMethod method,
+                 double min_fraction);
+
+  /// The steps of `path` (edge ids, start to goal), ending in the goal's contacts; nullopt
+  /// if an edge could not be decomposed (that edge is then blocked) or the time ran out.
+  std::optional<std::vector<PlanStep>> StepsOf(const std::vector<int>& path);
+
+ private:
+  // The seed paper's dichotomic decomposition of configs[i..j] (recursive halving).
+  bool Decompose(const std::vector<ManipulationConfiguration>& configs, int i, int j,
+                 std::vector<PlanStep>* steps);
+  // The lazy decomposition of one GS_n path from *current (docs/planning.md).
+  bool DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
+                       ManipulationConfiguration* current, std::vector<PlanStep>* steps);
+  std::optional<std::vector<PlanStep>> StepsOfDichotomic(const std::vector<int>& path);
+  std::optional<std::vector<PlanStep>> StepsOfLazily(const std::vector<int>& path);
+
+  Roadmap* roadmap_;
+  MotionSequencer* sequencer_;
+  DecompositionMethod method_;
+  double min_fraction_;
+  // The lazy decomposition of the last path, edge by edge from the start, as far as it got:
+  // after path edge k the plan had prefix_[k].steps_end steps of prefix_steps_ and reached
+  // node prefix_[k].node in configuration prefix_[k].end.
+  struct DecomposedEdge {
+    int edge;
+    int node;
+    std::size_t steps_end;
+    ManipulationConfiguration end;
+  };
+  std::vector<DecomposedEdge> prefix_;
+  std::vector<PlanStep> prefix_steps_;
+};
+
+/// Appends `sequence` (which starts in configuration `from` and ends in `to`) to `*steps` if
+/// the plan is at `from`: `*current` has `from`'s object pose and contacts, and joints within
+/// 1e-7 rad of the sequence's first waypoint (IK of the same contacts from other warm
+/// starts). The sequence's first step then takes `*current`'s joints exactly, so the plan is
+/// continuous, and `*current` becomes `to`. Returns false (and changes nothing) otherwise.
+bool Splice(std::vector<PlanStep> sequence, const ManipulationConfiguration& from,
+            const ManipulationConfiguration& to, ManipulationConfiguration* current,
+            std::vector<PlanStep>* steps);
+
+}  // namespace dexplan

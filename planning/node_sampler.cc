@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/node_sampler.h"
+
+#include <cmath>
+
+#include "core/se3.h"
+
+namespace dexplan {
+
+GsNodeSampler::GsNodeSampler(const Problem& problem, const NodeSamplerOptions& options,
+                             GsProjector* projector, ValidityChecker* checker)
+    : problem_(problem), options_(options), projector_(projector), checker_(checker) {}
+
+std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* rng) {
+  const HandModel& hand = problem_.hand;
+  const ObjectModel& object = problem_.object;
+  GsSample sample;
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options_.position_margin);
+  const Eigen::Vector3d lo =
+      problem_.X_WO_start.translation().cwiseMin(problem_.X_WO_goal.translation()) - margin;
+  const Eigen::Vector3d hi =
+      problem_.X_WO_start.translation().cwiseMax(problem_.X_WO_goal.translation()) + margin;
+  sample.X_WO.linear() = RandomRotation(rng);
+  for (int k = 0; k < 3; ++k) sample.X_WO.translation()[k] = rng->Uniform(lo[k], hi[k]);
+  const double min_cos = std::cos(options_.contact_cone_angle);
+  const Eigen::Vector3d c_W = sample.X_WO * object.reference_point();
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    Eigen::Vector3d towards = (hand.X_WH() * hand.finger(f).X_HB).translation() - c_W;
+    towards.z() = 0.0;
+    if (towards.norm() < 1e-9) towards = Eigen::Vector3d::UnitX();
+    towards.normalize();
+    Contact contact;
+    contact.finger = f;
+    bool found = false;
+    for (int attempt = 0; attempt < 200 && !found; ++attempt) {
+      if (object.is_star_shaped()) {
+        const Eigen::Vector3d d_W = rng->UnitVector();
+        if (d_W.dot(towards) < min_cos) continue;
+        const auto hit = object.RadialRayCast(sample.X_WO.linear().transpose() * d_W);
+        if (!hit) continue;
+        contact.point = *hit;
+      } else {
+        contact.point = object.SampleSurface(rng);
+        const Eigen::Vector3d d_W = (sample.X_WO * contact.point.p_OS - c_W).normalized();
+        if (d_W.dot(towards) < min_cos) continue;
+      }
+      // The surface must face the finger too, or its distal link cannot approach it from
+      // outside (the validity check's approach test).
+      if ((sample.X_WO.linear() * contact.point.n_O).dot(towards) < min_cos) continue;
+      found = true;
+    }
+    if (!found) return std::nullopt;
+    sample.grasp.contacts.push_back(contact);
+  }
+  const GsProjectionResult projected = projector_->Project(sample);
+  if (projected.status != SolverStatus::kSuccess) return std::nullopt;
+  ManipulationConfiguration node = MakeConfiguration(hand, projected.X_WO, projected.grasp);
+  for (std::size_t j = 0; j < projected.grasp.contacts.size(); ++j) {
+    node.q[projected.grasp.contacts[j].finger] = projected.q[j];
+  }
+  if (!checker_->Check(&node).valid()) return std::nullopt;
+  return node;
+}
+
+}  // namespace dexplan

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/plan_postprocess.h"
+
+#include <algorithm>
+
+#include "core/errors.h"
+
+namespace dexplan {
+
+namespace {
+
+// Re-plans steps [first, last) from `current` with their own targets (a transfer's end
+// pose, a regrasp's finger and new contact); appends to *out. False if one fails.
+bool Replay(MotionSequencer* sequencer, const std::vector<PlanStep>& steps, std::size_t first,
+            std::size_t last, ManipulationConfiguration current, std::vector<PlanStep>* out) {
+  for (std::size_t i = first; i < last; ++i) {
+    if (sequencer->TimeUp()) return false;
+    const PlanStep& step = steps[i];
+    if (step.type == PlanStep::Type::kTransfer) {
+      const LocalPathResult t = sequencer->CheckTransfer(current, step.waypoints.back().X_WO);
+      if (!t.valid) return false;
+      out->push_back(TransferStep(t));
+      current = t.configurations.back();
+    } else {
+      const RegraspResult r = sequencer->PlanRegrasp(current, step.finger, step.to);
+      if (!r.valid) return false;
+      out->push_back(RegraspStep(current, r));
+      current = r.end;
+    }
+  }
+  return true;
+}
+
+// Makes re-planned steps end exactly where the next step of the plan starts, if they end at
+// its pose (and contacts) with joints within 1e-7 rad; false otherwise. The joints differ
+// because IK of the same contacts ran from other warm starts (near ill-conditioned
+// configurations by more than the validator's continuity tolerance). A last transfer takes
+// the next step's joints; a last regrasp takes them for its finger only (the others hold
+// still during it, within 1e-7 rad of the next step's).
+bool StitchTo(const PlanWaypoint& next, std::vector<PlanStep>* replayed) {
+  PlanStep& last = replayed->back();
+  PlanWaypoint& end = last.waypoints.back();
+  if (!end.X_WO.isApprox(next.X_WO, 1e-12) || !SameJoints(end, next, 1e-7)) return false;
+  if (last.type == PlanStep::Type::kTransfer) {
+    end.q = next.q;
+  } else {
+    end.q[last.finger] = next.q[last.finger];
+  }
+  return true;
+}
+
+}  // namespace
+
+int MinimiseRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* steps) {
+  int merged = 0;
+  for (std::size_t i = 0; i + 1 < steps->size();) {
+    PlanStep& a = (*steps)[i];
+    const PlanStep& b = (*steps)[i + 1];
+    if (a.type != PlanStep::Type::kRegrasp || b.type != PlanStep::Type::kRegrasp ||
+        a.finger != b.finger) {
+      ++i;
+      continue;
+    }
+    const ManipulationConfiguration before = StartOf(a);
+    const RegraspResult r = sequencer->PlanRegrasp(before, a.finger, b.to);
+    if (!r.valid) {
+      ++i;
+      continue;
+    }
+    PlanStep replacement = RegraspStep(before, r);
+    // Keep the joints the next step starts from (the second regrasp's end).
+    if (SameContact(replacement.to, b.to)) {
+      a = std::move(replacement);
+      a.waypoints.back() = b.waypoints.back();
+      steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      ++merged;
+    } else {
+      ++i;
+    }
+  }
+  return merged;
+}
+
+int RemoveRedundantRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* steps) {
+  int removed = 0;
+  for (std::size_t k = 0; k < steps->size();) {
+    const PlanStep& first = (*steps)[k];
+    std::size_t m = k + 1;
+    while (m < steps->size() && !((*steps)[m].type == PlanStep::Type::kRegrasp &&
+                                  (*steps)[m].finger == first.finger)) {
+      ++m;
+    }
+    if (first.type != PlanStep::Type::kRegrasp || m >= steps->size() || sequencer->TimeUp()) {
+      ++k;
+      continue;
+    }
+    std::vector<PlanStep> replayed;
+    if (Replay(sequencer, *steps, k + 1, m + 1, StartOf(first), &replayed) &&
+        (m + 1 >= steps->size() || StitchTo((*steps)[m + 1].waypoints.front(), &replayed))) {
+      steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(k),
+                   steps->begin() + static_cast<std::ptrdiff_t>(m) + 1);
+      steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(k), replayed.begin(),
+                    replayed.end());
+      ++removed;
+      continue;  // the same position now holds the next step
+    }
+    ++k;
+  }
+  return removed;
+}
+
+int Smooth(MotionSequencer* sequencer, RandomGenerator* rng, const SmoothingOptions& options,
+           const std::function<double()>& now, std::vector<PlanStep>* steps) {
+  if (options.window < 2) throw InputError("Smooth: window: expected >= 2");
+  if (options.attempts < 0) throw InputError("Smooth: attempts: expected >= 0");
+  const double smooth_start = now();
+  int accepted = 0;
+  for (int attempt = 0; attempt < options.attempts; ++attempt) {
+    if (sequencer->TimeUp() || now() - smooth_start >= options.time) break;
+    const std::size_t n = steps->size();
+    if (n < 2) break;
+    const std::size_t i = rng->UniformIndex(n - 1);
+    // i < j <= n - 1, windows of at most `window` steps: short windows succeed far more
+    // often (their relocations are near each other), and repeated ones add up.
+    const std::size_t span =
+        std::min<std::size_t>(n - 1 - i, static_cast<std::size_t>(options.window) - 1);
+    const std::size_t j = i + 1 + rng->UniformIndex(span);
+    int transfers = 0;
+    std::vector<PlanStep> plan;  // the window's motions, in the new order
+    for (std::size_t k = i; k <= j; ++k) {
+      if ((*steps)[k].type == PlanStep::Type::kTransfer) {
+        ++transfers;
+      } else {
+        plan.push_back((*steps)[k]);
+      }
+    }
+    if (transfers < 2) continue;
+    PlanStep transfer;  // Replay reads a transfer's target pose from its last waypoint
+    transfer.type = PlanStep::Type::kTransfer;
+    transfer.waypoints.push_back((*steps)[j].waypoints.back());
+    const bool transfer_first = rng->Uniform01() < 0.5;
+    plan.insert(transfer_first ? plan.begin() : plan.end(), transfer);
+    std::vector<PlanStep> replayed;
+    if (!Replay(sequencer, plan, 0, plan.size(), StartOf((*steps)[i]), &replayed)) continue;
+    const PlanWaypoint& old_end = (*steps)[j].waypoints.back();
+    const PlanWaypoint& new_end = replayed.back().waypoints.back();
+    if (!new_end.X_WO.isApprox(old_end.X_WO, 1e-12) || !SameJoints(new_end, old_end, 1e-7)) {
+      continue;
+    }
+    const auto window_begin = steps->begin() + static_cast<std::ptrdiff_t>(i);
+    const auto window_end = steps->begin() + static_cast<std::ptrdiff_t>(j) + 1;
+    const double old_length = ObjectPathLength({window_begin, window_end}, options.length_scale);
+    if (!(ObjectPathLength(replayed, options.length_scale) < old_length - 1e-9)) continue;
+    replayed.back().waypoints.back() = old_end;  // the next step starts exactly there
+    steps->erase(window_begin, window_end);
+    steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(i), replayed.begin(),
+                  replayed.end());
+    ++accepted;
+  }
+  return accepted;
+}
+
+}  // namespace dexplan

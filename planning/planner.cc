@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/planner.h"
+
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "planning/dmp_planner.h"
+
+namespace dexplan {
+
+std::string PlanResult::BriefReport() const {
+  const PlanStatistics& s = stats;
+  std::string out = fmt::format("status      {}{}\n", ToString(status),
+                                message.empty() ? "" : " (" + message + ")");
+  out += fmt::format(
+      "time        {:.3f} s (graph {:.3f} of which sampling {:.3f}, search {:.3f}, "
+      "decompose {:.3f}, minimise {:.3f}, smooth {:.3f})\n",
+      s.time_total, s.time_graph, s.time_sampling, s.time_search, s.time_decompose,
+      s.time_minimise, s.time_smooth);
+  out += fmt::format("graph       {} nodes, {} edges, {} components ({} samples tried)\n",
+                     s.nodes, s.edges, s.components, s.samples);
+  out += fmt::format("work        {} IK solves, {} force-closure tests, {} collision checks\n",
+                     s.counters.ik_solves, s.counters.fc_tests, s.counters.collision_checks);
+  if (plan) {
+    out += fmt::format(
+        "plan        {} steps, {} regrasps ({} before minimisation), object path {:.3f} "
+        "({:.3f} before smoothing)\n",
+        plan->steps.size(), s.regrasps, s.regrasps_before_minimisation, s.path_length,
+        s.path_length_before_smoothing);
+  }
+  return out;
+}
+
+std::vector<std::string> PlannerNames() { return {"dmp", "classic"}; }
+
+std::unique_ptr<Planner> MakePlanner(std::string_view name, const Problem& problem,
+                                     const DmpPlannerOptions& options, std::uint64_t seed) {
+  if (name == "dmp") {
+    return std::make_unique<DmpPlanner>(problem, options, seed, ConnectionStrategy::kGsPaths);
+  }
+  if (name == "classic") {
+    return std::make_unique<DmpPlanner>(problem, options, seed,
+                                        ConnectionStrategy::kTransferRegrasp);
+  }
+  throw InputError(fmt::format("unknown planner '{}' (planners: dmp, classic)", name));
+}
+
+}  // namespace dexplan

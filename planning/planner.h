@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/problem.h"
+#include "planning/plan.h"
+#include "planning/planner_options.h"
+#include "planning/planner_status.h"
+
+namespace dexplan {
+
+/// A snapshot of a running query, for progress displays.
+struct PlannerProgress {
+  double elapsed = 0.0;  ///< s since the query started
+  int nodes = 0;
+  int edges = 0;
+  int components = 0;
+};
+
+/// When a planning query stops (whichever comes first), and how it reports progress, in the
+/// manner of OMPL's PlannerTerminationCondition.
+struct Termination {
+  /// Seconds of the query's clock, > 0. The query stops min(50 ms, limit / 4) early: the room
+  /// its last motion check or sample projection may take, so that Solve() returns within
+  /// the limit plus 5 % plus 50 ms.
+  double time_limit = 60.0;
+  /// If not null, set to true (from any thread) to stop the query: status kInterrupted.
+  const std::atomic<bool>* stop = nullptr;
+  /// If set, polled with `stop`: returning true stops the query (status kInterrupted).
+  std::function<bool()> stop_when;
+  /// The query's clock: seconds, non-decreasing. Empty: std::chrono::steady_clock. Every
+  /// time limit and reported time of the query reads it, so a test can inject a clock that
+  /// advances per call and force a timeout at a deterministic point.
+  std::function<double()> clock;
+  /// Called from the planning thread about every `progress_interval` seconds while the
+  /// graph is built (optional).
+  std::function<void(const PlannerProgress&)> progress;
+  double progress_interval = 1.0;  ///< s
+};
+
+/// The outcome of a planning query, in the manner of Ceres's Solver::Summary.
+struct PlanResult {
+  PlannerStatus status = PlannerStatus::kFailure;
+  std::string message;  ///< why, when not solved (e.g. the start's failing check)
+  /// What the query cost, whatever its outcome. When solved, `plan->stats` holds the same.
+  PlanStatistics stats;
+  /// The plan; present exactly when status is kSolved.
+  std::optional<Plan> plan;
+
+  bool solved() const { return status == PlannerStatus::kSolved; }
+
+  /// One paragraph for people: the status (with the message), the times by phase, the
+  /// graph, the work counters and, when solved, the plan's steps, regrasps and object path
+  /// length. Lines end with '\n'.
+  std::string BriefReport() const;
+};
+
+/// A planner for one problem, in the manner of OMPL's ompl::base::Planner.
+///
+/// Solve() may be called more than once; each call is a fresh query from the problem's
+/// start to its goal with the same seed (the same result, timings aside). A planner is not
+/// thread-safe (Ipopt's solvers are not): use one per thread. Building a DMP or classic
+/// planner with DmpPlannerOptions::tune_allocator (the default) changes process-wide glibc
+/// malloc settings (TuneAllocatorForSolvers).
+class Planner {
+ public:
+  virtual ~Planner() = default;
+
+  /// The planner's name as `--planner` and benchmark files spell it (`dmp`, `classic`).
+  virtual std::string_view name() const = 0;
+
+  /// Plans from the problem's start to its goal until it is solved or `termination` ends
+  /// the query.
+  virtual PlanResult Solve(const Termination& termination) = 0;
+};
+
+/// The names MakePlanner() accepts: `dmp` (the seed paper's method) and `classic` (its PRM
+/// baseline).
+std::vector<std::string> PlannerNames();
+
+/// The planner called `name` for `problem` (which must outlive it).
+/// @throws InputError if `name` is not one of PlannerNames() or the options are invalid.
+std::unique_ptr<Planner> MakePlanner(std::string_view name, const Problem& problem,
+                                     const DmpPlannerOptions& options, std::uint64_t seed);
+
+}  // namespace dexplan
