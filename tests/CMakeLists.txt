@@ -48,14 +48,19 @@ dexplan_add_tests(dexplan_planning_tests
   SOURCES
     planning/collision_test.cc
     planning/dmp_planner_test.cc
+    planning/edge_decomposer_test.cc
     planning/finger_motion_test.cc
     planning/five_finger_test.cc
     planning/local_paths_test.cc
     planning/manipulation_graph_test.cc
+    planning/motion_sequences_test.cc
+    planning/node_sampler_test.cc
+    planning/plan_postprocess_test.cc
     planning/plan_test.cc
     planning/plan_validator_test.cc
     planning/planner_options_io_test.cc
     planning/planner_status_test.cc
+    planning/planner_test.cc
     planning/validity_test.cc
   DEPS dexplan::planning dexplan::plan_validator fmt::fmt)
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <filesystem>
+#include <fstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -33,13 +34,33 @@ TEST(PlanCommandTest, PlansTheSphereWritesThePlanAndItValidates) {
   std::filesystem::remove(out);
 }
 
+// A query the planner cannot solve (options: no GS_n edge is ever short enough and
+// connect_components() is practically never chosen) ends in timeout: exit code 1, and
+// --out is not written.
 TEST(PlanCommandTest, NotSolvedInTimeExitsOne) {
-  const CliResult r = RunCli({"plan", DEXPLAN_SOURCE_DIR "/configs/problems/pencil_inverting.yaml",
-                              "--time-limit", "0.2", "--quiet"});
-  if (r.code == kExitSuccess) GTEST_SKIP() << "solved within 0.2 s";
-  EXPECT_EQ(r.code, kExitFailure);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::filesystem::path options = dir / "dexplan_plan_command_unsolvable.yaml";
+  const std::filesystem::path out = dir / "dexplan_plan_command_unsolved.json";
+  std::filesystem::remove(out);
+  {
+    std::ofstream file(options);
+    file << "max_connection_distance: 1.0e-12\nalpha_start: 0.999999999999\n"
+            "alpha_end: 0.999999999999\n";
+  }
+  const CliResult r = RunCli({"plan", kSphere, "--time-limit", "0.3", "--quiet", "--options",
+                              options.string(), "--out", out.string()});
+  EXPECT_EQ(r.code, kExitFailure) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("status      timeout"));
-  EXPECT_THAT(r.err, HasSubstr("no plan: timeout"));
+  EXPECT_THAT(r.err, HasSubstr("no plan: timeout; " + out.string() + " not written"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(options);
+}
+
+// An unknown planner is bad input, and the message lists the planners.
+TEST(PlanCommandTest, UnknownPlannerExitsTwo) {
+  const CliResult r = RunCli({"plan", kSphere, "--planner", "rrt"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("rrt"));
 }
 
 TEST(PlanCommandTest, BadInputExitsTwo) {

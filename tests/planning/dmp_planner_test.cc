@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/dmp_planner.h"
-#include "planning/dmp_planner.h"
 
 #include <gtest/gtest.h>
 
@@ -67,8 +66,11 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   const PlanResult result = planner.Solve(Limit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   ExpectChained(problem, *result.plan);
-  EXPECT_GE(result.stats.nodes, 2);
-  EXPECT_EQ(result.stats.components >= 1, true);
+  // Start and goal share a component, so there are fewer components than nodes, and an
+  // edge at least; the plan's statistics are the result's.
+  EXPECT_LT(result.stats.components, result.stats.nodes);
+  EXPECT_GE(result.stats.edges, 1);
+  EXPECT_EQ(result.plan->stats.nodes, result.stats.nodes);
   EXPECT_EQ(result.stats.regrasps, result.plan->num_regrasps());
   EXPECT_LE(result.stats.regrasps, result.stats.regrasps_before_minimisation);
   EXPECT_GT(result.stats.counters.ik_solves, 0);
@@ -119,16 +121,13 @@ TEST(ClassicPlannerTest, RemovedRegraspsLeaveNoJumpAtStepBoundaries) {
 
 TEST(DmpPlannerTest, PlansOfSeveralSeedsPassTheValidator) {
   const Problem problem = SeedProblem("sphere_reorientation");
-  int solved = 0;
   for (std::uint64_t seed : {2, 4, 5}) {
     DmpPlanner planner(problem, {}, seed);
     const PlanResult result = planner.Solve(Limit(60.0));
-    if (result.status != PlannerStatus::kSolved) continue;
-    ++solved;
+    ASSERT_EQ(result.status, PlannerStatus::kSolved) << "seed " << seed << ": " << result.message;
     const PlanValidationReport report = ValidatePlan(problem, *result.plan);
     EXPECT_TRUE(report.passed) << "seed " << seed << ":\n" << report.DescribeFailures();
   }
-  EXPECT_GE(solved, 2);
 }
 
 // Both decompositions give valid plans of the box task (flat faces, sharp edges).
@@ -211,19 +210,29 @@ TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
   Problem goal_problem = SeedProblem("sphere_reorientation");
   goal_problem.X_WO_goal.translation().z() = 0.03;  // into the palm
   DmpPlanner goal_planner(goal_problem, {}, 1);
-  EXPECT_EQ(goal_planner.Solve(Limit(5.0)).status, PlannerStatus::kInvalidGoal);
+  const PlanResult g = goal_planner.Solve(Limit(5.0));
+  EXPECT_EQ(g.status, PlannerStatus::kInvalidGoal);
+  EXPECT_EQ(g.message.substr(0, 14), "invalid goal: ");
+  EXPECT_FALSE(g.plan.has_value());
 }
 
+// The real clock: a query the planner cannot solve (no GS_n edge is ever short enough and
+// connect_components() is practically never chosen) ends in timeout, within the limit plus
+// the longest single local plan (a regrasp's RRT-Connect, capped by its iteration count) and
+// some slack: the loop checks the clock between local plans. The deterministic version of
+// the timeout is TerminationTest in planner_test.cc.
 TEST(DmpPlannerTest, TimeoutIsAStatusWithinTheLimit) {
   const Problem problem = SeedProblem("pencil_inverting");
-  DmpPlanner planner(problem, {}, 1);
+  DmpPlannerOptions unsolvable;
+  unsolvable.max_connection_distance = 1e-12;
+  unsolvable.alpha_start = unsolvable.alpha_end = 1.0 - 1e-12;
+  DmpPlanner planner(problem, unsolvable, 1);
   Termination termination;
   termination.time_limit = 0.5;  // not scaled: the query must end in timeout
   const PlanResult r = planner.Solve(termination);
-  if (r.status == PlannerStatus::kSolved) GTEST_SKIP() << "solved within 0.5 s";
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
-  // Within the limit plus the longest single local plan (a regrasp's RRT time limit) and
-  // some slack: the loop checks the clock between local plans.
+  EXPECT_FALSE(r.plan.has_value());
+  EXPECT_GT(r.stats.samples, 0);
   EXPECT_LT(r.stats.time_total, 0.5 + test::Scaled(0.25 + 0.5));
 }
 

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/node_sampler.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_utils.h"
+
+namespace dexplan {
+namespace {
+
+struct Sampled {
+  int valid = 0;
+  std::vector<ManipulationConfiguration> nodes;
+};
+
+Sampled SampleMany(const Problem& problem, std::uint64_t seed, int count) {
+  ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
+  GsProjector projector(problem.hand, problem.object, GsProjectionOptions{});
+  GsNodeSampler sampler(problem, NodeSamplerOptions{}, &projector, &checker);
+  RandomGenerator rng(seed);
+  Sampled out;
+  for (int k = 0; k < count; ++k) {
+    if (std::optional<ManipulationConfiguration> node = sampler.Sample(&rng)) {
+      ++out.valid;
+      out.nodes.push_back(std::move(*node));
+    }
+  }
+  return out;
+}
+
+TEST(GsNodeSamplerTest, SamplesAreValidGraspsOnTheSurface) {
+  for (const char* name : {"sphere_reorientation", "box_reorientation"}) {
+    SCOPED_TRACE(name);
+    const Problem problem = test::SeedProblem(name);
+    const Sampled s = SampleMany(problem, 5, 30);
+    EXPECT_GE(s.valid, 3);  // the projection and checks accept a fair share
+    ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
+    for (ManipulationConfiguration node : s.nodes) {
+      EXPECT_EQ(node.num_grasping(), problem.hand.num_fingers());
+      for (int f = 0; f < node.num_fingers(); ++f) {
+        EXPECT_LT(problem.object.FindClosestPoint(node.contacts[f]->p_OS).distance, 1e-6);
+      }
+      const ValidityReport report = checker.Check(&node);
+      EXPECT_TRUE(report.valid()) << report.Describe(problem.hand);
+    }
+  }
+}
+
+TEST(GsNodeSamplerTest, TheSameSeedGivesTheSameSamples) {
+  const Problem problem = test::SeedProblem("sphere_reorientation");
+  const Sampled a = SampleMany(problem, 11, 10);
+  const Sampled b = SampleMany(problem, 11, 10);
+  ASSERT_EQ(a.valid, b.valid);
+  for (std::size_t k = 0; k < a.nodes.size(); ++k) {
+    EXPECT_TRUE(a.nodes[k].X_WO.isApprox(b.nodes[k].X_WO, 0.0));
+    EXPECT_EQ(a.nodes[k].q, b.nodes[k].q);
+  }
+  const Sampled c = SampleMany(problem, 12, 10);
+  ASSERT_FALSE(a.nodes.empty());
+  ASSERT_FALSE(c.nodes.empty());
+  EXPECT_FALSE(a.nodes[0].X_WO.isApprox(c.nodes[0].X_WO, 1e-6));
+}
+
+TEST(GsNodeSamplerTest, AnEmptyContactConeFindsNoContact) {
+  // A cone of 1e-9 rad: no random direction falls inside, so every sample is rejected
+  // before any projection.
+  const Problem problem = test::SeedProblem("sphere_reorientation");
+  ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
+  GsProjector projector(problem.hand, problem.object, GsProjectionOptions{});
+  NodeSamplerOptions options;
+  options.contact_cone_angle = 1e-9;
+  GsNodeSampler sampler(problem, options, &projector, &checker);
+  RandomGenerator rng(1);
+  for (int k = 0; k < 5; ++k) EXPECT_FALSE(sampler.Sample(&rng).has_value());
+  EXPECT_EQ(checker.counters().ik_solves, 0);
+}
+
+}  // namespace
+}  // namespace dexplan

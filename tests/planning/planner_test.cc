@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "planning/planner.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "planning/dmp_planner.h"
+#include "tests/test_utils.h"
+
+namespace dexplan {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+TEST(MakePlannerTest, MakesEveryNamedPlannerAndRejectsOthers) {
+  const Problem problem = test::SeedProblem("sphere_reorientation");
+  for (const std::string& name : PlannerNames()) {
+    EXPECT_EQ(MakePlanner(name, problem, {}, 1)->name(), name);
+  }
+  EXPECT_EQ(PlannerNames(), (std::vector<std::string>{"dmp", "classic"}));
+  EXPECT_EQ(test::InputErrorMessage([&] { MakePlanner("rrt", problem, {}, 1); }),
+            "unknown planner 'rrt' (planners: dmp, classic)");
+  DmpPlannerOptions bad;
+  bad.max_nodes = 1;
+  EXPECT_THROW(MakePlanner("dmp", problem, bad, 1), InputError);
+}
+
+// A clock that advances 1 ms each time it is read: the query's time runs out after a fixed
+// number of reads, the same in every run and on every machine.
+std::function<double()> TickingClock() {
+  auto ticks = std::make_shared<int>(0);
+  return [ticks] { return 1e-3 * (*ticks)++; };
+}
+
+TEST(TerminationTest, AnInjectedClockForcesTheSameTimeoutEveryRun) {
+  const Problem problem = test::SeedProblem("pencil_inverting");
+  PlanStatistics first;
+  for (int run = 0; run < 2; ++run) {
+    Termination termination;
+    termination.time_limit = 0.2;
+    termination.clock = TickingClock();
+    const PlanResult r = MakePlanner("dmp", problem, {}, 1)->Solve(termination);
+    ASSERT_EQ(r.status, PlannerStatus::kTimeout) << r.message;
+    EXPECT_EQ(r.message, "the time limit ran out");
+    EXPECT_FALSE(r.plan.has_value());
+    EXPECT_GE(r.stats.time_total, 0.2 - 0.05);
+    EXPECT_GT(r.stats.samples, 0);
+    if (run == 0) {
+      first = r.stats;
+    } else {
+      EXPECT_EQ(r.stats.nodes, first.nodes);
+      EXPECT_EQ(r.stats.samples, first.samples);
+      EXPECT_EQ(r.stats.counters.ik_solves, first.counters.ik_solves);
+      EXPECT_EQ(r.stats.time_total, first.time_total);
+    }
+  }
+}
+
+TEST(TerminationTest, StopWhenInterruptsTheQuery) {
+  const Problem problem = test::SeedProblem("pencil_inverting");
+  int polls = 0;
+  Termination termination;
+  termination.stop_when = [&polls] { return ++polls > 200; };
+  const PlanResult r = MakePlanner("dmp", problem, {}, 1)->Solve(termination);
+  EXPECT_EQ(r.status, PlannerStatus::kInterrupted);
+  EXPECT_EQ(r.message, "stopped");
+  EXPECT_FALSE(r.plan.has_value());
+  EXPECT_GT(polls, 200);
+}
+
+TEST(PlannerTest, SolveTwiceRepeatsTheQuery) {
+  const Problem problem = test::SeedProblem("sphere_reorientation");
+  const std::unique_ptr<Planner> planner = MakePlanner("dmp", problem, {}, 3);
+  Termination termination;
+  termination.time_limit = test::Scaled(60.0);
+  const PlanResult a = planner->Solve(termination);
+  const PlanResult b = planner->Solve(termination);
+  ASSERT_TRUE(a.solved()) << a.message;
+  ASSERT_TRUE(b.solved()) << b.message;
+  PlanJsonOptions no_timings;
+  no_timings.timings = false;
+  EXPECT_EQ(PlanToJson(*a.plan, problem.hand, no_timings),
+            PlanToJson(*b.plan, problem.hand, no_timings));
+  EXPECT_EQ(a.plan->planner, "dmp");
+  EXPECT_EQ(a.plan->stats.nodes, a.stats.nodes);
+  EXPECT_EQ(a.stats.regrasps, a.plan->num_regrasps());
+}
+
+TEST(PlanResultTest, BriefReportSaysWhatHappened) {
+  PlanResult r;
+  r.status = PlannerStatus::kTimeout;
+  r.message = "the time limit ran out";
+  r.stats.nodes = 12;
+  r.stats.counters.ik_solves = 345;
+  const std::string timeout = r.BriefReport();
+  EXPECT_THAT(timeout, HasSubstr("status      timeout (the time limit ran out)\n"));
+  EXPECT_THAT(timeout, HasSubstr("graph       12 nodes"));
+  EXPECT_THAT(timeout, HasSubstr("work        345 IK solves"));
+  EXPECT_THAT(timeout, Not(HasSubstr("plan ")));
+
+  r.status = PlannerStatus::kSolved;
+  r.message.clear();
+  r.stats.regrasps = 3;
+  r.stats.regrasps_before_minimisation = 5;
+  r.plan.emplace();
+  r.plan->steps.resize(7);
+  const std::string solved = r.BriefReport();
+  EXPECT_THAT(solved, HasSubstr("status      solved\n"));
+  EXPECT_THAT(solved, HasSubstr("plan        7 steps, 3 regrasps (5 before minimisation)"));
+}
+
+}  // namespace
+}  // namespace dexplan
