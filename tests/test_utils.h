@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Helpers shared by the test files: the seed models, random joints, error messages, meshes.
+// Helpers shared by the test files: the seed models and problems, degrees, random joints,
+// error messages, meshes.
 #pragma once
 
 #include <cmath>
@@ -41,6 +42,9 @@ inline double TimeScale() {
   return scale;
 }
 
+/// One degree in radians: `30 * kDeg` is 30 degrees.
+inline constexpr double kDeg = std::numbers::pi / 180.0;
+
 /// `seconds` times TimeScale().
 inline double Scaled(double seconds) { return seconds * TimeScale(); }
 
@@ -49,11 +53,14 @@ inline HandModel FourFingerHand() {
   return LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
 }
 
-/// A problem of configs/problems by name: the seed tasks `sphere_reorientation`,
+/// The file of a problem of configs/problems by name: the seed tasks `sphere_reorientation`,
 /// `box_reorientation`, `pencil_inverting`, or `five_finger_sphere`.
-inline Problem SeedProblem(const std::string& name) {
-  return LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml");
+inline std::string SeedProblemFile(const std::string& name) {
+  return std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml";
 }
+
+/// The problem of SeedProblemFile(name), loaded.
+inline Problem SeedProblem(const std::string& name) { return LoadProblem(SeedProblemFile(name)); }
 
 /// Joints of `finger` drawn uniformly inside its limits.
 inline FingerJointVector RandomInLimits(const HandModel& hand, int finger,
@@ -73,7 +80,7 @@ inline HandModel RedundantHand(int base_finger) {
   finger.name = "redundant";
   finger.joints[2].name = "middle";
   finger.joints[2].lower = 0.0;
-  finger.joints[2].upper = 90.0 * std::numbers::pi / 180.0;
+  finger.joints[2].upper = 90.0 * kDeg;
   JointModel distal = finger.joints[2];
   distal.name = "distal";
   distal.X_PJ = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.025));

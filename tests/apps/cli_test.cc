@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/version.h"
+#include "tests/test_utils.h"
 
 namespace dexplan::cli {
 namespace {
@@ -45,8 +46,7 @@ TEST(CliTest, UsageErrorsExitTwo) {
 TEST(CliTest, InspectPrintsTheSeedProblems) {
   for (const char* name : {"sphere_reorientation", "box_reorientation", "pencil_inverting"}) {
     SCOPED_TRACE(name);
-    const CliResult r =
-        RunCli({"inspect", kSourceDir + "/configs/problems/" + name + ".yaml"});
+    const CliResult r = RunCli({"inspect", dexplan::test::SeedProblemFile(name)});
     ASSERT_EQ(r.code, kExitSuccess) << r.err;
     EXPECT_EQ(r.err, "");
     EXPECT_THAT(r.out, HasSubstr(std::string("problem   ") + name));

@@ -13,6 +13,8 @@
 #include "planning/local_paths.h"
 #include "planning/plan.h"
 #include "tests/apps/cli_test_utils.h"
+#include "tests/planning/plan_test_utils.h"
+#include "tests/test_utils.h"
 
 namespace dexplan::cli {
 namespace {
@@ -21,7 +23,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 const std::string kSourceDir = DEXPLAN_SOURCE_DIR;
-const std::string kSphere = kSourceDir + "/configs/problems/sphere_reorientation.yaml";
+const std::string kSphere = dexplan::test::SeedProblemFile("sphere_reorientation");
 
 using test::CliResult;
 using test::RunCli;
@@ -43,7 +45,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 class ValidateCommandTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const Problem problem = LoadProblem(kSphere);
+    const Problem problem = dexplan::test::SeedProblem("sphere_reorientation");
     hand_ = new HandModel(problem.hand);
     ValidityChecker checker(problem.hand, problem.object);
     SurfacePathFactory paths(problem.object);
@@ -55,12 +57,7 @@ class ValidateCommandTest : public ::testing::Test {
     X_end.translation().z() += 0.003;
     const LocalPathResult transfer = planner.CheckTransfer(start, X_end);
     ASSERT_TRUE(transfer.valid);
-    PlanStep step;
-    step.type = PlanStep::Type::kTransfer;
-    step.contacts = start.contacts;
-    for (const ManipulationConfiguration& c : transfer.configurations) {
-      step.waypoints.push_back({c.X_WO, c.q});
-    }
+    const PlanStep step = dexplan::test::TransferStep(transfer.configurations);
     plan_ = new Plan();
     plan_->problem = "lift";
     plan_->planner = "test";

@@ -12,6 +12,7 @@
 #include "apps/cli.h"
 #include "bench/run_record.h"
 #include "tests/apps/cli_test_utils.h"
+#include "tests/test_utils.h"
 
 namespace dexplan::cli {
 namespace {
@@ -22,7 +23,7 @@ using test::CliResult;
 using test::RunCli;
 
 const std::string kTiny = DEXPLAN_SOURCE_DIR "/tests/bench/data/tiny_sphere.yaml";
-const std::string kSphere = DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml";
+const std::string kSphere = dexplan::test::SeedProblemFile("sphere_reorientation");
 
 class BenchCommandTest : public ::testing::Test {
  protected:

@@ -2,7 +2,6 @@
 #include "bench/bench_runner.h"
 
 #include <atomic>
-#include <filesystem>
 #include <set>
 #include <vector>
 
@@ -18,8 +17,7 @@ namespace {
 class BenchRunnerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    problem_ = new Problem(LoadProblem(std::filesystem::path(DEXPLAN_SOURCE_DIR) /
-                                       "configs/problems/sphere_reorientation.yaml"));
+    problem_ = new Problem(test::SeedProblem("sphere_reorientation"));
   }
   static void TearDownTestSuite() { delete problem_; }
 

@@ -18,13 +18,12 @@ namespace dexplan {
 namespace {
 
 using test::InputErrorMessage;
-
+using test::kDeg;
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 const std::string kHandsDir = DEXPLAN_SOURCE_DIR "/tests/data/hands/";
 
 HandModel LoadText(const std::string& text, const std::string& source = "hand.yaml") {

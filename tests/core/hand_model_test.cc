@@ -22,12 +22,12 @@ namespace {
 using test::FourFingerHand;
 using test::RandomInLimits;
 using test::InputErrorMessage;
+using test::kDeg;
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 Eigen::Vector3d Tip(const HandModel& hand, int finger, double abduction, double proximal,
                     double distal) {

@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "core/se3.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
@@ -180,8 +181,7 @@ TEST(SeedProblemsTest, AllThreeLoadWithFourFingerGrasps) {
       {"pencil_inverting", 1e-12}};
   for (const auto& [name, max_tip_motion] : problems) {
     SCOPED_TRACE(name);
-    const Problem problem =
-        LoadProblem(kSourceDir / "configs/problems" / (name + ".yaml"));
+    const Problem problem = test::SeedProblem(name);
     EXPECT_EQ(problem.name, name);
     EXPECT_EQ(problem.start_grasp.contacts.size(), 4u);
     EXPECT_EQ(problem.goal_grasp.contacts.size(), 4u);

@@ -20,11 +20,11 @@
 #include "core/problem.h"
 #include "planning/dmp_planner.h"
 #include "planning/plan.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
-const std::string kProblems = DEXPLAN_SOURCE_DIR "/configs/problems/";
 const std::string kDexplan = DEXPLAN_BINARY_DIR "/dexplan";
 
 std::string PlanJson(const Problem& problem, std::uint64_t seed) {
@@ -53,7 +53,7 @@ struct DeterminismCase {
 class DeterminismTest : public ::testing::TestWithParam<DeterminismCase> {};
 
 TEST_P(DeterminismTest, SameSeedSameBytesInOneProcess) {
-  const Problem problem = LoadProblem(kProblems + GetParam().problem + ".yaml");
+  const Problem problem = test::SeedProblem(GetParam().problem);
   const std::string first = PlanJson(problem, GetParam().seed);
   const std::string second = PlanJson(problem, GetParam().seed);
   EXPECT_THAT(first, ::testing::Not(::testing::HasSubstr("time_")));
@@ -80,9 +80,10 @@ TEST_P(DeterminismTest, SameSeedSameBytesInTwoProcesses) {
   for (int run = 0; run < 2; ++run) {
     const std::filesystem::path out = dir / fmt::format("plan{}.json", run);
     const std::string command =
-        fmt::format("'{}' plan '{}{}.yaml' --seed {} --time-limit 300 --quiet --no-timings "
+        fmt::format("'{}' plan '{}' --seed {} --time-limit 300 --quiet --no-timings "
                     "--out '{}' > /dev/null",
-                    kDexplan, kProblems, GetParam().problem, GetParam().seed, out.string());
+                    kDexplan, test::SeedProblemFile(GetParam().problem), GetParam().seed,
+                    out.string());
     const int status = std::system(command.c_str());
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
     files[run] = ReadFile(out);

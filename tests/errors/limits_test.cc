@@ -15,8 +15,6 @@
 namespace dexplan {
 namespace {
 
-const std::string kProblems = DEXPLAN_SOURCE_DIR "/configs/problems/";
-
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -25,7 +23,7 @@ class TimeLimitTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(TimeLimitTest, PencilStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50Ms) {
   const double limit = GetParam();
-  const Problem problem = LoadProblem(kProblems + "pencil_inverting.yaml");
+  const Problem problem = test::SeedProblem("pencil_inverting");
   DmpPlanner planner(problem, DmpPlannerOptions{}, 1);
   Termination termination;
   termination.time_limit = limit;
@@ -47,7 +45,7 @@ INSTANTIATE_TEST_SUITE_P(Limits, TimeLimitTest, ::testing::Values(0.2, 1.0),
                          });
 
 TEST(GraphLimitTest, TheNodeCapStopsTheQueryWithGraphLimit) {
-  const Problem problem = LoadProblem(kProblems + "pencil_inverting.yaml");
+  const Problem problem = test::SeedProblem("pencil_inverting");
   DmpPlannerOptions options;
   options.max_nodes = 6;  // start, goal and four more
   DmpPlanner planner(problem, options, 1);
@@ -60,7 +58,7 @@ TEST(GraphLimitTest, TheNodeCapStopsTheQueryWithGraphLimit) {
 }
 
 TEST(StopFlagTest, ASetStopFlagEndsTheQueryAsInterrupted) {
-  const Problem problem = LoadProblem(kProblems + "pencil_inverting.yaml");
+  const Problem problem = test::SeedProblem("pencil_inverting");
   DmpPlanner planner(problem, DmpPlannerOptions{}, 1);
   const std::atomic<bool> stop{true};
   Termination termination;

@@ -20,6 +20,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/test_utils.h"
+
 extern char** environ;
 
 namespace {
@@ -27,7 +29,7 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kDexplan = DEXPLAN_BINARY_DIR "/dexplan";
-const std::string kPencil = DEXPLAN_SOURCE_DIR "/configs/problems/pencil_inverting.yaml";
+const std::string kPencil = dexplan::test::SeedProblemFile("pencil_inverting");
 
 std::string ReadFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

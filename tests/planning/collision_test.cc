@@ -1,23 +1,22 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/collision.h"
 
-#include <numbers>
-
 #include <gtest/gtest.h>
 
 #include "core/problem.h"
 #include "core/random.h"
 #include "core/se3.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 
 class CollisionTest : public ::testing::Test {
  protected:
   CollisionTest()
-      : problem_(LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml")),
+      : problem_(test::SeedProblem("sphere_reorientation")),
         world_(problem_.hand, problem_.object),
         data_(problem_.hand) {}
 

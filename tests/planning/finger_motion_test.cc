@@ -1,18 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/finger_motion.h"
 
-#include <numbers>
-
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
 #include "core/object_model.h"
 #include "core/se3.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 
 FingerJointVector Deg(double a, double b, double c) {
   FingerJointVector q(3);
@@ -23,7 +22,7 @@ FingerJointVector Deg(double a, double b, double c) {
 class FingerMotionTest : public ::testing::Test {
  protected:
   FingerMotionTest()
-      : hand_(LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml")),
+      : hand_(test::FourFingerHand()),
         // A 4 cm cube right in front of the east finger, low over the palm.
         object_("box", MakeBox(Eigen::Vector3d(0.04, 0.04, 0.04))),
         world_(hand_, object_),

@@ -1,23 +1,22 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/local_paths.h"
 
-#include <numbers>
-
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
 #include "core/problem.h"
 #include "core/se3.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 
 class SphereLocalPathTest : public ::testing::Test {
  protected:
   SphereLocalPathTest()
-      : problem_(LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml")),
+      : problem_(test::SeedProblem("sphere_reorientation")),
         checker_(problem_.hand, problem_.object),
         paths_(problem_.object),
         planner_(&checker_, &paths_),
@@ -127,7 +126,7 @@ TEST(TransferThroughThePalmTest, FingerDrivenIntoThePalmIsRejectedWithThatReason
   // above the palm can push a link into it. Mount the east finger beside the palm instead
   // (base at x = 8 cm, 2 cm below the palm top, next to its edge at x = 7 cm): flexing it
   // inwards by more than about 10 degrees swings its proximal link into the palm's edge.
-  Problem problem = LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml");
+  Problem problem = test::SeedProblem("sphere_reorientation");
   std::vector<FingerModel> fingers = problem.hand.fingers();
   const int east = problem.hand.FindFinger("east");
   fingers[east].X_HB.translation() = Eigen::Vector3d(0.08, 0, -0.02);

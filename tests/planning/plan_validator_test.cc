@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <numbers>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,20 +14,14 @@
 #include "planning/collision.h"
 #include "planning/local_paths.h"
 #include "planning/plan.h"
+#include "tests/planning/plan_test_utils.h"
 #include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-std::vector<PlanWaypoint> Waypoints(const std::vector<ManipulationConfiguration>& configs) {
-  std::vector<PlanWaypoint> waypoints;
-  for (const ManipulationConfiguration& c : configs) waypoints.push_back({c.X_WO, c.q});
-  return waypoints;
-}
+using test::kDeg;
 
 // A physical plan on the sphere problem made by the planner's local planners: a transfer,
 // a regrasp of east (40 degrees around the ball, as in local_paths_test), and a transfer,
@@ -55,10 +48,7 @@ SpherePlan MakeSpherePlan() {
   X_1.linear() = Eigen::AngleAxisd(3 * kDeg, Eigen::Vector3d::UnitY()) * X_1.linear();
   const LocalPathResult t1 = planner.CheckTransfer(start, X_1);
   DEXPLAN_DEMAND(t1.valid);
-  PlanStep step1;
-  step1.type = PlanStep::Type::kTransfer;
-  step1.contacts = start.contacts;
-  step1.waypoints = Waypoints(t1.configurations);
+  const PlanStep step1 = test::TransferStep(t1.configurations);
 
   // 2. Regrasp east.
   const ManipulationConfiguration& before = t1.configurations.back();
@@ -68,18 +58,7 @@ SpherePlan MakeSpherePlan() {
   DEXPLAN_DEMAND(target.has_value());
   const RegraspResult r = planner.PlanRegrasp(before, east, *target, 11);
   DEXPLAN_DEMAND(r.valid);
-  PlanStep step2;
-  step2.type = PlanStep::Type::kRegrasp;
-  step2.finger = east;
-  step2.from = *before.contacts[east];
-  step2.to = *target;
-  step2.contacts = before.contacts;
-  step2.contacts[east].reset();
-  for (const FingerJointVector& q : r.joint_path) {
-    PlanWaypoint w{before.X_WO, before.q};
-    w.q[east] = q;
-    step2.waypoints.push_back(w);
-  }
+  const PlanStep step2 = test::RegraspStep(before, east, *target, r.joint_path);
 
   // 3. Transfer: down 2 mm, -4 degrees about x.
   ManipulationConfiguration after = r.end;
@@ -89,10 +68,7 @@ SpherePlan MakeSpherePlan() {
   X_3.linear() = Eigen::AngleAxisd(-4 * kDeg, Eigen::Vector3d::UnitX()) * X_3.linear();
   const LocalPathResult t3 = planner.CheckTransfer(after, X_3);
   DEXPLAN_DEMAND(t3.valid);
-  PlanStep step3;
-  step3.type = PlanStep::Type::kTransfer;
-  step3.contacts = after.contacts;
-  step3.waypoints = Waypoints(t3.configurations);
+  PlanStep step3 = test::TransferStep(t3.configurations);
   // CheckTransfer re-solves the IK of its first configuration: start exactly where the
   // regrasp ended.
   step3.waypoints.front() = step2.waypoints.back();

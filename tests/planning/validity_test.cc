@@ -8,18 +8,17 @@
 #include "core/errors.h"
 #include "core/problem.h"
 #include "core/se3.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
 
-Problem Load(const std::string& name) {
-  return LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml");
-}
+using test::SeedProblem;
 
 TEST(ValidityTest, SeedTaskStartsAndGoalsAreValid) {
   for (const char* name : {"sphere_reorientation", "box_reorientation", "pencil_inverting"}) {
     SCOPED_TRACE(name);
-    const Problem problem = Load(name);
+    const Problem problem = SeedProblem(name);
     ValidityChecker checker(problem.hand, problem.object);
     for (bool goal : {false, true}) {
       ManipulationConfiguration config =
@@ -44,7 +43,7 @@ TEST(ValidityTest, SeedTaskStartsAndGoalsAreValid) {
 class SphereValidityTest : public ::testing::Test {
  protected:
   SphereValidityTest()
-      : problem_(Load("sphere_reorientation")),
+      : problem_(SeedProblem("sphere_reorientation")),
         checker_(problem_.hand, problem_.object),
         start_(MakeConfiguration(problem_.hand, problem_.X_WO_start, problem_.start_grasp)) {}
   Problem problem_;
@@ -103,7 +102,7 @@ TEST(ValidityApproachTest, ContactOnTheFarSideOfThePencilFailsTheApproachCheck) 
   // The north finger presses the pencil's north-west flat. Give it the east finger's spot on
   // the opposite (south-east) flat instead, 12 mm away: reachable, but only through the
   // pencil, which the collision check (blind to the fingertip stretch) would not see.
-  const Problem problem = Load("pencil_inverting");
+  const Problem problem = SeedProblem("pencil_inverting");
   ValidityChecker checker(problem.hand, problem.object);
   ManipulationConfiguration config =
       MakeConfiguration(problem.hand, problem.X_WO_start, problem.start_grasp);

@@ -25,14 +25,11 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-const std::string kSphere = std::string(DEXPLAN_SOURCE_DIR) +
-                            "/configs/problems/sphere_reorientation.yaml";
-
 // The sphere task planned once with seed 1 (about 0.1 s), shared by the tests.
 class PlanViewerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    problem_ = new Problem(LoadProblem(kSphere));
+    problem_ = new Problem(test::SeedProblem("sphere_reorientation"));
     Termination termination;
     termination.time_limit = test::Scaled(60.0);
     const PlanResult result = DmpPlanner(*problem_, DmpPlannerOptions{}, 1).Solve(termination);

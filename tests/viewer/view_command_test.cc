@@ -21,8 +21,7 @@ using ::testing::HasSubstr;
 using test::CliResult;
 using test::RunCli;
 
-const std::string kSphere =
-    std::string(DEXPLAN_SOURCE_DIR) + "/configs/problems/sphere_reorientation.yaml";
+const std::string kSphere = dexplan::test::SeedProblemFile("sphere_reorientation");
 
 std::filesystem::path TempDir() {
   const auto dir = std::filesystem::temp_directory_path() / "dexplan_view_command_test";
@@ -57,7 +56,7 @@ TEST(ViewCommandTest, MissingOptionsAndBadMaxFramesAreBadInput) {
 }
 
 TEST(ViewCommandTest, WritesThePageOfAPlan) {
-  const Problem problem = LoadProblem(kSphere);
+  const Problem problem = dexplan::test::SeedProblem("sphere_reorientation");
   Termination termination;
   termination.time_limit = dexplan::test::Scaled(60.0);
   const PlanResult result = DmpPlanner(problem, DmpPlannerOptions{}, 1).Solve(termination);
