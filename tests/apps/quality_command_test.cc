@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -133,11 +134,16 @@ TEST(QualityCommandTest, BadInputExitsTwoNamingTheField) {
     EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.name;
     EXPECT_EQ(r.out, "") << c.name;
   }
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"quality"}, {"quality", "--csv", "x.csv"}, {"quality", "--object", "o.yaml"},
-           {"quality", "--contacts", "/nonexistent/c.yaml"}}) {
+  // Usage errors, each with the message that names it (not some other error on the way).
+  const std::vector<std::pair<std::vector<std::string>, std::string>> usage = {
+      {{"quality"}, "expected --contacts FILE"},
+      {{"quality", "--csv", "x.csv"}, "--csv needs --out OUT.csv"},
+      {{"quality", "--object", "o.yaml"}, "expected --contacts FILE"},
+      {{"quality", "--contacts", "/nonexistent/c.yaml"}, "/nonexistent/c.yaml"}};
+  for (const auto& [args, expected] : usage) {
     const CliResult r = RunCli(args);
     EXPECT_EQ(r.code, kExitBadInput) << ::testing::PrintToString(args);
+    EXPECT_THAT(r.err, HasSubstr(expected)) << ::testing::PrintToString(args);
   }
 }
 

@@ -159,6 +159,7 @@ TEST_F(ValidateCommandTest, BadInputExitsTwo) {
   EXPECT_THAT(r.err, HasSubstr("nothing.json: cannot read"));
   r = RunCli({"validate", plan_file_, "--problem", TempFile("nothing.yaml")});
   EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("nothing.yaml"));
   r = RunCli({"validate", plan_file_});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("--problem"));

@@ -80,7 +80,8 @@ TEST_F(BenchCommandTest, ResumeIntoARunsCsvWithoutTheValidColumnKeepsItsRows) {
   const auto records = ReadRunsCsv(out / "runs.csv");
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].valid, "");  // the old row: never re-checked
-  EXPECT_EQ(records[1].valid, records[1].solved() ? "true" : "") << records[1].message;
+  ASSERT_TRUE(records[1].solved()) << records[1].message;
+  EXPECT_EQ(records[1].valid, "true") << records[1].message;
 }
 
 TEST_F(BenchCommandTest, BadArgumentsAndFilesExitTwo) {

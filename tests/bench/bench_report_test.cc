@@ -164,8 +164,11 @@ TEST(BenchReportTest, WritesTheReportFiles) {
   EXPECT_TRUE(fs::exists(dir / "ompl" / "sphere.classic.log"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.dat"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.gp"));
+  // The plot is drawn, or a warning says why not (gnuplot missing or failing).
   if (warnings.empty()) {
     EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.svg"));
+  } else {
+    EXPECT_THAT(warnings.front(), HasSubstr("gnuplot"));
   }
   fs::remove_all(dir);
 }

@@ -60,7 +60,9 @@ TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
     EXPECT_EQ(r.seed, DeriveSeed(11, r.run));
     EXPECT_EQ(r.experiment, "sphere.dmp");
     EXPECT_EQ(r.planner, "dmp");
-    EXPECT_NE(r.status, "crash") << r.message;
+    // The sphere solves far within its limit; a solved run is what makes the check of
+    // `valid` below a check.
+    EXPECT_EQ(r.status, "solved") << r.message;
     EXPECT_TRUE(r.has_stats);
     EXPECT_GE(r.nodes, 2);
     EXPECT_GT(r.max_rss_mb, 0.0);
@@ -80,6 +82,7 @@ TEST_F(BenchRunnerTest, SameSeedGivesTheSameRunInAnotherProcess) {
   RunBatch(tasks, options);
   RunBatch(tasks, options);
   ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].status, "solved") << records[0].message;
   EXPECT_EQ(records[0].status, records[1].status);
   EXPECT_EQ(records[0].nodes, records[1].nodes);
   EXPECT_EQ(records[0].edges, records[1].edges);

@@ -169,7 +169,9 @@ TEST(ForceClosureTest, MoreEdgesNeverLoseForceClosureOnTheTextbookCases) {
   for (const auto& contacts : {ThreeOnEquator(), Tetrahedron()}) {
     const ForceClosureResult r8 = RunTest(contacts, PointModel(0.5, 8));
     const ForceClosureResult r16 = RunTest(contacts, PointModel(0.5, 16));
-    EXPECT_TRUE(r16.force_closure || !r8.force_closure);
+    // Both are force closure with 8 edges, so the implication is tested, not vacuous.
+    ASSERT_TRUE(r8.force_closure) << contacts.size() << " contacts";
+    EXPECT_TRUE(r16.force_closure) << contacts.size() << " contacts";
     EXPECT_EQ(r16.num_wrenches, 16 * static_cast<int>(contacts.size()));
   }
 }

@@ -155,10 +155,13 @@ double BellmanFord(const ManipulationGraph& g, int start, int goal) {
 
 TEST(ManipulationGraphTest, AStarFindsCheapestPaths) {
   RandomGenerator rng(4);
+  int connected = 0, disconnected = 0;
   for (int trial = 0; trial < 20; ++trial) {
     ManipulationGraph graph;
     for (int i = 0; i < 60; ++i) graph.AddNode(RandomNode(&rng));
-    for (int e = 0; e < 120; ++e) {
+    // Dense graphs (start and goal connected) and sparse ones (often not).
+    const int num_edges = trial % 2 == 0 ? 120 : 40;
+    for (int e = 0; e < num_edges; ++e) {
       const int a = static_cast<int>(rng.UniformIndex(60));
       const int b = static_cast<int>(rng.UniformIndex(60));
       // Costs at least the pose distance (the heuristic stays admissible), sometimes more.
@@ -172,6 +175,7 @@ TEST(ManipulationGraphTest, AStarFindsCheapestPaths) {
     if (std::isinf(expected)) {
       EXPECT_FALSE(path.has_value());
       EXPECT_FALSE(graph.SameComponent(start, goal));
+      ++disconnected;
       continue;
     }
     ASSERT_TRUE(path.has_value());
@@ -185,7 +189,13 @@ TEST(ManipulationGraphTest, AStarFindsCheapestPaths) {
     }
     EXPECT_EQ(at, goal);
     EXPECT_NEAR(cost, expected, 1e-12);
+    ++connected;
   }
+  // Both branches ran: the costs were compared on real paths, and A* saw unreachable goals.
+  EXPECT_GT(connected, 0);
+  EXPECT_GT(disconnected, 0);
+  RecordProperty("connected", connected);
+  RecordProperty("disconnected", disconnected);
 }
 
 TEST(ManipulationGraphTest, PathToItselfIsEmptyAndMoveKeepsTheIndex) {

@@ -48,7 +48,11 @@ TEST(ViewCommandTest, MalformedPlanIsBadInputNamingTheFile) {
 }
 
 TEST(ViewCommandTest, MissingOptionsAndBadMaxFramesAreBadInput) {
-  EXPECT_EQ(RunCli({"view", "plan.json", "--problem", kSphere}).code, kExitBadInput);
+  // No -o: the usage error, not the missing plan.json.
+  const CliResult no_out = RunCli({"view", "plan.json", "--problem", kSphere});
+  EXPECT_EQ(no_out.code, kExitBadInput);
+  EXPECT_THAT(no_out.err, HasSubstr("--out"));
+  EXPECT_THAT(no_out.err, ::testing::Not(HasSubstr("plan.json")));
   const CliResult r = RunCli({"view", "plan.json", "--problem", kSphere, "-o", "z.html",
                               "--max-frames", "1"});
   EXPECT_EQ(r.code, kExitBadInput);
