@@ -12,6 +12,7 @@
 #include "apps/cli.h"
 #include "bench/run_record.h"
 #include "tests/apps/cli_test_utils.h"
+#include "tests/test_utils.h"
 
 namespace dexplan::cli {
 namespace {
@@ -22,7 +23,7 @@ using test::CliResult;
 using test::RunCli;
 
 const std::string kTiny = DEXPLAN_SOURCE_DIR "/tests/bench/data/tiny_sphere.yaml";
-const std::string kSphere = DEXPLAN_SOURCE_DIR "/configs/problems/sphere_reorientation.yaml";
+const std::string kSphere = dexplan::test::SeedProblemFile("sphere_reorientation");
 
 class BenchCommandTest : public ::testing::Test {
  protected:
@@ -79,7 +80,8 @@ TEST_F(BenchCommandTest, ResumeIntoARunsCsvWithoutTheValidColumnKeepsItsRows) {
   const auto records = ReadRunsCsv(out / "runs.csv");
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].valid, "");  // the old row: never re-checked
-  EXPECT_EQ(records[1].valid, records[1].solved() ? "true" : "") << records[1].message;
+  ASSERT_TRUE(records[1].solved()) << records[1].message;
+  EXPECT_EQ(records[1].valid, "true") << records[1].message;
 }
 
 TEST_F(BenchCommandTest, BadArgumentsAndFilesExitTwo) {

@@ -21,8 +21,7 @@ using ::testing::HasSubstr;
 using test::CliResult;
 using test::RunCli;
 
-const std::string kSphere =
-    std::string(DEXPLAN_SOURCE_DIR) + "/configs/problems/sphere_reorientation.yaml";
+const std::string kSphere = dexplan::test::SeedProblemFile("sphere_reorientation");
 
 std::filesystem::path TempDir() {
   const auto dir = std::filesystem::temp_directory_path() / "dexplan_view_command_test";
@@ -49,7 +48,11 @@ TEST(ViewCommandTest, MalformedPlanIsBadInputNamingTheFile) {
 }
 
 TEST(ViewCommandTest, MissingOptionsAndBadMaxFramesAreBadInput) {
-  EXPECT_EQ(RunCli({"view", "plan.json", "--problem", kSphere}).code, kExitBadInput);
+  // No -o: the usage error, not the missing plan.json.
+  const CliResult no_out = RunCli({"view", "plan.json", "--problem", kSphere});
+  EXPECT_EQ(no_out.code, kExitBadInput);
+  EXPECT_THAT(no_out.err, HasSubstr("--out"));
+  EXPECT_THAT(no_out.err, ::testing::Not(HasSubstr("plan.json")));
   const CliResult r = RunCli({"view", "plan.json", "--problem", kSphere, "-o", "z.html",
                               "--max-frames", "1"});
   EXPECT_EQ(r.code, kExitBadInput);
@@ -57,7 +60,7 @@ TEST(ViewCommandTest, MissingOptionsAndBadMaxFramesAreBadInput) {
 }
 
 TEST(ViewCommandTest, WritesThePageOfAPlan) {
-  const Problem problem = LoadProblem(kSphere);
+  const Problem problem = dexplan::test::SeedProblem("sphere_reorientation");
   Termination termination;
   termination.time_limit = dexplan::test::Scaled(60.0);
   const PlanResult result = DmpPlanner(problem, DmpPlannerOptions{}, 1).Solve(termination);
