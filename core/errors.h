@@ -31,12 +31,3 @@ namespace internal {
       ::dexplan::internal::DemandFailed(#condition, __FILE__, __LINE__);  \
     }                                                                     \
   } while (false)
-
-/// Debug-only internal invariant (compiled out when NDEBUG is defined).
-#ifdef NDEBUG
-#define DEXPLAN_ASSERT(condition) \
-  do {                            \
-  } while (false)
-#else
-#define DEXPLAN_ASSERT(condition) DEXPLAN_DEMAND(condition)
-#endif

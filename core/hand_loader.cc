@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "core/hand_loader.h"
+
 #include <cmath>
 #include <exception>
 #include <fstream>
@@ -15,7 +17,6 @@
 
 #include "core/config_node.h"
 #include "core/errors.h"
-#include "core/hand_model.h"
 #include "core/se3.h"
 
 namespace dexplan {

@@ -179,13 +179,4 @@ void FingertipJacobian(const FingerData& data, FingerJacobian* J_WT) {
   }
 }
 
-void CapsuleSegmentInWorld(const FingerData& data, const Capsule& capsule, Eigen::Vector3d* p_Wa,
-                           Eigen::Vector3d* p_Wb) {
-  DEXPLAN_DEMAND(p_Wa != nullptr && p_Wb != nullptr);
-  DEXPLAN_DEMAND(capsule.link >= 0 && capsule.link < data.num_joints);
-  const Eigen::Isometry3d& X_WL = data.X_WL[capsule.link];
-  *p_Wa = X_WL * capsule.p_La;
-  *p_Wb = X_WL * capsule.p_Lb;
-}
-
 }  // namespace dexplan

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <array>
-#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,8 +9,6 @@
 #include <Eigen/Geometry>
 
 namespace dexplan {
-
-class ConfigNode;
 
 /// Largest number of joints one finger may have; fixes the size of allocation-free buffers.
 inline constexpr int kMaxFingerJoints = 8;
@@ -133,33 +130,5 @@ Eigen::Vector3d FingertipPosition(const HandModel& model, int finger,
 /// computed in `data`: column k = axis_W[k] x (p_WT - p_WJ[k]). Allocation-free.
 void FingertipJacobian(const FingerData& data, FingerJacobian* J_WT);
 
-/// World endpoints of a capsule of a finger from computed kinematics.
-void CapsuleSegmentInWorld(const FingerData& data, const Capsule& capsule,
-                           Eigen::Vector3d* p_Wa, Eigen::Vector3d* p_Wb);
-
-/// Loads a hand from a YAML file: either the native format (docs/hand-format.md), or a URDF
-/// reference (`urdf:` key) with a YAML list naming each finger's tip link and tip offset.
-/// Throws InputError naming file, line and key on bad input.
-HandModel LoadHandFile(const std::filesystem::path& file);
-
-/// Loads a hand from a YAML node (native or URDF-reference format, as LoadHandFile()).
-HandModel LoadHand(const ConfigNode& node);
-
-/// Loads a hand from a URDF file. `fingers` gives, per finger, its name, the URDF link that
-/// carries the fingertip and the tip offset in that link's frame; the chain of each finger
-/// runs from `root_link` (empty: the URDF root) to its tip link. Revolute joints become
-/// finger joints; fixed joints fold into the finger base (before the first revolute joint),
-/// into the next joint origin (between two), or into the tip point and capsules (after the
-/// last); cylinders and spheres
-/// become capsules; the root link's box collision (if any) becomes the palm.
-struct UrdfFingerSpec {
-  std::string name;
-  std::string tip_link;
-  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();
-  double tip_length = 0.0;
-};
-HandModel LoadHandFromUrdf(const std::filesystem::path& urdf_file, const std::string& root_link,
-                           const std::vector<UrdfFingerSpec>& fingers,
-                           const Eigen::Isometry3d& X_WH = Eigen::Isometry3d::Identity());
 
 }  // namespace dexplan

@@ -8,6 +8,7 @@
 
 #include "core/config_node.h"
 #include "core/errors.h"
+#include "core/hand_loader.h"
 
 namespace dexplan {
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "fuzz/fuzz_util.h"
 

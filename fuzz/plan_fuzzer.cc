@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "fuzz/fuzz_util.h"
 #include "planning/plan.h"

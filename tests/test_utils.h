@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
+#include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "core/object_model.h"
 #include "core/problem.h"

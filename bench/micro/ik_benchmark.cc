@@ -19,6 +19,7 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
+#include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "core/problem.h"
 #include "core/random.h"

@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "core/object_model.h"
 #include "core/random.h"

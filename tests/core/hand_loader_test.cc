@@ -10,6 +10,7 @@
 
 #include "core/config_node.h"
 #include "core/errors.h"
+#include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "core/random.h"
 #include "tests/test_utils.h"
@@ -342,11 +343,10 @@ TEST(UrdfHandTest, SameHandInNativeYamlGivesTheSameKinematics) {
         const Capsule& other = native.finger(i).capsules[c];
         EXPECT_EQ(capsules[c].link, other.link);
         EXPECT_EQ(capsules[c].radius, other.radius);
-        Eigen::Vector3d a1, b1, a2, b2;
-        CapsuleSegmentInWorld(data_urdf, capsules[c], &a1, &b1);
-        CapsuleSegmentInWorld(data_native, other, &a2, &b2);
-        EXPECT_LT((a1 - a2).norm(), 1e-12);
-        EXPECT_LT((b1 - b2).norm(), 1e-12);
+        const Eigen::Isometry3d& X_WL_urdf = data_urdf.X_WL[capsules[c].link];
+        const Eigen::Isometry3d& X_WL_native = data_native.X_WL[other.link];
+        EXPECT_LT((X_WL_urdf * capsules[c].p_La - X_WL_native * other.p_La).norm(), 1e-12);
+        EXPECT_LT((X_WL_urdf * capsules[c].p_Lb - X_WL_native * other.p_Lb).norm(), 1e-12);
       }
     }
   }

@@ -125,15 +125,18 @@ TEST(FingerKinematicsTest, CapsulesFollowTheLinkFrames) {
     ASSERT_EQ(finger.capsules.size(), 3u);
     for (int trial = 0; trial < 20; ++trial) {
       UpdateFingerKinematics(hand, i, RandomInLimits(hand, i, &rng), &data);
-      Eigen::Vector3d p_Wa, p_Wb;
       // Knuckle from joint 0 to joint 1, proximal link from joint 1 to joint 2.
       for (int c = 0; c < 2; ++c) {
-        CapsuleSegmentInWorld(data, finger.capsules[c], &p_Wa, &p_Wb);
+        const Capsule& capsule = finger.capsules[c];
+        const Eigen::Vector3d p_Wa = data.X_WL[capsule.link] * capsule.p_La;
+        const Eigen::Vector3d p_Wb = data.X_WL[capsule.link] * capsule.p_Lb;
         EXPECT_LT((p_Wa - data.p_WJ[c]).norm(), 1e-12);
         EXPECT_LT((p_Wb - data.p_WJ[c + 1]).norm(), 1e-12);
       }
       // Distal capsule: from joint 2 to 32 mm along the 40 mm link towards the tip.
-      CapsuleSegmentInWorld(data, finger.capsules[2], &p_Wa, &p_Wb);
+      const Capsule& distal = finger.capsules[2];
+      const Eigen::Vector3d p_Wa = data.X_WL[distal.link] * distal.p_La;
+      const Eigen::Vector3d p_Wb = data.X_WL[distal.link] * distal.p_Lb;
       EXPECT_LT((p_Wa - data.p_WJ[2]).norm(), 1e-12);
       const Eigen::Vector3d expected_b = data.p_WJ[2] + (0.032 / 0.04) * (data.p_WT - data.p_WJ[2]);
       EXPECT_LT((p_Wb - expected_b).norm(), 1e-12);

@@ -152,9 +152,10 @@ TEST_F(CollisionTest, LinkLinkDistanceMatchesAnIndependentComputation) {
     if (d.distance < 1e-3) continue;  // signed distance of penetrating pairs is an estimate
     const Capsule& ca = hand().finger(d.a.finger).capsules[d.a.capsule];
     const Capsule& cb = hand().finger(d.b.finger).capsules[d.b.capsule];
-    Eigen::Vector3d a0, a1, b0, b1;
-    CapsuleSegmentInWorld(data_.fingers[d.a.finger], ca, &a0, &a1);
-    CapsuleSegmentInWorld(data_.fingers[d.b.finger], cb, &b0, &b1);
+    const Eigen::Isometry3d& X_WA = data_.fingers[d.a.finger].X_WL[ca.link];
+    const Eigen::Isometry3d& X_WB = data_.fingers[d.b.finger].X_WL[cb.link];
+    const Eigen::Vector3d a0 = X_WA * ca.p_La, a1 = X_WA * ca.p_Lb;
+    const Eigen::Vector3d b0 = X_WB * cb.p_La, b1 = X_WB * cb.p_Lb;
     // Both capsules carry the world's safety margin.
     const double expected = SampledSegmentDistance(a0, a1, b0, b1) - ca.radius - cb.radius -
                             2.0 * CollisionWorld::kDefaultLinkMargin;

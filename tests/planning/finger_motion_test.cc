@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
+#include "core/hand_loader.h"
 #include "core/object_model.h"
 #include "core/se3.h"
 
