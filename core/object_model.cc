@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/ray_triangle.h"
 
 namespace dexplan {
 namespace {
@@ -328,27 +329,17 @@ std::optional<SurfacePoint> ObjectModel::RadialRayCast(const Eigen::Vector3d& u_
   for (int f = 0; f < num_triangles(); ++f) {
     if (normals_[f].dot(u) <= 0.0) continue;
     const Eigen::Vector3i& tri = mesh_.triangles[f];
-    const Eigen::Vector3d& a = mesh_.vertices[tri[0]];
-    const Eigen::Vector3d e1 = mesh_.vertices[tri[1]] - a;
-    const Eigen::Vector3d e2 = mesh_.vertices[tri[2]] - a;
-    const Eigen::Vector3d pvec = u.cross(e2);
-    const double det = e1.dot(pvec);
-    if (std::abs(det) <= 1e-14 * e1.norm() * e2.norm()) continue;
-    const double inv_det = 1.0 / det;
-    const Eigen::Vector3d tvec = origin - a;
-    const double b1 = tvec.dot(pvec) * inv_det;
-    if (b1 < -kRayBarycentricTolerance || b1 > 1.0 + kRayBarycentricTolerance) continue;
-    const Eigen::Vector3d qvec = tvec.cross(e1);
-    const double b2 = u.dot(qvec) * inv_det;
-    if (b2 < -kRayBarycentricTolerance || b1 + b2 > 1.0 + kRayBarycentricTolerance) continue;
-    const double t = e2.dot(qvec) * inv_det;
+    const std::optional<LineTriangleCrossing> crossing =
+        IntersectLineTriangle(origin, u, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]],
+                              mesh_.vertices[tri[2]], kRayBarycentricTolerance);
+    if (!crossing.has_value()) continue;
+    const double t = crossing->t;
     if (!(t > t_min)) continue;
     if (t > best_tolerant_t) {
       best_tolerant_t = t;
       best_tolerant_face = f;
     }
-    const bool strict = b1 >= 0.0 && b2 >= 0.0 && b1 + b2 <= 1.0;
-    if (strict && t > best_strict_t) {
+    if (crossing->strictly_inside() && t > best_strict_t) {
       best_strict_t = t;
       best_strict_face = f;
     }

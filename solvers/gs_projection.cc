@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/ray_triangle.h"
 
 namespace dexplan {
 namespace {
@@ -250,22 +251,11 @@ bool GsProjectionNlp::EvaluateChart(const ContactChart& chart, const Eigen::Vect
   int best_face = -1;
   for (int f = 0; f < object_->num_triangles(); ++f) {
     const Eigen::Vector3i& tri = mesh.triangles[f];
-    const Eigen::Vector3d& v0 = mesh.vertices[tri[0]];
-    const Eigen::Vector3d e1 = mesh.vertices[tri[1]] - v0;
-    const Eigen::Vector3d e2 = mesh.vertices[tri[2]] - v0;
-    const Eigen::Vector3d pvec = d.cross(e2);
-    const double det = e1.dot(pvec);
-    if (std::abs(det) < 1e-300) continue;
-    const double inv = 1.0 / det;
-    const Eigen::Vector3d tvec = L - v0;
-    const double bu = tvec.dot(pvec) * inv;
-    if (bu < -kBarycentricTolerance || bu > 1.0 + kBarycentricTolerance) continue;
-    const Eigen::Vector3d qvec = tvec.cross(e1);
-    const double bv = d.dot(qvec) * inv;
-    if (bv < -kBarycentricTolerance || bu + bv > 1.0 + kBarycentricTolerance) continue;
-    const double t = e2.dot(qvec) * inv;
-    if (std::abs(t) < std::abs(best_t)) {
-      best_t = t;
+    const std::optional<LineTriangleCrossing> crossing =
+        IntersectLineTriangle(L, d, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                              mesh.vertices[tri[2]], kBarycentricTolerance);
+    if (crossing.has_value() && std::abs(crossing->t) < std::abs(best_t)) {
+      best_t = crossing->t;
       best_face = f;
     }
   }

@@ -21,6 +21,7 @@ dexplan_add_tests(dexplan_core_tests
     core/object_model_test.cc
     core/problem_test.cc
     core/random_test.cc
+    core/ray_triangle_test.cc
     core/se3_test.cc
   DEPS dexplan::core fmt::fmt)
 
