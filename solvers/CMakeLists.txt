@@ -9,6 +9,7 @@ dexplan_add_library(solvers
     gs_projection.cc
     heat_geodesic.cc
     ipopt_finger_ik.cc
+    ipopt_nlp.cc
     solver_status.cc
     surface_path.cc
   PUBLIC_DEPS dexplan::core

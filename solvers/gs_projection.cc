@@ -4,16 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
-#include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
-#include <coin/IpTNLP.hpp>
 #include <fmt/format.h>
 
 #include "core/errors.h"
 #include "core/ray_triangle.h"
+#include "solvers/ipopt_nlp_internal.h"
 
 namespace dexplan {
 namespace {
@@ -196,10 +194,14 @@ Eigen::VectorXd GsProjectionNlp::SamplePoint(const std::vector<FingerJointVector
   return x;
 }
 
-void GsProjectionNlp::Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper) const {
+void GsProjectionNlp::Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper,
+                             Eigen::VectorXd* g_lower, Eigen::VectorXd* g_upper) const {
   constexpr double kInf = 1e20;  // Ipopt's default "no bound"
   x_lower->setConstant(num_variables_, -kInf);
   x_upper->setConstant(num_variables_, kInf);
+  g_lower->setZero(num_constraints_);
+  (*g_lower)[0] = 1.0;  // unit quaternion; the contact rows are equalities to 0
+  *g_upper = *g_lower;
   const double radius = chart_ == SurfaceChart::kRadial
                             ? options_.radial_chart_radius
                             : options_.tangent_chart_radius * object_->rho();
@@ -446,129 +448,6 @@ std::vector<std::pair<int, int>> GsProjectionNlp::HessianStructure() const {
   return entries;
 }
 
-namespace {
-
-using Ipopt::Index;
-using Ipopt::Number;
-
-class GsProjectionTnlp final : public Ipopt::TNLP {
- public:
-  GsProjectionTnlp(GsProjectionNlp* nlp, Eigen::VectorXd x0)
-      : nlp_(nlp),
-        x0_(std::move(x0)),
-        jacobian_structure_(nlp->JacobianStructure()),
-        hessian_structure_(nlp->HessianStructure()) {
-    nlp_->Bounds(&x_lower_, &x_upper_);
-    x_ = x0_;
-    x_work_.resize(nlp_->num_variables());
-    lambda_work_.resize(nlp_->num_constraints());
-  }
-
-  const Eigen::VectorXd& x() const { return x_; }
-  bool finalized() const { return finalized_; }
-
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
-    n = nlp_->num_variables();
-    m = nlp_->num_constraints();
-    nnz_jac_g = static_cast<Index>(jacobian_structure_.size());
-    nnz_h_lag = static_cast<Index>(hessian_structure_.size());
-    index_style = C_STYLE;
-    return true;
-  }
-
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
-                       Number* g_u) override {
-    for (Index k = 0; k < n; ++k) {
-      x_l[k] = x_lower_[k];
-      x_u[k] = x_upper_[k];
-    }
-    g_l[0] = g_u[0] = 1.0;  // unit quaternion
-    for (Index c = 1; c < m; ++c) g_l[c] = g_u[c] = 0.0;
-    return true;
-  }
-
-  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
-    for (Index k = 0; k < n; ++k) x[k] = x0_[k];
-    return true;
-  }
-
-  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
-    Load(n, x);
-    return nlp_->Objective(x_work_, &obj_value);
-  }
-
-  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    Load(n, x);
-    if (!nlp_->ObjectiveGradient(x_work_, &gradient_)) return false;
-    for (Index k = 0; k < n; ++k) grad_f[k] = gradient_[k];
-    return true;
-  }
-
-  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    Load(n, x);
-    if (!nlp_->Constraints(x_work_, &g_)) return false;
-    for (Index c = 0; c < m; ++c) g[c] = g_[c];
-    return true;
-  }
-
-  bool eval_jac_g(Index n, const Number* x, bool, Index, Index, Index* iRow, Index* jCol,
-                  Number* values) override {
-    if (values == nullptr) {
-      for (std::size_t e = 0; e < jacobian_structure_.size(); ++e) {
-        iRow[e] = jacobian_structure_[e].first;
-        jCol[e] = jacobian_structure_[e].second;
-      }
-      return true;
-    }
-    Load(n, x);
-    if (!nlp_->ConstraintJacobian(x_work_, &J_)) return false;
-    for (std::size_t e = 0; e < jacobian_structure_.size(); ++e) {
-      values[e] = J_(jacobian_structure_[e].first, jacobian_structure_[e].second);
-    }
-    return true;
-  }
-
-  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
-              bool, Index, Index* iRow, Index* jCol, Number* values) override {
-    if (values == nullptr) {
-      for (std::size_t e = 0; e < hessian_structure_.size(); ++e) {
-        iRow[e] = hessian_structure_[e].first;
-        jCol[e] = hessian_structure_[e].second;
-      }
-      return true;
-    }
-    Load(n, x);
-    for (Index c = 0; c < m; ++c) lambda_work_[c] = lambda[c];
-    if (!nlp_->LagrangianHessian(x_work_, obj_factor, lambda_work_, &H_)) return false;
-    for (std::size_t e = 0; e < hessian_structure_.size(); ++e) {
-      values[e] = H_(hessian_structure_[e].first, hessian_structure_[e].second);
-    }
-    return true;
-  }
-
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-    finalized_ = true;
-  }
-
- private:
-  void Load(Index n, const Number* x) {
-    for (Index k = 0; k < n; ++k) x_work_[k] = x[k];
-  }
-
-  GsProjectionNlp* nlp_;
-  Eigen::VectorXd x0_, x_, x_lower_, x_upper_, x_work_, lambda_work_, gradient_, g_;
-  Eigen::MatrixXd J_, H_;
-  std::vector<std::pair<int, int>> jacobian_structure_, hessian_structure_;
-  bool finalized_ = false;
-};
-
-}  // namespace
-
 struct GsProjector::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
@@ -585,18 +464,9 @@ GsProjector::GsProjector(const HandModel& hand, const ObjectModel& object,
   for (int i = 0; i < hand.num_fingers(); ++i) {
     ik_.push_back(std::make_unique<FastFingerIk>(hand, i, ik_options));
   }
-  impl_->app = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *impl_->app->Options();
-  o.SetIntegerValue("print_level", 0);
-  o.SetStringValue("sb", "yes");
-  o.SetIntegerValue("max_iter", options_.max_iterations);
-  o.SetNumericValue("tol", 1e-8);
-  o.SetNumericValue("constr_viol_tol", 0.1 * options_.tolerance);
-  o.SetNumericValue("acceptable_tol", 1e-6);
-  o.SetNumericValue("acceptable_constr_viol_tol", 0.1 * options_.tolerance);
-  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
-    throw std::runtime_error("GsProjector: Ipopt failed to initialise");
-  }
+  impl_->app = internal::MakeIpoptApplication(
+      internal::ResidualSolveOptions(options_.max_iterations, 1e-8, 1e-6, options_.tolerance),
+      "GsProjector");
 }
 
 GsProjector::~GsProjector() = default;
@@ -628,15 +498,16 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
     result.residual = sample_residual;
     return result;
   }
-  Ipopt::SmartPtr<GsProjectionTnlp> tnlp = new GsProjectionTnlp(&nlp, nlp.SamplePoint(q0));
-  const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(tnlp);
+  Ipopt::SmartPtr<internal::IpoptBridge> bridge = new internal::IpoptBridge(&nlp);
+  bridge->set_starting_point(nlp.SamplePoint(q0));
+  const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(bridge);
 
   GsProjectionResult result;
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
   result.iterations = IsValid(stats) ? stats->IterationCount() : 0;
-  result.converged =
-      status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  const Eigen::VectorXd x = tnlp->finalized() ? tnlp->x() : nlp.SamplePoint(q0);
+  result.converged = internal::ToSolverStatus(status) == SolverStatus::kSuccess;
+  // The sample point if Ipopt stopped before returning one.
+  const Eigen::VectorXd x = bridge->x();
   result.X_WO = nlp.Pose(x);
   result.distance = nlp.DistanceToSample(x);
   result.residual = 0.0;
@@ -663,19 +534,8 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
   }
   if (!on_surface || !std::isfinite(result.residual)) {
     result.residual = std::numeric_limits<double>::infinity();
-    result.status = SolverStatus::kNumericalFailure;
-  } else if (result.residual <= options_.tolerance) {
-    result.status = SolverStatus::kSuccess;
-  } else if (status == Ipopt::Infeasible_Problem_Detected ||
-             status == Ipopt::Restoration_Failed) {
-    result.status = SolverStatus::kInfeasible;
-  } else if (status == Ipopt::Maximum_Iterations_Exceeded) {
-    result.status = SolverStatus::kMaxIterations;
-  } else if (result.converged) {
-    result.status = SolverStatus::kInfeasible;  // optimal to Ipopt's tolerance, not ours
-  } else {
-    result.status = SolverStatus::kNumericalFailure;
   }
+  result.status = internal::ResidualStatus(status, result.residual, options_.tolerance);
   return result;
 }
 

@@ -13,6 +13,7 @@
 #include "core/object_model.h"
 #include "core/problem.h"
 #include "solvers/finger_ik.h"
+#include "solvers/ipopt_nlp.h"
 #include "solvers/solver_status.h"
 
 namespace dexplan {
@@ -75,8 +76,10 @@ struct GsSample {
 /// Result of a projection.
 struct GsProjectionResult {
   /// kSuccess: every fingertip of I is within `tolerance` of its contact (joints within
-  /// limits, contacts on the surface by construction). kInfeasible: Ipopt found no feasible
-  /// point. kMaxIterations: the iteration limit was hit. kNumericalFailure: anything else.
+  /// limits, contacts on the surface by construction). kNumericalFailure: a contact's chart
+  /// misses the surface at Ipopt's point, or Ipopt broke down. Otherwise Ipopt's status
+  /// (internal::ResidualStatus): kInfeasible if it found no feasible point, stalled, or
+  /// converged to its own tolerance but not to ours; kMaxIterations at the iteration limit.
   SolverStatus status = SolverStatus::kNumericalFailure;
   /// True if Ipopt also reached its optimality tolerance (the result is a local minimum of
   /// the distance to the sample, not only feasible).
@@ -96,9 +99,10 @@ struct GsProjectionResult {
 /// q_j (the finger's joints)]. Constraints: |quat|² = 1, then per contact
 /// fk_j(q_j) − p_WO − R(quat) c_j(u_j) = 0 (3 rows; R(quat) is the homogeneous quadratic
 /// rotation form, equal to the rotation matrix at unit norm). Bounds: joint limits and the
-/// chart radius. GsProjector hands this to Ipopt; it is public for derivative tests. The
-/// hand and object must outlive it.
-class GsProjectionNlp {
+/// chart radius. GsProjector hands this to Ipopt through the DenseNlp bridge (sparse
+/// structure: JacobianStructure(), HessianStructure()); it is public for derivative tests.
+/// The hand and object must outlive it.
+class GsProjectionNlp final : public DenseNlp {
  public:
   /// Throws InputError if the sample is malformed (empty grasp, finger index out of range
   /// or repeated, contacts not sorted, non-finite pose, face index out of range) or if the
@@ -106,8 +110,8 @@ class GsProjectionNlp {
   GsProjectionNlp(const HandModel& hand, const ObjectModel& object, const GsSample& sample,
                   const GsProjectionOptions& options);
 
-  int num_variables() const { return num_variables_; }
-  int num_constraints() const { return num_constraints_; }
+  int num_variables() const override { return num_variables_; }
+  int num_constraints() const override { return num_constraints_; }
   int num_contacts() const { return static_cast<int>(contacts_.size()); }
   /// The chart actually used (kRadial or kTangentPlane).
   SurfaceChart chart() const { return chart_; }
@@ -116,21 +120,23 @@ class GsProjectionNlp {
 
   /// The sample as a point of x (u = 0) with the given joints per contact.
   Eigen::VectorXd SamplePoint(const std::vector<FingerJointVector>& q) const;
-  void Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper) const;
+  /// Joint limits and chart radii on x; g = (1, 0, ..., 0) exactly.
+  void Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper, Eigen::VectorXd* g_lower,
+              Eigen::VectorXd* g_upper) const override;
 
   /// Each returns false if a contact's chart has no surface point at x (a tangent-plane line
   /// that misses the mesh); Ipopt then shortens its step.
-  bool Objective(const Eigen::VectorXd& x, double* f);
-  bool ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd* gradient);
-  bool Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g);
+  bool Objective(const Eigen::VectorXd& x, double* f) override;
+  bool ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) override;
+  bool Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) override;
   /// Dense m x n constraint Jacobian.
-  bool ConstraintJacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J);
+  bool ConstraintJacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) override;
   /// Dense symmetric n x n Hessian of σ f + λᵀ g.
   bool LagrangianHessian(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& lambda,
-                         Eigen::MatrixXd* H);
+                         Eigen::MatrixXd* H) override;
   /// Structural nonzeros (row, col) of the Jacobian, and of the Hessian's lower triangle.
-  std::vector<std::pair<int, int>> JacobianStructure() const;
-  std::vector<std::pair<int, int>> HessianStructure() const;
+  std::vector<std::pair<int, int>> JacobianStructure() const override;
+  std::vector<std::pair<int, int>> HessianStructure() const override;
 
   /// The surface point of contact j at chart coordinates u (nullopt: the chart misses).
   std::optional<SurfacePoint> ContactPoint(int j, const Eigen::Vector2d& u) const;

@@ -46,7 +46,8 @@ class FingerIkNlp {
   FingerData data_;
 };
 
-/// The Ipopt backend of the finger IK (Ipopt 3.11, MUMPS): FingerIkNlp as an Ipopt TNLP
+/// The Ipopt backend of the finger IK (Ipopt 3.11, MUMPS): FingerIkNlp through the DenseNlp
+/// bridge (ipopt_nlp.h)
 /// with exact first and second derivatives, one IpoptApplication reused for every solve of
 /// this object, quiet (print_level 0, no banner). When `options.ipopt_warm_start` is set and
 /// the previous solve succeeded, the next solve starts from the given q_ref with the

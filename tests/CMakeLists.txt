@@ -32,9 +32,10 @@ dexplan_add_tests(dexplan_solvers_tests
     solvers/gs_projection_test.cc
     solvers/heat_geodesic_test.cc
     solvers/ipopt_finger_ik_test.cc
+    solvers/ipopt_nlp_test.cc
     solvers/solver_status_test.cc
     solvers/surface_path_test.cc
-  DEPS dexplan::solvers fmt::fmt)
+  DEPS dexplan::solvers PkgConfig::IPOPT fmt::fmt)
 
 dexplan_add_tests(dexplan_grasp_tests
   SOURCES
