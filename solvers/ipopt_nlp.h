@@ -55,15 +55,15 @@ class DenseNlp {
   /// the whole lower triangle, row by row.
   virtual std::vector<std::pair<int, int>> HessianStructure() const;
 
-  /// Called after each Ipopt iteration with its objective and primal and dual
-  /// infeasibilities; returning false stops the solve (Ipopt's User_Requested_Stop). The
-  /// default continues.
+  /// Called at each Ipopt iteration (0: the starting point) with its objective and primal
+  /// and dual infeasibilities; returning false stops the solve (Ipopt's
+  /// User_Requested_Stop). The default continues.
   virtual bool OnIteration(int iteration, double objective, double primal_infeasibility,
                            double dual_infeasibility);
 };
 
 /// Settings of an IpoptApplication, applied by internal::MakeIpoptApplication() in
-/// this order.
+/// this order. The defaults are Ipopt's.
 struct IpoptOptions {
   int max_iterations = 3000;                 ///< `max_iter`
   double tolerance = 1e-8;                   ///< `tol`
