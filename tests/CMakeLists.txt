@@ -21,6 +21,7 @@ dexplan_add_tests(dexplan_core_tests
     core/object_model_test.cc
     core/problem_test.cc
     core/random_test.cc
+    core/ray_triangle_test.cc
     core/se3_test.cc
   DEPS dexplan::core fmt::fmt)
 
@@ -31,9 +32,10 @@ dexplan_add_tests(dexplan_solvers_tests
     solvers/gs_projection_test.cc
     solvers/heat_geodesic_test.cc
     solvers/ipopt_finger_ik_test.cc
+    solvers/ipopt_nlp_test.cc
     solvers/solver_status_test.cc
     solvers/surface_path_test.cc
-  DEPS dexplan::solvers fmt::fmt)
+  DEPS dexplan::solvers PkgConfig::IPOPT fmt::fmt)
 
 dexplan_add_tests(dexplan_grasp_tests
   SOURCES
