@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 dexplan_add_library(core
   SOURCES
+    checks.cc
     config_node.cc
     errors.cc
     hand_loader.cc
@@ -8,6 +9,7 @@ dexplan_add_library(core
     mesh_generators.cc
     mesh_io.cc
     object_model.cc
+    option_table.cc
     problem.cc
     random.cc
     se3.cc

@@ -47,7 +47,7 @@ const char* KindName(const YAML::Node& node) {
   return "a scalar";
 }
 
-std::string JoinAllowed(std::initializer_list<std::string_view> keys) {
+std::string JoinAllowed(std::span<const std::string_view> keys) {
   std::string out;
   for (std::string_view key : keys) {
     if (!out.empty()) out += ", ";
@@ -183,6 +183,10 @@ std::vector<std::pair<std::string, ConfigNode>> ConfigNode::Entries() const {
 }
 
 void ConfigNode::ExpectKeys(std::initializer_list<std::string_view> allowed) const {
+  ExpectKeys(std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+void ConfigNode::ExpectKeys(std::span<const std::string_view> allowed) const {
   for (const auto& [key, value] : Entries()) {
     bool known = false;
     for (std::string_view a : allowed) known = known || a == key;
@@ -205,7 +209,8 @@ std::string ConfigNode::ExpectOneOf(std::initializer_list<std::string_view> keys
   }
   if (found.empty()) {
     throw InputError(
-        fmt::format("{}: expected one of the keys: {}", Where(), JoinAllowed(keys)));
+        fmt::format("{}: expected one of the keys: {}", Where(),
+                    JoinAllowed(std::span<const std::string_view>(keys.begin(), keys.size()))));
   }
   return found;
 }
@@ -219,6 +224,19 @@ double ConfigNode::AsDouble() const {
     Fail("a finite number");
   }
   if (!std::isfinite(value)) Fail("a finite number");
+  return value;
+}
+
+double ConfigNode::AsDoubleOrInfinity() const {
+  constexpr std::string_view kExpected = "a number (or .inf)";
+  if (!node_.IsScalar()) Fail(kExpected);
+  double value = 0.0;
+  try {
+    value = node_.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail(kExpected);
+  }
+  if (std::isnan(value)) Fail(kExpected);
   return value;
 }
 

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -62,11 +63,15 @@ class ConfigNode {
   /// Throws unless this is a map whose keys are all in `allowed`, without duplicates; the
   /// message names the unknown key and lists the allowed ones.
   void ExpectKeys(std::initializer_list<std::string_view> allowed) const;
+  void ExpectKeys(std::span<const std::string_view> allowed) const;
   /// Throws unless exactly one of `keys` is present; returns it.
   std::string ExpectOneOf(std::initializer_list<std::string_view> keys) const;
 
   /// Scalar readers of this node.
   double AsDouble() const;
+  /// As AsDouble(), but infinities are accepted too, written `.inf` or `-.inf` (YAML's
+  /// spelling; also `.Inf`, `.INF`, `+.inf`).
+  double AsDoubleOrInfinity() const;
   int AsInt() const;
   bool AsBool() const;
   std::string AsString() const;

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "grasp/contact_model.h"
 
-#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 
 namespace dexplan {
 
@@ -30,19 +33,25 @@ ContactType ParseContactType(std::string_view name, const std::string& where) {
       "{}: expected point_with_friction, soft_finger or frictionless, got '{}'", where, name));
 }
 
+const OptionTable<ContactModelOptions>& ContactModelOptionsTable() {
+  static const OptionTable<ContactModelOptions> table = [] {
+    std::vector<std::pair<std::string, ContactType>> types;
+    for (ContactType type : {ContactType::kPointWithFriction, ContactType::kSoftFinger,
+                             ContactType::kFrictionless}) {
+      types.emplace_back(ToString(type), type);
+    }
+    OptionTable<ContactModelOptions> t;
+    t.Choice("type", &ContactModelOptions::type, std::move(types))
+        .Number("mu", &ContactModelOptions::mu, NonNegative())
+        .Integer("cone_edges", &ContactModelOptions::cone_edges, AtLeast(3))
+        .Number("torsional_friction", &ContactModelOptions::torsional_friction, NonNegative());
+    return t;
+  }();
+  return table;
+}
+
 void ContactModelOptions::Validate(const std::string& where) const {
-  if (!std::isfinite(mu) || mu < 0.0) {
-    throw InputError(fmt::format("{}: mu: expected a finite number >= 0, got {}", where, mu));
-  }
-  if (cone_edges < 3) {
-    throw InputError(
-        fmt::format("{}: cone_edges: expected an integer >= 3, got {}", where, cone_edges));
-  }
-  if (!std::isfinite(torsional_friction) || torsional_friction < 0.0) {
-    throw InputError(fmt::format(
-        "{}: torsional_friction: expected a finite number >= 0, got {}", where,
-        torsional_friction));
-  }
+  ContactModelOptionsTable().Validate(*this, where);
 }
 
 }  // namespace dexplan

@@ -6,6 +6,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// How a fingertip contact transmits force to the object.
 enum class ContactType {
   kPointWithFriction,  ///< Coulomb friction cone, linearised with `cone_edges` edges
@@ -31,5 +34,8 @@ struct ContactModelOptions {
   /// Throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
+
+/// The fields of ContactModelOptions: YAML keys and accepted values (core/option_table.h).
+const OptionTable<ContactModelOptions>& ContactModelOptionsTable();
 
 }  // namespace dexplan

@@ -9,25 +9,26 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 
 namespace dexplan {
 namespace {
 
 constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
 
-void RequireUnitInterval(double value, const char* field, const std::string& where) {
-  if (!std::isfinite(value) || value <= 0.0 || value >= 1.0) {
-    throw InputError(
-        fmt::format("{}: {}: expected a finite number in (0, 1), got {}", where, field, value));
-  }
-}
-
 }  // namespace
 
+const OptionTable<ForceClosureOptions>& ForceClosureOptionsTable() {
+  static const OptionTable<ForceClosureOptions> table =
+      OptionTable<ForceClosureOptions>()
+          .Number("margin_tolerance", &ForceClosureOptions::margin_tolerance, OpenUnitInterval())
+          .Number("rank_tolerance", &ForceClosureOptions::rank_tolerance, OpenUnitInterval())
+          .Struct("lp", &ForceClosureOptions::lp, DenseLpOptionsTable());
+  return table;
+}
+
 void ForceClosureOptions::Validate(const std::string& where) const {
-  RequireUnitInterval(margin_tolerance, "margin_tolerance", where);
-  RequireUnitInterval(rank_tolerance, "rank_tolerance", where);
-  lp.Validate(where + ".lp");
+  ForceClosureOptionsTable().Validate(*this, where);
 }
 
 ForceClosureWorkspace::ForceClosureWorkspace(int max_wrenches, ForceClosureOptions options)

@@ -13,6 +13,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// Options of the force-closure test.
 struct ForceClosureOptions {
   /// The grasp is force closure only if d* > margin_tolerance (dimensionless, like λ; d* is at
@@ -30,6 +33,9 @@ struct ForceClosureOptions {
   /// Throws InputError naming `where` if a tolerance is not a finite number in (0, 1).
   void Validate(const std::string& where = "force_closure") const;
 };
+
+/// The fields of ForceClosureOptions: YAML keys and accepted ranges (core/option_table.h).
+const OptionTable<ForceClosureOptions>& ForceClosureOptionsTable();
 
 /// Verdict of the force-closure test of DESIGN.md §3.
 struct ForceClosureResult {

@@ -15,6 +15,7 @@
 #include <ompl/util/Console.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 #include "core/random.h"
 
 namespace dexplan {
@@ -65,14 +66,22 @@ bool FreeAt(const HandModel& hand, int finger, const Eigen::Ref<const Eigen::Vec
 
 }  // namespace
 
+const OptionTable<FingerMotionOptions>& FingerMotionOptionsTable() {
+  using O = FingerMotionOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Integer("max_iterations", &O::max_iterations,
+                   AtLeast(1, "a positive number of iterations"))
+          .Number("resolution", &O::resolution, Positive("a positive angle (rad)"))
+          .Choice("simplification", &O::simplification,
+                  {{"none", O::Simplification::kNone},
+                   {"shortcut", O::Simplification::kShortcut},
+                   {"full", O::Simplification::kFull}});
+  return table;
+}
+
 void FingerMotionOptions::Validate(const std::string& where) const {
-  if (max_iterations < 1) {
-    throw InputError(
-        fmt::format("{}: max_iterations: expected a positive number of iterations", where));
-  }
-  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
-    throw InputError(fmt::format("{}: resolution: expected a positive angle (rad)", where));
-  }
+  FingerMotionOptionsTable().Validate(*this, where);
 }
 
 bool FingerSegmentIsFree(const HandModel& hand, int finger, const FingerJointVector& q_a,

@@ -11,6 +11,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// Options of a free finger's joint-space motion (the middle part of a regrasp).
 struct FingerMotionOptions {
   /// Iteration cap of RRT-Connect, >= 1 (an iteration count, not a clock, so that plans do
@@ -38,6 +41,9 @@ struct FingerMotionOptions {
   /// Throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
+
+/// The fields of FingerMotionOptions: YAML keys and accepted values (core/option_table.h).
+const OptionTable<FingerMotionOptions>& FingerMotionOptionsTable();
 
 /// A joint path of one finger and what finding it cost.
 struct FingerMotionResult {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 #include "core/se3.h"
 
 namespace dexplan {
@@ -85,27 +86,34 @@ bool LocalPlanner::Identical(const ManipulationConfiguration& a,
   return true;
 }
 
+const OptionTable<PathResolution>& PathResolutionTable() {
+  using O = PathResolution;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Number("contact_step", &O::contact_step, Positive("a positive number"))
+          .Number("translation_step", &O::translation_step, Positive("a positive number"))
+          .Number("rotation_step", &O::rotation_step, Positive("a positive number"))
+          .Number("fingertip_step", &O::fingertip_step, Positive("a positive number"))
+          .Integer("max_steps", &O::max_steps, AtLeast(1));
+  return table;
+}
+
 void PathResolution::Validate(const std::string& where) const {
-  for (const auto& [name, value] :
-       {std::pair<const char*, double>{"contact_step", contact_step},
-        {"translation_step", translation_step},
-        {"rotation_step", rotation_step},
-        {"fingertip_step", fingertip_step}}) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      throw InputError(fmt::format("{}: {}: expected a positive number", where, name));
-    }
-  }
-  if (max_steps < 1) {
-    throw InputError(fmt::format("{}: max_steps: expected an integer >= 1", where));
-  }
+  PathResolutionTable().Validate(*this, where);
+}
+
+const OptionTable<LocalPlannerOptions>& LocalPlannerOptionsTable() {
+  using O = LocalPlannerOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Struct("resolution", &O::resolution, PathResolutionTable())
+          .Number("lift_height", &O::lift_height, Positive("a positive distance (m)"))
+          .Struct("finger_motion", &O::finger_motion, FingerMotionOptionsTable());
+  return table;
 }
 
 void LocalPlannerOptions::Validate(const std::string& where) const {
-  resolution.Validate(where + ".resolution");
-  if (!(lift_height > 0.0) || !std::isfinite(lift_height)) {
-    throw InputError(fmt::format("{}: lift_height: expected a positive distance (m)", where));
-  }
-  finger_motion.Validate(where + ".finger_motion");
+  LocalPlannerOptionsTable().Validate(*this, where);
 }
 
 LocalPlanner::LocalPlanner(ValidityChecker* checker, SurfacePathFactory* paths,

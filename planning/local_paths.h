@@ -15,6 +15,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// How densely a local path is checked: consecutive checked configurations differ by at
 /// most one of each step (the path is cut into the largest number of equal pieces that any
 /// of the four quantities asks for, capped by max_steps).
@@ -35,6 +38,9 @@ struct PathResolution {
   void Validate(const std::string& where) const;
 };
 
+/// The fields of PathResolution: YAML keys and accepted ranges (core/option_table.h).
+const OptionTable<PathResolution>& PathResolutionTable();
+
 /// Options of the local planners.
 struct LocalPlannerOptions {
   PathResolution resolution;
@@ -45,8 +51,12 @@ struct LocalPlannerOptions {
   /// Regrasp: the joint-space motion between lift-off and landing.
   FingerMotionOptions finger_motion;
 
+  /// Throws InputError naming the bad field under `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
+
+/// The fields of LocalPlannerOptions: YAML keys and accepted values (core/option_table.h).
+const OptionTable<LocalPlannerOptions>& LocalPlannerOptionsTable();
 
 /// Outcome of checking a GS_n linear path or a transfer path.
 struct LocalPathResult {

@@ -9,6 +9,7 @@
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 #include "core/se3.h"
 
 namespace dexplan {
@@ -28,6 +29,19 @@ double NodeMetric::Distance(const ManipulationConfiguration& a,
     }
   }
   return d;
+}
+
+const OptionTable<NodeMetric>& NodeMetricTable() {
+  static const OptionTable<NodeMetric> table =
+      OptionTable<NodeMetric>()
+          .Number("length_scale", &NodeMetric::length_scale,
+                  NonNegative("a number >= 0 (m per rad)"))
+          .Number("contact_weight", &NodeMetric::contact_weight, NonNegative("a number >= 0"));
+  return table;
+}
+
+void NodeMetric::Validate(const std::string& where) const {
+  NodeMetricTable().Validate(*this, where);
 }
 
 // GNAT stores node ids; id -1 stands for the configuration of the current query.

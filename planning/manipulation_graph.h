@@ -3,11 +3,15 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "planning/configuration.h"
 
 namespace dexplan {
+
+template <typename Options>
+class OptionTable;
 
 /// The metric on manipulation-graph nodes used for nearest neighbours and the A* heuristic:
 ///   d(a, b) = |p_a - p_b| + length_scale * angle(R_a^T R_b)
@@ -22,7 +26,15 @@ struct NodeMetric {
   /// The object-motion part alone: a lower bound of Distance() when contact_weight >= 0.
   double PoseDistance(const ManipulationConfiguration& a,
                       const ManipulationConfiguration& b) const;
+
+  /// Throws InputError naming the bad field under `where` if a weight is negative or not
+  /// finite (nearest neighbours, the A* heuristic and the pruning of
+  /// ManipulationGraph::NearestOutside rely on the terms being >= 0).
+  void Validate(const std::string& where = "metric") const;
 };
+
+/// The fields of NodeMetric: YAML keys and accepted ranges (core/option_table.h).
+const OptionTable<NodeMetric>& NodeMetricTable();
 
 /// How an edge of the manipulation graph was made.
 enum class GraphEdgeType {

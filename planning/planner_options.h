@@ -11,6 +11,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// How GS_n edges of the solution become transfers and regrasps (docs/planning.md).
 enum class DecompositionMethod {
   /// The seed paper's dichotomic algorithm: a piece [s0, s1] of an edge is "transfer with
@@ -85,8 +88,13 @@ struct DmpPlannerOptions {
   LocalPlannerOptions local;
   GsProjectionOptions projection;
 
-  /// Throws InputError naming `where` if a field is out of range.
+  /// Throws InputError naming the field's key path under `where` (e.g.
+  /// `planner.validity.ik.max_iterations: expected ...`) if a field is out of range.
   void Validate(const std::string& where = "planner") const;
 };
+
+/// The fields of DmpPlannerOptions, nested structs included: YAML keys, accepted values,
+/// reading and writing (core/option_table.h, planning/planner_options_io.h).
+const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable();
 
 }  // namespace dexplan

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "core/config_node.h"
 #include "planning/planner_options.h"
@@ -15,8 +16,11 @@ namespace dexplan {
 /// Keys that are absent keep their value in `base` (by default the documented defaults).
 /// An empty mapping `{}` or a null value gives `base` unchanged.
 ///
-/// Throws InputError naming the file, line and key for an unknown key or a value of the
-/// wrong type, and the result's Validate() error for out-of-range values.
+/// Throws InputError naming the file, line and key for an unknown key, a value of the wrong
+/// type or out of its range, and the result's Validate() error (naming the file and the key
+/// path) for a rule between fields such as `validity.ik.max_damping` >= `initial_damping`.
+/// Infinity, where a field accepts it, is written `.inf`. DmpPlannerOptionsTable() lists
+/// the keys.
 DmpPlannerOptions ReadDmpPlannerOptions(const ConfigNode& node,
                                         const DmpPlannerOptions& base = {});
 
@@ -24,5 +28,10 @@ DmpPlannerOptions ReadDmpPlannerOptions(const ConfigNode& node,
 /// read or its content is invalid.
 DmpPlannerOptions LoadDmpPlannerOptions(const std::filesystem::path& file,
                                         const DmpPlannerOptions& base = {});
+
+/// Every option of `options` as a YAML mapping (block style, nested structs indented, in
+/// the order of DmpPlannerOptionsTable()) that ReadDmpPlannerOptions() reads back to the
+/// same values, doubles bit for bit (shortest round-trip decimals, `.inf` for infinity).
+std::string WriteDmpPlannerOptions(const DmpPlannerOptions& options);
 
 }  // namespace dexplan

@@ -7,20 +7,30 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 
 namespace dexplan {
 
+const OptionTable<ValidityOptions>& ValidityOptionsTable() {
+  using O = ValidityOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Struct("contact", &O::contact, ContactModelOptionsTable())
+          .Struct("force_closure", &O::force_closure, ForceClosureOptionsTable())
+          .Struct("ik", &O::ik, FingerIkOptionsTable())
+          .Number("ik_tolerance", &O::ik_tolerance, Positive("a positive distance (m)"))
+          .Choice("ik_fallback", &O::ik_fallback,
+                  {{"never", O::IkFallback::kNever},
+                   {"redundant_fingers", O::IkFallback::kRedundantFingers},
+                   {"always", O::IkFallback::kAlways}})
+          .Number("max_approach_angle", &O::max_approach_angle,
+                  Interval(0.0, false, std::numbers::pi + 1e-12, true,
+                           "an angle in (0, pi] (rad)"));
+  return table;
+}
+
 void ValidityOptions::Validate(const std::string& where) const {
-  contact.Validate(where + ".contact");
-  force_closure.Validate(where + ".force_closure");
-  ik.Validate();
-  if (!(ik_tolerance > 0.0) || !std::isfinite(ik_tolerance)) {
-    throw InputError(fmt::format("{}: ik_tolerance: expected a positive distance (m)", where));
-  }
-  if (!(max_approach_angle > 0.0) || max_approach_angle > std::numbers::pi + 1e-12) {
-    throw InputError(
-        fmt::format("{}: max_approach_angle: expected an angle in (0, pi] (rad)", where));
-  }
+  ValidityOptionsTable().Validate(*this, where);
 }
 
 std::string_view ToString(ValidityFailure failure) {

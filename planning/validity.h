@@ -16,6 +16,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// Options of the validity check of one configuration.
 struct ValidityOptions {
   /// Contact model of the force-closure test (point contact with friction, mu = 0.8, 8 cone
@@ -42,6 +45,9 @@ struct ValidityOptions {
   /// Throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
+
+/// The fields of ValidityOptions: YAML keys and accepted values (core/option_table.h).
+const OptionTable<ValidityOptions>& ValidityOptionsTable();
 
 /// Which check of a configuration failed.
 enum class ValidityFailure {

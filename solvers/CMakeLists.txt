@@ -7,6 +7,7 @@ dexplan_add_library(solvers
     dense_lp.cc
     finger_ik.cc
     gs_projection.cc
+    gs_projection_options.cc
     heat_geodesic.cc
     ipopt_finger_ik.cc
     solver_status.cc

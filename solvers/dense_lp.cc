@@ -6,31 +6,24 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 
 namespace dexplan {
-namespace {
 
-void RequirePositive(double value, const char* field, const std::string& where) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw InputError(where + ": " + field + ": expected a finite number > 0, got " +
-                     std::to_string(value));
-  }
+const OptionTable<DenseLpOptions>& DenseLpOptionsTable() {
+  static const OptionTable<DenseLpOptions> table =
+      OptionTable<DenseLpOptions>()
+          .Integer("max_iterations", &DenseLpOptions::max_iterations, AtLeast(1))
+          .Number("feasibility_tolerance", &DenseLpOptions::feasibility_tolerance, Positive())
+          .Number("optimality_tolerance", &DenseLpOptions::optimality_tolerance, Positive())
+          .Number("pivot_tolerance", &DenseLpOptions::pivot_tolerance, Positive())
+          .Integer("degenerate_pivots_before_bland",
+                   &DenseLpOptions::degenerate_pivots_before_bland, AtLeast(0));
+  return table;
 }
 
-}  // namespace
-
 void DenseLpOptions::Validate(const std::string& where) const {
-  if (max_iterations < 1) {
-    throw InputError(where + ": max_iterations: expected an integer >= 1, got " +
-                     std::to_string(max_iterations));
-  }
-  if (degenerate_pivots_before_bland < 0) {
-    throw InputError(where + ": degenerate_pivots_before_bland: expected an integer >= 0, got " +
-                     std::to_string(degenerate_pivots_before_bland));
-  }
-  RequirePositive(feasibility_tolerance, "feasibility_tolerance", where);
-  RequirePositive(optimality_tolerance, "optimality_tolerance", where);
-  RequirePositive(pivot_tolerance, "pivot_tolerance", where);
+  DenseLpOptionsTable().Validate(*this, where);
 }
 
 DenseLpSolver::DenseLpSolver(int max_rows, int max_cols, DenseLpOptions options)

@@ -9,6 +9,9 @@
 
 namespace dexplan {
 
+template <typename Options>
+class OptionTable;
+
 /// Options of DenseLpSolver. Tolerances are absolute on a problem whose entries are O(1)
 /// (the force-closure LP's wrenches are); scale the problem if yours are not.
 struct DenseLpOptions {
@@ -30,6 +33,9 @@ struct DenseLpOptions {
   /// tolerances, non-finite values).
   void Validate(const std::string& where = "DenseLpOptions") const;
 };
+
+/// The fields of DenseLpOptions: YAML keys and accepted ranges (core/option_table.h).
+const OptionTable<DenseLpOptions>& DenseLpOptionsTable();
 
 /// Outcome of DenseLpSolver::Solve().
 struct DenseLpResult {

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 #include "solvers/ipopt_finger_ik.h"
 
 namespace dexplan {
@@ -24,20 +25,6 @@ constexpr double kMinDamping = 1e-14;  // m², floor of the adapted damping
 // An accepted step that improves the residual by less than this fraction counts as a stall
 // (the iteration sits at a local minimum of the residual in the box).
 constexpr double kMinRelativeImprovement = 1e-7;
-
-void RequirePositiveFinite(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw InputError(fmt::format("FingerIkOptions: {}: expected a finite number > 0, got {}",
-                                 name, value));
-  }
-}
-
-void RequirePositive(int value, const char* name, int min_value) {
-  if (value < min_value) {
-    throw InputError(fmt::format("FingerIkOptions: {}: expected an integer >= {}, got {}", name,
-                                 min_value, value));
-  }
-}
 
 // Radical inverse of `index` in `base`: the Halton sequence's coordinate.
 double RadicalInverse(int index, int base) {
@@ -136,29 +123,34 @@ void NullSpaceStep(const FingerJacobian& J, const FingerJointVector& q,
 
 }  // namespace
 
-void FingerIkOptions::Validate() const {
-  RequirePositiveFinite(tolerance, "tolerance");
-  RequirePositive(max_iterations, "max_iterations", 1);
-  RequirePositive(max_restarts, "max_restarts", 0);
-  RequirePositiveFinite(initial_damping, "initial_damping");
-  RequirePositiveFinite(max_damping, "max_damping");
-  if (max_damping < initial_damping) {
-    throw InputError(fmt::format(
-        "FingerIkOptions: max_damping: expected a value >= initial_damping ({}), got {}",
-        initial_damping, max_damping));
-  }
-  RequirePositiveFinite(max_step, "max_step");
-  if (!std::isfinite(descent_damping) || descent_damping < 0.0) {
-    throw InputError(fmt::format(
-        "FingerIkOptions: descent_damping: expected a finite number >= 0, got {}",
-        descent_damping));
-  }
-  RequirePositive(ipopt_max_iterations, "ipopt_max_iterations", 1);
-  if (!(fallback_max_residual >= 0.0)) {
-    throw InputError(fmt::format(
-        "FingerIkOptions: fallback_max_residual: expected a distance >= 0 (m), got {}",
-        fallback_max_residual));
-  }
+const OptionTable<FingerIkOptions>& FingerIkOptionsTable() {
+  using O = FingerIkOptions;
+  static const OptionTable<O> table =
+      OptionTable<O>()
+          .Number("tolerance", &O::tolerance, Positive())
+          .Integer("max_iterations", &O::max_iterations, AtLeast(1))
+          .Integer("max_restarts", &O::max_restarts, AtLeast(0))
+          .Number("initial_damping", &O::initial_damping, Positive())
+          .Number("max_damping", &O::max_damping, Positive())
+          .Number("max_step", &O::max_step, Positive())
+          .Number("descent_damping", &O::descent_damping, NonNegative())
+          .Integer("ipopt_max_iterations", &O::ipopt_max_iterations, AtLeast(1))
+          .Flag("ipopt_warm_start", &O::ipopt_warm_start)
+          .Number("fallback_max_residual", &O::fallback_max_residual,
+                  NonNegativeOrInfinity("a distance >= 0 (m)"))
+          .Flag("quick_out_of_reach", &O::quick_out_of_reach)
+          .Check([](const O& o, const std::string& where) {
+            if (o.max_damping < o.initial_damping) {
+              throw InputError(fmt::format("{}: expected a value >= initial_damping ({}), got {}",
+                                           JoinKeyPath(where, "max_damping"), o.initial_damping,
+                                           o.max_damping));
+            }
+          });
+  return table;
+}
+
+void FingerIkOptions::Validate(const std::string& where) const {
+  FingerIkOptionsTable().Validate(*this, where);
 }
 
 FingerIkSolver::FingerIkSolver(const HandModel& hand, int finger, const FingerIkOptions& options)

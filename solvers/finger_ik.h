@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -10,6 +11,9 @@
 #include "solvers/solver_status.h"
 
 namespace dexplan {
+
+template <typename Options>
+class OptionTable;
 
 /// Options of the finger inverse-kinematics solvers (DESIGN.md §3, "Finger IK"). One struct
 /// serves every backend; each field says which backend reads it.
@@ -51,10 +55,14 @@ struct FingerIkOptions {
   /// the closest configuration.
   bool quick_out_of_reach = true;
 
-  /// Throws InputError naming the bad field if a value is non-positive or non-finite, or
-  /// `max_damping` < `initial_damping`.
-  void Validate() const;
+  /// Throws InputError naming the bad field under `where` (`where.max_step: expected ...`)
+  /// if a value is out of its range (FingerIkOptionsTable()) or `max_damping` <
+  /// `initial_damping`.
+  void Validate(const std::string& where = "FingerIkOptions") const;
 };
+
+/// The fields of FingerIkOptions: YAML keys and accepted ranges (core/option_table.h).
+const OptionTable<FingerIkOptions>& FingerIkOptionsTable();
 
 /// Result of one finger IK solve.
 struct FingerIkResult {

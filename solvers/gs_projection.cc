@@ -20,20 +20,6 @@ namespace {
 constexpr int kPoseVariables = 7;  // p_WO (3) + quaternion (4)
 constexpr int kChartVariables = 2;
 
-void RequireNonNegative(double value, const char* name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw InputError(fmt::format(
-        "GsProjectionOptions: {}: expected a finite number >= 0, got {}", name, value));
-  }
-}
-
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw InputError(fmt::format(
-        "GsProjectionOptions: {}: expected a finite number > 0, got {}", name, value));
-  }
-}
-
 // Unit vectors t1, t2 completing n (unit) to a right-handed orthonormal frame.
 void TangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d* t2) {
   const Eigen::Vector3d helper =
@@ -87,21 +73,6 @@ Eigen::Matrix4d RotateQuadraticHessian(const Eigen::Vector3d& v, const Eigen::Ve
 }
 
 }  // namespace
-
-void GsProjectionOptions::Validate() const {
-  RequirePositive(translation_weight, "translation_weight");
-  RequirePositive(rotation_weight, "rotation_weight");
-  RequirePositive(contact_weight, "contact_weight");
-  RequireNonNegative(joint_weight, "joint_weight");
-  RequirePositive(radial_chart_radius, "radial_chart_radius");
-  RequirePositive(tangent_chart_radius, "tangent_chart_radius");
-  RequirePositive(tolerance, "tolerance");
-  if (max_iterations < 1) {
-    throw InputError(fmt::format(
-        "GsProjectionOptions: max_iterations: expected an integer >= 1, got {}",
-        max_iterations));
-  }
-}
 
 GsProjectionNlp::GsProjectionNlp(const HandModel& hand, const ObjectModel& object,
                                  const GsSample& sample, const GsProjectionOptions& options)

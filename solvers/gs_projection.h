@@ -4,6 +4,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -16,6 +17,9 @@
 #include "solvers/solver_status.h"
 
 namespace dexplan {
+
+template <typename Options>
+class OptionTable;
 
 /// How a contact's surface parameters map to a surface point (DESIGN.md §3).
 enum class SurfaceChart {
@@ -57,11 +61,14 @@ struct GsProjectionOptions {
   /// such (docs/BENCHMARKS.md, "Sampling"), and each would otherwise cost a 6 ms solve.
   bool return_feasible_samples = true;
 
-  /// Throws InputError naming the bad field if a weight is negative or non-finite, the
-  /// translation/rotation/contact weights are not all positive, a radius or the tolerance
-  /// is not positive, or max_iterations < 1.
-  void Validate() const;
+  /// Throws InputError naming the bad field under `where` if a weight is negative or
+  /// non-finite, the translation/rotation/contact weights are not all positive, a radius or
+  /// the tolerance is not positive, or max_iterations < 1.
+  void Validate(const std::string& where = "GsProjectionOptions") const;
 };
+
+/// The fields of GsProjectionOptions: YAML keys and accepted values (core/option_table.h).
+const OptionTable<GsProjectionOptions>& GsProjectionOptionsTable();
 
 /// A random sample to project: an object pose and, per grasping finger (the set I, any
 /// non-empty subset of the hand's fingers), a surface point whose surface parameters seed

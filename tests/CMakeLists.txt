@@ -19,6 +19,7 @@ dexplan_add_tests(dexplan_core_tests
     core/hand_loader_test.cc
     core/hand_model_test.cc
     core/object_model_test.cc
+    core/option_table_test.cc
     core/problem_test.cc
     core/random_test.cc
     core/se3_test.cc
