@@ -32,6 +32,7 @@ struct PlanArgs {
   std::string options;
   bool quiet = false;
   bool no_timings = false;
+  bool print_options = false;
 };
 
 }  // namespace
@@ -40,8 +41,8 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app->add_subcommand(
       "plan", "Plan a problem with the DMP planner (seed paper, Algorithm 1) and write the plan.");
-  cmd->add_option("problem", args->problem, "Problem YAML file (docs/problem-format.md)")
-      ->required();
+  // Required unless --print-options (checked in the callback).
+  cmd->add_option("problem", args->problem, "Problem YAML file (docs/problem-format.md)");
   cmd->add_option("--seed", args->seed, "Seed of every random choice (same seed, same plan)")
       ->check(CLI::Validator(
           [](const std::string& text) {
@@ -68,17 +69,25 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                   "absent keys keep their defaults");
   cmd->add_option("--html", args->html,
                   "Also write the plan viewer here: one self-contained HTML page (docs/viewer.md)");
+  cmd->add_flag("--print-options", args->print_options,
+                "Print every planner option as YAML, with its default (or its value in "
+                "--options), and exit; the output is a valid --options file");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->add_flag("--no-timings", args->no_timings,
                 "Leave the wall-clock times out of --out (then the same problem, options and "
                 "seed give a byte-identical file; docs/plan-format.md)");
   cmd->callback([args, &out, &err] {
+    if (args->problem.empty() && !args->print_options) throw CLI::RequiredError("problem");
     if (!(args->time_limit > 0.0) || !std::isfinite(args->time_limit)) {
       throw InputError(fmt::format("--time-limit: expected a positive number of seconds, got {}",
                                    args->time_limit));
     }
     const DmpPlannerOptions options =
         args->options.empty() ? DmpPlannerOptions{} : LoadDmpPlannerOptions(args->options);
+    if (args->print_options) {
+      out << WriteDmpPlannerOptions(options);
+      return;
+    }
     const Problem problem = LoadProblem(args->problem);
     Termination termination;
     termination.time_limit = args->time_limit;

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "apps/cli.h"
+#include "core/option_table.h"
+#include "planning/planner_options_io.h"
 #include "tests/apps/cli_test_utils.h"
 
 namespace dexplan::cli {
@@ -47,6 +51,33 @@ TEST(PlanCommandTest, BadInputExitsTwo) {
   EXPECT_EQ(RunCli({"plan", kSphere, "--time-limit", "abc"}).code, kExitBadInput);
   EXPECT_EQ(RunCli({"plan", "/nonexistent.yaml"}).code, kExitBadInput);
   EXPECT_EQ(RunCli({"plan"}).code, kExitBadInput);
+}
+
+// --print-options writes every option with its default, or with the values of --options,
+// as YAML that reads back to the same values; it needs no problem.
+TEST(PlanCommandTest, PrintOptionsWritesReadableYamlAndExitsZero) {
+  const CliResult defaults = RunCli({"plan", "--print-options"});
+  ASSERT_EQ(defaults.code, kExitSuccess) << defaults.err;
+  EXPECT_EQ(defaults.err, "");
+  EXPECT_THAT(defaults.out, HasSubstr("    quick_out_of_reach: true\n"));
+  EXPECT_THAT(defaults.out, HasSubstr("smoothing_time: .inf\n"));
+  const DmpPlannerOptions read =
+      ReadDmpPlannerOptions(ConfigNode::LoadString(defaults.out, "printed"));
+  EXPECT_EQ(DmpPlannerOptionsTable().FirstDifference(read, DmpPlannerOptions{}), "");
+
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "dexplan_print_options_test.yaml";
+  std::ofstream(file) << "neighbors: 5\nvalidity: {ik: {quick_out_of_reach: false}}\n";
+  const CliResult changed = RunCli({"plan", "--print-options", "--options", file.string()});
+  std::filesystem::remove(file);
+  ASSERT_EQ(changed.code, kExitSuccess) << changed.err;
+  DmpPlannerOptions expected;
+  expected.neighbors = 5;
+  expected.validity.ik.quick_out_of_reach = false;
+  EXPECT_EQ(DmpPlannerOptionsTable().FirstDifference(
+                ReadDmpPlannerOptions(ConfigNode::LoadString(changed.out, "printed")), expected),
+            "");
+  EXPECT_THAT(changed.out, HasSubstr("neighbors: 5\n"));
 }
 
 }  // namespace
