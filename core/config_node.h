@@ -20,9 +20,10 @@ namespace dexplan {
 /// the file, the line and the key.
 ///
 /// All readers throw InputError with a one-line message of the form
-/// `FILE:LINE: KEY: expected WHAT, got 'VALUE'`; numbers must be finite, unknown keys are
-/// rejected by ExpectKeys(), duplicate keys are rejected too. YAML maps onto option structs
-/// field by field through these readers.
+/// `FILE:LINE: KEY: expected WHAT, got 'VALUE'`; numbers must be finite (except for
+/// AsDoubleOrInfinity()), unknown keys are rejected by ExpectKeys(), duplicate keys are
+/// rejected too. YAML maps onto option structs field by field through these readers (and
+/// OptionTable, core/option_table.h).
 class ConfigNode {
  public:
   /// Parses a YAML file. Throws InputError if it cannot be read or is not valid YAML.

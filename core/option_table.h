@@ -25,7 +25,9 @@ std::string FormatYamlNumber(double value);
 /// a nested options struct), plus rules between fields. From it come reading from YAML
 /// (ConfigNode), writing YAML, validation with the full key path in every message, and
 /// comparison of two structs field by field. Build one per struct next to the struct and
-/// keep it in a function-local static; the struct's Validate(where) calls Validate().
+/// keep it in a function-local static; the struct's Validate(where) calls Validate(). A
+/// field left out of the table can be neither read, written, checked nor compared: list
+/// every field of the struct, in declaration order.
 ///
 /// Messages: a field out of range gives `WHERE.KEY: expected WHAT, got VALUE` from Validate()
 /// and `FILE:LINE: KEY.PATH: expected WHAT, got 'VALUE'` from Read().
