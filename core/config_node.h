@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -19,9 +20,10 @@ namespace dexplan {
 /// the file, the line and the key.
 ///
 /// All readers throw InputError with a one-line message of the form
-/// `FILE:LINE: KEY: expected WHAT, got 'VALUE'`; numbers must be finite, unknown keys are
-/// rejected by ExpectKeys(), duplicate keys are rejected too. YAML maps onto option structs
-/// field by field through these readers.
+/// `FILE:LINE: KEY: expected WHAT, got 'VALUE'`; numbers must be finite (except for
+/// AsDoubleOrInfinity()), unknown keys are rejected by ExpectKeys(), duplicate keys are
+/// rejected too. YAML maps onto option structs field by field through these readers (and
+/// OptionTable, core/option_table.h).
 class ConfigNode {
  public:
   /// Parses a YAML file. Throws InputError if it cannot be read or is not valid YAML.
@@ -62,11 +64,15 @@ class ConfigNode {
   /// Throws unless this is a map whose keys are all in `allowed`, without duplicates; the
   /// message names the unknown key and lists the allowed ones.
   void ExpectKeys(std::initializer_list<std::string_view> allowed) const;
+  void ExpectKeys(std::span<const std::string_view> allowed) const;
   /// Throws unless exactly one of `keys` is present; returns it.
   std::string ExpectOneOf(std::initializer_list<std::string_view> keys) const;
 
   /// Scalar readers of this node.
   double AsDouble() const;
+  /// As AsDouble(), but infinities are accepted too, written `.inf` or `-.inf` (YAML's
+  /// spelling; also `.Inf`, `.INF`, `+.inf`).
+  double AsDoubleOrInfinity() const;
   int AsInt() const;
   bool AsBool() const;
   std::string AsString() const;
