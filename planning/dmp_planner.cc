@@ -48,7 +48,7 @@ struct Query {
         paths(p.object),
         local(&checker, &paths, o.local),
         projector(p.hand, p.object, o.projection),
-        sampler(p, {o.position_margin, o.contact_cone_angle}, &projector, &checker),
+        sampler(p, o.sampler_options(), &projector, &checker),
         roadmap(o.metric, o.regrasp_cost),
         sequencer(&local, seed, [this] { return TimeUp(); }),
         decomposer(&roadmap, &sequencer, o.decomposition, o.min_decomposition_fraction) {
@@ -304,12 +304,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   const double length_scale = options_.metric.length_scale;
   stats.path_length_before_smoothing = ObjectPathLength(steps, length_scale);
   const double smooth_start = m.now();
-  SmoothingOptions smoothing;
-  smoothing.attempts = options_.smoothing_attempts;
-  smoothing.window = options_.smoothing_window;
-  smoothing.time = options_.smoothing_time;
-  smoothing.length_scale = length_scale;
-  Smooth(&m.sequencer, &m.rng, smoothing, m.now, &steps);
+  Smooth(&m.sequencer, &m.rng, options_.smoothing_options(), m.now, &steps);
   stats.time_smooth = m.now() - smooth_start;
   stats.path_length = ObjectPathLength(steps, length_scale);
   stats.regrasps = CountRegrasps(steps);

@@ -6,6 +6,8 @@
 
 #include "planning/local_paths.h"
 #include "planning/manipulation_graph.h"
+#include "planning/node_sampler.h"
+#include "planning/plan_postprocess.h"
 #include "planning/validity.h"
 #include "solvers/gs_projection.h"
 
@@ -51,13 +53,10 @@ struct DmpPlannerOptions {
   /// already. An extension of the seed paper's connect_components() (docs/planning.md);
   /// false gives the paper's. Either way a pair of nodes is tried once.
   bool keep_partial_connections = true;
-  /// Object positions are sampled uniformly in the box spanned by the start and goal
-  /// positions, grown by this margin on every side; orientations uniformly.
-  double position_margin = 0.02;
-  /// Contact directions, and the outward surface normals there, are sampled within this
-  /// angle of the horizontal direction from the object to each finger's base (the side each
-  /// finger can reach and approach from outside).
-  double contact_cone_angle = 1.0471975511965976;  // 60 degrees
+  /// GsNodeSampler's NodeSamplerOptions::position_margin (m) ...
+  double position_margin = NodeSamplerOptions{}.position_margin;
+  /// ... and NodeSamplerOptions::contact_cone_angle (rad).
+  double contact_cone_angle = NodeSamplerOptions{}.contact_cone_angle;
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
   /// default leaves the time limit to end long pencil runs (about 7000 nodes in 60 s on one
   /// core; 141 MiB at 5000 nodes), where a cap of 5000 stopped runs that would have solved
@@ -69,17 +68,11 @@ struct DmpPlannerOptions {
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
   /// cannot be done by transfer + regrasps makes the edge fail.
   double min_decomposition_fraction = 1.0 / 64.0;
-  /// Smoothing (shortcutting, docs/planning.md): windows of the plan tried; each replaces
-  /// a stretch of transfers and regrasps by the same relocations and one straight transfer
-  /// when that is valid and shortens the object path. The attempt count, not the clock,
-  /// decides the result (same seed, same plan) ...
-  int smoothing_attempts = 40;
-  /// ... of at most this many consecutive steps ...
-  int smoothing_window = 5;
-  /// ... and this wall-clock budget (s) caps it (as does the query's time limit). The
-  /// default, no cap, leaves the result to smoothing_attempts alone, so that a plan does
-  /// not depend on the machine's speed (under valgrind the sphere's 40 attempts took 3.5 s).
-  double smoothing_time = std::numeric_limits<double>::infinity();
+  /// Smooth()'s SmoothingOptions::attempts, ::window and ::time (s) (shortcutting,
+  /// docs/planning.md); its length scale is metric.length_scale.
+  int smoothing_attempts = SmoothingOptions{}.attempts;
+  int smoothing_window = SmoothingOptions{}.window;
+  double smoothing_time = SmoothingOptions{}.time;
   /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
   /// per-solve workspaces in the heap; ~25 % less sampling time) when the planner is built.
   bool tune_allocator = true;
@@ -87,6 +80,13 @@ struct DmpPlannerOptions {
   ValidityOptions validity;
   LocalPlannerOptions local;
   GsProjectionOptions projection;
+
+  /// The sampler's options (position_margin, contact_cone_angle).
+  NodeSamplerOptions sampler_options() const { return {position_margin, contact_cone_angle}; }
+  /// Smooth()'s options (smoothing_*, metric.length_scale).
+  SmoothingOptions smoothing_options() const {
+    return {smoothing_attempts, smoothing_window, smoothing_time, metric.length_scale};
+  }
 
   /// Throws InputError naming the field's key path under `where` (e.g.
   /// `planner.validity.ik.max_iterations: expected ...`) if a field is out of range.
