@@ -22,7 +22,7 @@ HandModel LoadHandFile(const std::filesystem::path& file);
 HandModel LoadHand(const ConfigNode& node);
 
 /// One finger of a URDF hand: its name, the URDF link that carries the fingertip, the tip
-/// offset in that link's frame (m) and the tip length (m).
+/// offset in that link's frame (m) and the tip stretch length (FingerModel::tip_length, m).
 struct UrdfFingerSpec {
   std::string name;
   std::string tip_link;

@@ -59,8 +59,8 @@ int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
   // lazyProduct: a coefficient-wise 6 x 6 product; the GEMM path costs more at this size.
   gram.noalias() = W.lazyProduct(W.transpose());
   // Diagonally pivoted LDL^T of the Gram matrix: its pivots reveal the rank of a positive
-  // semidefinite matrix, and it costs ~0.2 us where SelfAdjointEigenSolver costs ~2 us (measured,
-  // BM_WrenchRank_4x8), which was 40 % of the whole force-closure test.
+  // semidefinite matrix at a fraction of the cost of an eigen-decomposition
+  // (BM_WrenchRank_4x8; docs/BENCHMARKS.md).
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(gram);
   const Eigen::Matrix<double, 6, 1> pivots = ldlt.vectorD().cwiseAbs();
   const double largest = pivots.maxCoeff();

@@ -42,9 +42,9 @@ struct QualityOptions {
   bool compute_eps_linf = true;
   /// eps_Linf needs the hull of prod_i (N_i + 1) points (N_i wrenches of contact i, plus
   /// "this contact pushes not at all"), e.g. 9^4 = 6561 for 4 contacts × 8 edges. These
-  /// hulls are highly degenerate (qhull builds ~5e5 simplicial facets and merges them into
-  /// ~4000 for 4 × 8, about 4 s; 3 × 8 takes about 0.3 s). Above this many points eps_Linf is
-  /// not computed (eps_linf_computed is false, eps_linf is 0, `message` says so). Default
+  /// hulls are highly degenerate (qhull builds far more simplicial facets than it keeps), so
+  /// the cost grows steeply with the point count. Above this many points eps_Linf is not
+  /// computed (eps_linf_computed is false, eps_linf is 0, `message` says so). Default
   /// 10000: up to 4 contacts with 8 edges.
   std::int64_t max_minkowski_points = 10000;
 

@@ -137,9 +137,9 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
   DEXPLAN_DEMAND(link_margin >= 0.0 && std::isfinite(link_margin));
   Impl& w = *impl_;
   // The object mesh as a BVH: with OBBs for collision, with OBBRSS for distance. Collision
-  // of a capsule with an OBBRSS mesh makes FCL fit an RSS to the capsule on every query
-  // (an eigen-decomposition; 9 % of the sphere's planning time, measured with perf); with
-  // OBBs the capsule's box is closed-form. FCL's mesh distance needs RSS.
+  // of a capsule with an OBBRSS mesh makes FCL fit an RSS to the capsule on every query (an
+  // eigen-decomposition); with OBBs the capsule's box is closed-form. FCL's mesh distance
+  // needs RSS.
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(object.num_triangles());
   for (const Eigen::Vector3i& t : object.mesh().triangles) triangles.emplace_back(t[0], t[1], t[2]);

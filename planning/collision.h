@@ -52,7 +52,8 @@ struct CollisionStats {
 };
 
 /// The collision world of one hand and one object (FCL): the palm box, every link capsule of
-/// the hand model, and the object as an FCL BVH (OBBRSS) of its mesh.
+/// the hand model, and the object's mesh as FCL BVHs (OBB for collision, OBBRSS for
+/// distance).
 ///
 /// Pairs checked: every link against the object, links against links of other fingers, links
 /// against the palm (except the links of joint 0, which are mounted on the palm), and the
@@ -63,13 +64,12 @@ struct CollisionStats {
 /// Links of one finger are not checked against each other.
 ///
 /// Every link capsule is inflated by `link_margin` (m). The planner checks paths at discrete
-/// configurations (2 mm / 2 degrees apart, PathResolution and FingerMotionOptions), and a
-/// link can graze into a curved body between two checked configurations that are both
-/// free: a link sweeping ~1.5 mm past a 6 mm radius (the pencil) dips ~0.2 mm, and a pencil
-/// plan had a link 0.05 mm inside the object halfway between two transfer waypoints, which
-/// the plan validator (0.5 mm / 0.5 degree steps, exact geometry) rejected. The margin also
-/// makes touching bodies count as colliding (FCL reports capsules overlapping by up to
-/// ~1e-7 m as free). Distances are measured to the inflated capsules.
+/// configurations (2 mm / 2 degrees apart by default, PathResolution and
+/// FingerMotionOptions), and a link can graze into a curved body between two checked
+/// configurations that are both free (a chord of the link's sweep cuts into a convex body);
+/// the plan validator, which samples more densely with exact geometry, would reject such a
+/// plan. The margin also makes touching bodies count as colliding (FCL reports slightly
+/// overlapping capsules as free). Distances are measured to the inflated capsules.
 ///
 /// Usage: SetObjectPose(), SetFinger() for every finger, then query. Queries do not allocate.
 class CollisionWorld {

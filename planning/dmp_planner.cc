@@ -166,7 +166,7 @@ struct Query {
       if (TimeUp()) return;
       if (roadmap.Blocked(u, v)) continue;
       // A pair tried before would give the same motions again (only the finger paths'
-      // random seeds differ).
+      // random seeds differ), so each pair is tried once.
       if (!tried_connections.insert(ConnectionKey(u, v)).second) continue;
       MotionSequence sequence = sequencer.TransferRegraspEitherOrder(graph.node(u), graph.node(v));
       if (sequence.complete) {

@@ -17,9 +17,8 @@ class OptionTable;
 /// Options of a free finger's joint-space motion (the middle part of a regrasp).
 struct FingerMotionOptions {
   /// Iteration cap of RRT-Connect, >= 1 (an iteration count, not a clock, so that plans do
-  /// not depend on the machine's speed). On the seed tasks, solved motions took at most 141
-  /// iterations (99 % at most 65; ~0.1 ms each), so the default bounds a failing motion at
-  /// about 0.2 s.
+  /// not depend on the machine's speed). The default is well above what solved motions on
+  /// the seed tasks need and bounds the cost of a motion that fails (docs/BENCHMARKS.md).
   int max_iterations = 2000;
   /// Joint-space collision-check resolution (rad): no two checked states along a motion are
   /// farther apart than this in the max-norm sense; > 0. The default, 2 degrees, moves a
@@ -32,8 +31,8 @@ struct FingerMotionOptions {
     /// reduceVertices then shortcutPath, one call each with OMPL's default step counts.
     kShortcut,
     /// simplifyMax: vertex reduction, shortcutting and B-spline smoothing until nothing
-    /// improves. About 7 times the cost of RRT-Connect itself on the seed tasks (a third
-    /// of the sphere's planning time), for slightly smoother finger paths.
+    /// improves: slightly smoother finger paths at several times the cost of RRT-Connect
+    /// itself.
     kFull,
   };
   Simplification simplification = Simplification::kShortcut;

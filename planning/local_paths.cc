@@ -237,8 +237,9 @@ LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
     result.invalid_s = static_cast<double>(failed) / n;
     result.configurations.clear();
   } else {
-    // The path starts exactly where the caller is: re-solving IK at s = 0 can move joints by
-    // ~1e-6 rad near ill-conditioned configurations, a jump between consecutive plan steps.
+    // The path starts exactly where the caller is: re-solving IK at s = 0 from another warm
+    // start can move the joints near ill-conditioned configurations, a jump between
+    // consecutive plan steps.
     configs.front().q = a.q;
   }
   result.spent = Difference(checker_->counters(), before);
@@ -287,15 +288,16 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   const Eigen::Vector3d p_to = a.X_WO * new_contact.p_OS;
   const Eigen::Vector3d n_to = a.X_WO.linear() * new_contact.n_O;
 
-  // Lift-off, then the landing computed backwards from the new contact (so it ends exactly
-  // there), each at the full lift height or, failing that, half of it.
-  // A fingertip line from a contact along its normal, at the full lift height or half of it.
-  // The lifted end must be free with the fingertip stretch included (the free motion
-  // checks the whole finger), which a link approaching the surface at a slant may only be
-  // higher up: the heights tried are the lift height, twice it, then half of it.
-  // Besides the surface normal, the directions tried are back along the distal link and
-  // halfway between: a fingertip drawn straight off along the normal can swing its distal
-  // link into a curved body, one drawn back along the link cannot.
+  // A straight fingertip line off a contact: the lift-off, and, computed backwards from the
+  // new contact (so that it ends exactly there) and reversed, the landing. Every step of the
+  // line must pass IK and the collision check without the fingertip stretch; the lifted end
+  // must also be free with the stretch included (the free motion checks the whole finger),
+  // which a link approaching the surface at a slant may only be higher up or in another
+  // direction. Tries, in order, until one passes: the surface normal, back along the distal
+  // link and halfway between (these two only when the link points out of the surface), all
+  // at the lift height; then the normal at twice and at half the lift height. A fingertip
+  // drawn straight off along the normal can swing its distal link into a curved body; one
+  // drawn back along the link cannot.
   FingerData tip_data;
   auto off_the_surface = [&](const FingerJointVector& q_on, const Eigen::Vector3d& p,
                              const Eigen::Vector3d& n, std::vector<FingerJointVector>* path) {
@@ -322,9 +324,9 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
     }
     return false;
   };
-  // The landing side first: the lift-off and the landing are independent, and on the pencil
-  // the landing fails about ten times as often (19 285 against 1 997 in 30 s of a query), so
-  // this order reaches the same verdict with less work.
+  // The landing side first: the lift-off and the landing are independent, and the landing
+  // (at a new, untested contact) fails far more often, so this order reaches the same
+  // verdict with less work.
   // Warm-start the landing from the configuration that solves the new contact itself.
   ManipulationConfiguration landing = held;
   landing.q[finger] = a.q[finger];
@@ -340,8 +342,8 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   }
   std::reverse(land.begin(), land.end());
   // The lift-off depends only on `a` and the finger: the planner tries one finger of one
-  // configuration towards several new contacts in a row (about a quarter of the lift-offs
-  // on the pencil repeat one of the last few), so recent ones are reused.
+  // configuration towards several new contacts in a row, so the last kRecentLiftOffs
+  // lift-offs are kept and reused.
   const LiftOff* cached = nullptr;
   for (const LiftOff& entry : recent_lift_offs_) {
     if (entry.finger == finger && Identical(entry.from, a)) cached = &entry;
@@ -385,8 +387,8 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
     return finish("no collision-free finger motion: " + motion.message);
   }
 
-  // Exact continuity with the configurations before and after (IK re-solves move joints by
-  // up to ~1e-6 rad): the path starts at a's joints, and `end` keeps the joints the landing
+  // Exact continuity with the configurations before and after (IK re-solves can move the
+  // joints slightly): the path starts at a's joints, and `end` keeps the joints the landing
   // ended with and the other fingers' joints of a.
   lift.front() = a.q[finger];
   end.q = a.q;

@@ -44,9 +44,13 @@ const OptionTable<PathResolution>& PathResolutionTable();
 /// Options of the local planners.
 struct LocalPlannerOptions {
   PathResolution resolution;
-  /// Regrasp: how far (m) the free fingertip lifts off along the surface normal before it
-  /// moves, and how far above the new contact it arrives. If IK fails at that height, half
-  /// of it is tried once.
+  /// Regrasp: how far (m) the free fingertip lifts off its contact before it moves, and how
+  /// far above the new contact it arrives. The lift-off (and, backwards, the landing) tries,
+  /// in order: the outward surface normal, back along the distal link and halfway between
+  /// (these two when the distal link points out of the surface), all at this height; then
+  /// the normal at twice and at half this height. A try fails if IK or the collision check
+  /// fails along the straight fingertip line, or if the lifted finger, fingertip stretch
+  /// included, collides; the first that passes is taken.
   double lift_height = 0.01;
   /// Regrasp: the joint-space motion between lift-off and landing.
   FingerMotionOptions finger_motion;
@@ -115,8 +119,9 @@ class LocalPlanner {
 
   /// Relocates finger `finger` (grasping in `a`) to `new_contact` (object frame) while the
   /// object stays at a.X_WO: checks that the other grasping fingers are force closure, lifts
-  /// the fingertip off along the surface normal, plans the free motion to above the new
-  /// contact (RRT-Connect, seeded by `seed`), lands, and checks the resulting configuration.
+  /// the fingertip off its contact (LocalPlannerOptions::lift_height gives the directions
+  /// and heights tried), plans the free motion to above the new contact (RRT-Connect, seeded
+  /// by `seed`), lands, and checks the resulting configuration.
   RegraspResult PlanRegrasp(const ManipulationConfiguration& a, int finger,
                             const SurfacePoint& new_contact, std::uint64_t seed);
 

@@ -158,8 +158,8 @@ std::vector<int> ManipulationGraph::Nearest(const ManipulationConfiguration& con
     // them by (distance, id), so that ties (coinciding nodes) break the same way every run.
     // The radius is widened by a hair: GNAT prunes with the triangle inequality in floating
     // point, and at exactly the k-th distance it could drop that node itself, depending on
-    // its tree. Then the result was short or empty at random (found when the same seed gave
-    // different plans in different processes); the nodes the margin adds are cut below.
+    // its tree, which would make the result short or empty at random and the same seed give
+    // different plans in different processes; the nodes the margin adds are cut below.
     const double radius = metric_.Distance(config, nodes_[out.back()]) * (1.0 + 1e-9) + 1e-12;
     index_->gnat.nearestR(-1, radius, out);
     std::vector<std::pair<double, int>> ranked;
@@ -183,9 +183,8 @@ std::vector<int> ManipulationGraph::NearestOutside(int node, int k) {
   // The k smallest (distance, id) pairs so far, as a max-heap. A node whose translation and
   // contact terms alone exceed the k-th distance cannot enter: the rotation term is >= 0.
   // Such nodes skip the rotation term (a 3x3 product and an atan2), most of a Distance()
-  // call; this scan was 7.7 % of a long pencil query in a profile (docs/BENCHMARKS.md). The
-  // margin covers the different rounding of the partial sum; the result is that of the full
-  // scan (tested).
+  // call; this linear scan runs for every connection attempt. The margin covers the
+  // different rounding of the partial sum; the result is that of the full scan (tested).
   std::vector<std::pair<double, int>> best;
   best.reserve(static_cast<std::size_t>(k) + 1);
   for (int i = 0; i < num_nodes(); ++i) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The independent plan validator (issue 6). It deliberately re-implements its collision
+// The independent plan validator. It deliberately re-implements its collision
 // geometry and uses the qhull force-closure measure instead of the planner's LP, so that a
 // bug in the planner's acceptance code cannot also hide the resulting bad plan.
 #include "planning/plan_validator.h"
@@ -435,7 +435,8 @@ class Validator {
     }
   }
 
-  // Force closure of a set of contacts by qhull (cached: it depends only on the contacts).
+  // Force closure of the holding contacts by qhull (eps_L1 > min_eps_l1), once per step: it
+  // depends only on the contacts, which do not change within a step.
   void CheckForceClosure(const std::vector<std::optional<SurfacePoint>>& contacts) {
     std::vector<PointContact> points;
     std::string names;

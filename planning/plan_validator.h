@@ -44,9 +44,10 @@ struct PlanValidationOptions {
   /// from step to step, the start and goal grasps.
   double contact_match_tolerance = 1e-6;
   /// Consecutive steps join, and a regrasp keeps the object pose and the other fingers'
-  /// joints, to within this (m for translations, rad for rotations and joints). 1e-6: a
-  /// planner that re-solves IK at a step boundary moves joints by ~1e-8 rad (measured on
-  /// DmpPlanner sphere plans), below its IK tolerance of 1e-6 m.
+  /// joints, to within this (m for translations, rad for rotations and joints). The default
+  /// equals the planner's IK tolerance (ValidityOptions::ik_tolerance, 1e-6 m): a planner
+  /// that re-solves IK at a step boundary moves the joints by far less; a larger jump is a
+  /// discontinuity.
   double continuity_tolerance = 1e-6;
   /// The first and last object poses match the problem's start and goal to within this
   /// (m, rad).
@@ -102,10 +103,11 @@ struct PlanValidationReport {
   std::string DescribeFailures() const;
 };
 
-/// Re-checks a plan against its problem (issue 6; seed paper §II.A: transfer and regrasp
-/// paths), independently of the planner: it shares the models (HandModel kinematics,
-/// ObjectModel queries) but no acceptance code (no ValidityChecker, CollisionWorld,
-/// LocalPlanner or LP force-closure test). Checks, at every waypoint and at samples between
+/// Re-checks a plan against its problem (seed paper §II.A: transfer and regrasp paths),
+/// independently of the planner: it shares the models (HandModel kinematics, ObjectModel
+/// queries) but no acceptance code (no ValidityChecker, CollisionWorld, LocalPlanner or LP
+/// force-closure test). Its CMake target, dexplan_plan_validator, links only core, grasp and
+/// the plan type, so the build enforces that independence. Checks, at every waypoint and at samples between
 /// waypoints (docs/plan-format.md, "Validation"):
 /// - structure: joint and contact counts match the hand; every step has >= 2 waypoints;
 /// - force closure of the holding contacts (eps_L1 of conv{w_ij} by qhull > min_eps_l1);

@@ -28,9 +28,9 @@ struct PlannerProgress {
 /// When a planning query stops (whichever comes first), and how it reports progress, in the
 /// manner of OMPL's PlannerTerminationCondition.
 struct Termination {
-  /// Seconds of the query's clock, > 0. The query stops min(50 ms, limit / 4) early: the room
-  /// its last motion check or sample projection may take, so that Solve() returns within
-  /// the limit plus 5 % plus 50 ms.
+  /// Seconds of the query's clock, > 0. The query stops min(50 ms, limit / 4) early: room
+  /// for its last motion check or sample projection, which cannot be interrupted, to finish,
+  /// so that Solve() returns within the limit plus 5 % plus 50 ms.
   double time_limit = 60.0;
   /// If not null, set to true (from any thread) to stop the query: status kInterrupted.
   const std::atomic<bool>* stop = nullptr;

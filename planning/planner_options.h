@@ -58,15 +58,15 @@ struct DmpPlannerOptions {
   /// ... and NodeSamplerOptions::contact_cone_angle (rad).
   double contact_cone_angle = NodeSamplerOptions{}.contact_cone_angle;
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
-  /// default leaves the time limit to end long pencil runs (about 7000 nodes in 60 s on one
-  /// core; 141 MiB at 5000 nodes), where a cap of 5000 stopped runs that would have solved
-  /// (docs/BENCHMARKS.md).
+  /// default is high enough that the time limit, not the cap, ends long queries on the seed
+  /// tasks (docs/BENCHMARKS.md); the planner's choices do not depend on the cap until it is
+  /// reached.
   int max_nodes = 20000;
   /// A* edge cost = metric distance + regrasp_cost * regrasps of the edge (m per regrasp).
   double regrasp_cost = 0.01;
   DecompositionMethod decomposition = DecompositionMethod::kLazy;
-  /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its edge that still
-  /// cannot be done by transfer + regrasps makes the edge fail.
+  /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its
+  /// edge that still cannot be done by transfer + regrasps makes the edge fail.
   double min_decomposition_fraction = 1.0 / 64.0;
   /// Smooth()'s SmoothingOptions::attempts, ::window and ::time (s) (shortcutting,
   /// docs/planning.md); its length scale is metric.length_scale.
@@ -74,7 +74,8 @@ struct DmpPlannerOptions {
   int smoothing_window = SmoothingOptions{}.window;
   double smoothing_time = SmoothingOptions{}.time;
   /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
-  /// per-solve workspaces in the heap; ~25 % less sampling time) when the planner is built.
+  /// per-solve workspaces in the heap) when the planner is built. Process-wide: it affects
+  /// every later allocation of the process.
   bool tune_allocator = true;
   NodeMetric metric;
   ValidityOptions validity;

@@ -30,9 +30,9 @@ struct ValidityOptions {
   double ik_tolerance = 1e-6;
   /// Which fingers' IK falls back to Ipopt (CombinedFingerIk) when the fast solver fails.
   /// A finger with at most 3 joints reaching a point has finitely many solutions, which the
-  /// fast solver's restarts cover: on the seed tasks the fallback rescued none of its failed
-  /// solves and cost ~20 % of the box's planning time. Redundant fingers can stall on joint
-  /// limits where Ipopt still finds a solution.
+  /// fast solver's restarts cover, so Ipopt only adds cost there (docs/BENCHMARKS.md, "IK
+  /// fallback"). Redundant fingers can stall on joint limits where Ipopt still finds a
+  /// solution.
   enum class IkFallback { kNever, kRedundantFingers, kAlways };
   IkFallback ik_fallback = IkFallback::kRedundantFingers;
   /// A grasping finger must reach its contact from outside the object: the angle between

@@ -6,8 +6,7 @@ namespace dexplan {
 /// Keeps freed memory in the process heap: raises glibc's malloc trim threshold (512 MiB),
 /// top pad (64 MiB) and mmap threshold (256 MiB). Ipopt and MUMPS allocate and free their
 /// workspaces on every solve; with glibc's defaults each solve returns memory to the kernel
-/// and faults it back in (brk, munmap, page faults were ~25 % of the planner's profile on
-/// the box task). Measured with these settings: ~25 % less sampling time per planner run
+/// and faults it back in (brk, munmap, page faults), a large part of the sampling time
 /// (docs/BENCHMARKS.md, "Allocator"). Process-wide, idempotent, thread-safe; a no-op
 /// outside glibc. The process keeps up to the trim threshold of freed memory mapped.
 void TuneAllocatorForSolvers();

@@ -99,7 +99,8 @@ class DenseLpSolver {
   // column n the right-hand side (row m: minus the objective). basis_[i] >= n marks an
   // artificial variable, -1 a dropped (dependent) row.
   // Row-major: a pivot is a rank-1 update of m+1 contiguous rows of n+1 entries, which
-  // vectorises far better than n+1 columns of 7 (callgrind: Pivot was 40 % of the test).
+  // vectorises far better than n+1 columns of m+1 entries (the pivot update dominates the
+  // force-closure test).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> tableau_;
   Eigen::VectorXi basis_;
   Eigen::VectorXd pivot_column_;

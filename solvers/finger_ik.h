@@ -43,16 +43,14 @@ struct FingerIkOptions {
   /// CombinedFingerIk: run the Ipopt fallback only when the fast backend's closest
   /// configuration leaves the fingertip within this distance (m) of the target (a near
   /// miss). Further away the fast backend's descent passes have already found the closest
-  /// reachable point and Ipopt cannot do better: on the seed tasks' planning runs the
-  /// fallback rescued none of ~2200 failed fast solves (docs/BENCHMARKS.md, "IK fallback"),
-  /// while each cost a full Ipopt solve. Infinity always runs the fallback.
+  /// reachable point, so Ipopt cannot do better and would only cost a full solve
+  /// (docs/BENCHMARKS.md, "IK fallback"). Infinity always runs the fallback.
   double fallback_max_residual = 1e-4;
   /// Fast backend: a target farther from the finger's first joint than the chain can reach
   /// (the sum of its link offsets) fails at once, with `q` = the clamped reference and
   /// `residual` = the distance beyond reach (a lower bound on the closest residual), instead
-  /// of ~17 attempts that find the closest configuration. Transfer and regrasp checks ask
-  /// for many such targets (28 % of a sphere plan's instructions, callgrind). false: always
-  /// the closest configuration.
+  /// of running every restart and descent pass to find the closest configuration. Transfer
+  /// and regrasp checks ask for many such targets. false: always the closest configuration.
   bool quick_out_of_reach = true;
 
   /// Throws InputError naming the bad field under `where` (`where.max_step: expected ...`)
@@ -154,8 +152,9 @@ class IpoptFingerIk;
 /// need) when the fast backend does not succeed but comes within
 /// `fallback_max_residual` of the target. Returns the Ipopt result if it succeeds,
 /// otherwise the closer of the two results with the fast backend's status. A near miss
-/// therefore costs both solves (~0.2 ms + ~4 ms on the seed hand, docs/BENCHMARKS.md). Not
-/// thread-safe (Ipopt 3.11 + MUMPS is not, DESIGN.md §5).
+/// therefore costs both solves, and an Ipopt solve costs far more than a fast one
+/// (docs/BENCHMARKS.md, "Finger IK"). Not thread-safe (Ipopt 3.11 + MUMPS is not,
+/// DESIGN.md §5).
 class CombinedFingerIk final : public FingerIkSolver {
  public:
   /// Throws InputError if `options` are invalid.

@@ -58,8 +58,8 @@ struct GsProjectionOptions {
   int max_iterations = 200;
   /// A sample that already satisfies the constraints (the fast IK that seeds Ipopt reaches
   /// every sampled contact within `tolerance`) is its own projection, at distance 0: return
-  /// it without running Ipopt. About half of the planner's samples on the seed tasks are
-  /// such (docs/BENCHMARKS.md, "Sampling"), and each would otherwise cost a 6 ms solve.
+  /// it without running Ipopt. Many of the planner's samples are such, and each would
+  /// otherwise cost a full Ipopt solve (docs/BENCHMARKS.md, "Sampling").
   bool return_feasible_samples = true;
 
   /// Throws InputError naming the bad field under `where` if a weight is negative or

@@ -314,8 +314,9 @@ void HeatGeodesicSolver::Impl::Factorise() {
   laplacian.reserve(9 * faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const Eigen::Vector3i& tri = faces[f];
-    const double area =
-        0.5 * (vertices[tri[1]] - vertices[tri[0]]).cross(vertices[tri[2]] - vertices[tri[0]]).norm();
+    const double area = 0.5 * (vertices[tri[1]] - vertices[tri[0]])
+                                  .cross(vertices[tri[2]] - vertices[tri[0]])
+                                  .norm();
     for (int k = 0; k < 3; ++k) {
       mass[tri[k]] += area / 3.0;
       const int a = tri[(k + 1) % 3];
@@ -438,7 +439,8 @@ HeatGeodesicSolver::Impl::Location HeatGeodesicSolver::Impl::Locate(
   return out;
 }
 
-HeatGeodesicSolver::HeatGeodesicSolver(const ObjectModel& object, const HeatGeodesicOptions& options)
+HeatGeodesicSolver::HeatGeodesicSolver(const ObjectModel& object,
+                                       const HeatGeodesicOptions& options)
     : impl_(std::make_unique<Impl>()) {
   options.Validate();
   impl_->object = &object;
@@ -515,10 +517,9 @@ GeodesicDistanceField HeatGeodesicSolver::ComputeDistance(const SurfacePoint& so
   // Offset calibration (our refinement of Crane et al.): the distance is a cone at the
   // source, which the piecewise-linear phi cannot represent inside the source's triangle;
   // phi interpolated at the source lies above the cone's apex by about h / 2, and shifting
-  // by it biases every distance by that much (1.5 % at distance 1 on the unit icosphere).
-  // The vertices of the source's triangle are already on the far field's cone (measured:
-  // within 5e-4 of the far-field offset there), and their exact distances are the
-  // straight segments inside the triangle, so the shift matches phi to those.
+  // by it would bias every distance by that much. The vertices of the source's triangle lie
+  // on the far field's cone, and their exact distances are the straight segments inside the
+  // triangle, so the shift matches phi to those (docs/architecture.md).
   const Eigen::Vector3i& t = m.faces[loc.face];
   double shift = 0.0;
   for (int k = 0; k < 3; ++k) shift += (phi[t[k]] - (m.vertices[t[k]] - loc.p).norm()) / 3.0;
@@ -636,8 +637,9 @@ GeodesicPathResult HeatGeodesicSolver::TracePath(const GeodesicDistanceField& fi
   int vertex = -1;       // kVertex
   Eigen::Vector3d bary = dst.bary;  // kFace, kEdge: barycentric coordinates in `face`
   const double gradient_floor = 1e-12;
-  const long max_steps =
-      static_cast<long>(m.options.max_trace_steps_per_face * static_cast<double>(m.faces.size())) + 16;
+  const long max_steps = static_cast<long>(m.options.max_trace_steps_per_face *
+                                           static_cast<double>(m.faces.size())) +
+                         16;
   bool stalled = false;
   bool done = false;
   long steps = 0;

@@ -124,7 +124,8 @@ class HeatGeodesicSolver {
   GeodesicPathResult ComputePath(const SurfacePoint& source, const SurfacePoint& target);
 
   /// The gradient trace alone, on a field from ComputeDistance (its source is the path's).
-  GeodesicPathResult TracePath(const GeodesicDistanceField& field, const SurfacePoint& target) const;
+  GeodesicPathResult TracePath(const GeodesicDistanceField& field,
+                               const SurfacePoint& target) const;
 
  private:
   struct Impl;

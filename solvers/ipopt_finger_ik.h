@@ -47,14 +47,14 @@ class FingerIkNlp {
 };
 
 /// The Ipopt backend of the finger IK (Ipopt 3.11, MUMPS): FingerIkNlp through the DenseNlp
-/// bridge (ipopt_nlp.h)
-/// with exact first and second derivatives, one IpoptApplication reused for every solve of
-/// this object, quiet (print_level 0, no banner). When `options.ipopt_warm_start` is set and
-/// the previous solve succeeded, the next solve starts from the given q_ref with the
-/// previous multipliers (`warm_start_init_point yes`, small `mu_init`). The general solver
-/// for redundant or hard cases and the fallback of CombinedFingerIk; too slow for inner
-/// loops (DESIGN.md §5: ~4 ms cold, ~1.2 ms warm). Ipopt 3.11 + MUMPS is not thread-safe:
-/// never run two of these at once in one process.
+/// bridge (ipopt_nlp.h) with exact first and second derivatives, one IpoptApplication reused
+/// for every solve of this object, quiet (print_level 0, no banner). When
+/// `options.ipopt_warm_start` is set and the previous solve succeeded, the next solve starts
+/// from the given q_ref with the previous multipliers (`warm_start_init_point yes`, small
+/// `mu_init`). The general solver for redundant or hard cases and the fallback of
+/// CombinedFingerIk; milliseconds per solve, too slow for inner loops (docs/BENCHMARKS.md,
+/// "Finger IK"). Ipopt 3.11 + MUMPS is not thread-safe: never run two of these at once in
+/// one process.
 class IpoptFingerIk final : public FingerIkSolver {
  public:
   /// Throws InputError if `options` are invalid; std::runtime_error if Ipopt fails to

@@ -30,7 +30,8 @@ std::string_view ToString(SurfacePathMethod method) {
 SurfacePath::SurfacePath(SurfacePathMethod method, std::vector<SurfacePoint> points)
     : method_(method), points_(std::move(points)) {
   if (points_.size() < 2) {
-    throw InputError(fmt::format("surface path: expected at least 2 points, got {}", points_.size()));
+    throw InputError(
+        fmt::format("surface path: expected at least 2 points, got {}", points_.size()));
   }
   cumulative_.resize(points_.size());
   cumulative_[0] = 0.0;

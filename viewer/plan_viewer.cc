@@ -87,7 +87,9 @@ double StepEpsL1(const Problem& problem, const PlanStep& step, const ViewerOptio
 
 double Round6(double x) { return std::round(x * 1e6) / 1e6; }
 
-json Vec(const Eigen::Vector3d& v) { return json::array({Round6(v.x()), Round6(v.y()), Round6(v.z())}); }
+json Vec(const Eigen::Vector3d& v) {
+  return json::array({Round6(v.x()), Round6(v.y()), Round6(v.z())});
+}
 
 // A pose as [x, y, z, qx, qy, qz, qw] (three.js' quaternion order), the quaternion with
 // qw >= 0 so that equal rotations give equal numbers.

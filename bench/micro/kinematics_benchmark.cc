@@ -13,7 +13,8 @@ namespace dexplan {
 namespace {
 
 const HandModel& Hand() {
-  static const HandModel hand = LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
+  static const HandModel hand =
+      LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
   return hand;
 }
 

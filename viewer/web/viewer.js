@@ -376,8 +376,8 @@ function showFrame(i) {
   needsRender = true;
 }
 
-// Scrolling the highlighted step into view lays out the list, which costs ~15 ms for
-// thousands of steps: at most five times a second, after the step changed.
+// Scrolling the highlighted step into view lays out the list, which is slow for long
+// plans: at most five times a second, after the step changed.
 let stepScrollPending = false;
 function scheduleStepScroll() {
   if (stepScrollPending) return;
@@ -408,7 +408,9 @@ slider.addEventListener('input', () => {
   showFrame(i);
 });
 playButton.addEventListener('click', () => setPlaying(!playing));
-document.getElementById('speed').addEventListener('change', (e) => { speed = Number(e.target.value); });
+document.getElementById('speed').addEventListener('change', (e) => {
+  speed = Number(e.target.value);
+});
 document.getElementById('cones').addEventListener('change', (e) => {
   showCones = e.target.checked;
   showFrame(currentFrame);
@@ -465,5 +467,6 @@ window.dexplanViewer = {
   playing: () => playing,
   play: () => setPlaying(true),
   pause: () => setPlaying(false),
-  visibleCones: () => contactMarkers.filter((m) => m.visible && m.getObjectByName('cone').visible).length,
+  visibleCones: () =>
+    contactMarkers.filter((m) => m.visible && m.getObjectByName('cone').visible).length,
 };
