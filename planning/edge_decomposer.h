@@ -13,7 +13,8 @@ namespace dexplan {
 
 /// Turns a path of the roadmap (from node 0, the start, to node 1, the goal) into
 /// elementary motions: every GS_n edge is decomposed into transfers and regrasps (seed paper
-/// §II.C), transfer-regrasp edges contribute their stored steps (docs/planning.md,
+/// §II.C) by DmpPlannerOptions::decomposition (lazy by default, or the paper's dichotomic
+/// halving), transfer-regrasp edges contribute their stored steps (docs/planning.md,
 /// "Decomposition").
 ///
 /// An edge that cannot be decomposed is blocked in the roadmap (Roadmap::Block), so the
@@ -62,7 +63,8 @@ class EdgeDecomposer {
 /// the plan is at `from`: `*current` has `from`'s object pose and contacts, and joints within
 /// 1e-7 rad of the sequence's first waypoint (IK of the same contacts from other warm
 /// starts). The sequence's first step then takes `*current`'s joints exactly, so the plan is
-/// continuous, and `*current` becomes `to`. Returns false (and changes nothing) otherwise.
+/// continuous, and `*current` becomes `to`.
+/// @return false (and nothing changed) if the plan is not at `from`.
 bool Splice(std::vector<PlanStep> sequence, const ManipulationConfiguration& from,
             const ManipulationConfiguration& to, ManipulationConfiguration* current,
             std::vector<PlanStep>* steps);

@@ -37,7 +37,7 @@ struct FingerMotionOptions {
   };
   Simplification simplification = Simplification::kShortcut;
 
-  /// Throws InputError naming `where` if a field is out of range.
+  /// @throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
 
@@ -61,9 +61,9 @@ struct FingerMotionResult {
 /// the other fingers; the moving finger is checked as free (its tip included) against the
 /// object, the palm and the other fingers (CollisionWorld::CheckFinger). Random choices are
 /// fixed by `seed`: the same inputs and seed give the same path.
-/// Precondition: q_start and q_goal have the finger's joint count and lie within its limits.
-/// `stop` (optional), polled once per RRT-Connect iteration, ends the search early (a
-/// caller's deadline): the motion then fails.
+/// @param stop (optional) polled once per RRT-Connect iteration; returning true ends the
+/// search early (a caller's deadline) and the motion fails.
+/// @pre q_start and q_goal have the finger's joint count and lie within its limits.
 FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
                                     const FingerJointVector& q_start,
                                     const FingerJointVector& q_goal, CollisionWorld* world,

@@ -34,7 +34,7 @@ struct PathResolution {
   /// Upper bound on the pieces of one path (a path that needs more is checked at this many).
   int max_steps = 4000;
 
-  /// Throws InputError naming `where` if a step is not positive or max_steps < 1.
+  /// @throws InputError naming `where` if a step is not positive or max_steps < 1.
   void Validate(const std::string& where) const;
 };
 
@@ -55,7 +55,7 @@ struct LocalPlannerOptions {
   /// Regrasp: the joint-space motion between lift-off and landing.
   FingerMotionOptions finger_motion;
 
-  /// Throws InputError naming the bad field under `where` if a field is out of range.
+  /// @throws InputError naming the bad field under `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
 
@@ -99,7 +99,7 @@ struct RegraspResult {
 class LocalPlanner {
  public:
   /// `checker` and `paths` must outlive the planner and belong to the same hand and object.
-  /// Throws InputError if the options are invalid.
+  /// @throws InputError if the options are invalid.
   LocalPlanner(ValidityChecker* checker, SurfacePathFactory* paths,
                const LocalPlannerOptions& options = {});
 

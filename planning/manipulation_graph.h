@@ -27,7 +27,7 @@ struct NodeMetric {
   double PoseDistance(const ManipulationConfiguration& a,
                       const ManipulationConfiguration& b) const;
 
-  /// Throws InputError naming the bad field under `where` if a weight is negative or not
+  /// @throws InputError naming the bad field under `where` if a weight is negative or not
   /// finite (nearest neighbours, the A* heuristic and the pruning of
   /// ManipulationGraph::NearestOutside rely on the terms being >= 0).
   void Validate(const std::string& where = "metric") const;
@@ -100,7 +100,7 @@ class ManipulationGraph {
 
   /// A* from `start` to `goal` with edge costs and the metric's pose distance to the goal as
   /// heuristic (admissible: every edge costs at least the pose distance of its ends).
-  /// Returns the edge ids of a cheapest path in order, or nullopt if none exists; an empty
+  /// @return the edge ids of a cheapest path in order, nullopt if none exists, an empty
   /// list when start == goal.
   std::optional<std::vector<int>> ShortestPath(int start, int goal) const;
 

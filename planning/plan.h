@@ -141,10 +141,11 @@ struct PlanJsonOptions {
 std::string PlanToJson(const Plan& plan, const HandModel& hand,
                        const PlanJsonOptions& options = {});
 
-/// Reads a plan written by PlanToJson. Throws InputError naming `source` and the JSON path of
-/// the first problem (missing key, wrong type, wrong joint count, unknown finger, non-finite
-/// number, unknown step type, fewer than two waypoints, some but not all `time_*` keys).
-/// A plan written without timings reads with every time 0.
+/// Reads a plan written by PlanToJson. A plan written without timings reads with every
+/// time 0.
+/// @throws InputError naming `source` and the JSON path of the first problem (missing key,
+/// wrong type, wrong joint count, unknown finger, non-finite number, unknown step type,
+/// fewer than two waypoints, some but not all `time_*` keys).
 Plan PlanFromJson(const std::string& json, const HandModel& hand, const std::string& source);
 
 /// File versions of the two; throw InputError if the file cannot be written or read.

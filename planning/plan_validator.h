@@ -59,7 +59,7 @@ struct PlanValidationOptions {
   /// penetration shallower than half of this between two traced points may go unseen).
   double collision_min_step = 2e-4;
 
-  /// Throws InputError naming `where` if a field is out of range.
+  /// @throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where = "validation") const;
 };
 
@@ -120,7 +120,8 @@ struct PlanValidationReport {
 ///   stretch is excluded from the capsule-against-object test, as for a grasping finger);
 /// - continuity between steps, grasp carried over (after a regrasp the finger holds `to`);
 /// - start at the problem's start (pose, grasp), end at its goal.
-/// Throws InputError if the options are invalid. Allocates; a tool, not an inner loop.
+/// Allocates; a tool, not an inner loop.
+/// @throws InputError if the options are invalid.
 PlanValidationReport ValidatePlan(const Problem& problem, const Plan& plan,
                                   const PlanValidationOptions& options = {});
 

@@ -89,7 +89,7 @@ struct DmpPlannerOptions {
     return {smoothing_attempts, smoothing_window, smoothing_time, metric.length_scale};
   }
 
-  /// Throws InputError naming the field's key path under `where` (e.g.
+  /// @throws InputError naming the field's key path under `where` (e.g.
   /// `planner.validity.ik.max_iterations: expected ...`) if a field is out of range.
   void Validate(const std::string& where = "planner") const;
 };

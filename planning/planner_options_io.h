@@ -16,16 +16,18 @@ namespace dexplan {
 /// Keys that are absent keep their value in `base` (by default the documented defaults).
 /// An empty mapping `{}` or a null value gives `base` unchanged.
 ///
-/// Throws InputError naming the file, line and key for an unknown key, a value of the wrong
-/// type or out of its range, and the result's Validate() error (naming the file and the key
-/// path) for a rule between fields such as `validity.ik.max_damping` >= `initial_damping`.
 /// Infinity, where a field accepts it, is written `.inf`. DmpPlannerOptionsTable() lists
 /// the keys.
+/// @param base the values of absent keys.
+/// @throws InputError naming the file, line and key for an unknown key, a value of the wrong
+/// type or out of its range, and the result's Validate() error (naming the file and the
+/// key path) for a rule between fields such as `validity.ik.max_damping` >=
+/// `initial_damping`.
 DmpPlannerOptions ReadDmpPlannerOptions(const ConfigNode& node,
                                         const DmpPlannerOptions& base = {});
 
-/// ReadDmpPlannerOptions() of a YAML file's root. Throws InputError if the file cannot be
-/// read or its content is invalid.
+/// ReadDmpPlannerOptions() of a YAML file's root.
+/// @throws InputError if the file cannot be read or its content is invalid.
 DmpPlannerOptions LoadDmpPlannerOptions(const std::filesystem::path& file,
                                         const DmpPlannerOptions& base = {});
 

@@ -42,7 +42,7 @@ struct ValidityOptions {
   /// disables the check.
   double max_approach_angle = 1.5707963267948966;
 
-  /// Throws InputError naming `where` if a field is out of range.
+  /// @throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
 
@@ -84,7 +84,8 @@ struct ValidityReport {
 /// first failure. One checker per thread (it holds IK solvers and workspaces).
 class ValidityChecker {
  public:
-  /// Throws InputError if the options are invalid. The hand and object must outlive it.
+  /// The hand and object must outlive the checker.
+  /// @throws InputError if the options are invalid.
   ValidityChecker(const HandModel& hand, const ObjectModel& object,
                   const ValidityOptions& options = {});
   ~ValidityChecker();
@@ -94,7 +95,8 @@ class ValidityChecker {
   ValidityReport Check(ManipulationConfiguration* config);
 
   /// IK of one grasping finger (warm-started from config->q[finger], written back), with the
-  /// approach check. Precondition: the finger grasps in `config`.
+  /// approach check.
+  /// @pre the finger grasps in `config`.
   ValidityReport SolveFinger(ManipulationConfiguration* config, int finger);
   /// Force closure of the grasping contacts of `config` (depends only on the contacts).
   ValidityReport CheckForceClosure(const ManipulationConfiguration& config);
