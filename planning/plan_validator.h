@@ -107,8 +107,8 @@ struct PlanValidationReport {
 /// independently of the planner: it shares the models (HandModel kinematics, ObjectModel
 /// queries) but no acceptance code (no ValidityChecker, CollisionWorld, LocalPlanner or LP
 /// force-closure test). Its CMake target, dexplan_plan_validator, links only core, grasp and
-/// the plan type, so the build enforces that independence. Checks, at every waypoint and at samples between
-/// waypoints (docs/plan-format.md, "Validation"):
+/// the plan type, so the build enforces that independence. Checks, at every waypoint and
+/// at samples between waypoints (docs/plan-format.md, "Validation"):
 /// - structure: joint and contact counts match the hand; every step has >= 2 waypoints;
 /// - force closure of the holding contacts (eps_L1 of conv{w_ij} by qhull > min_eps_l1);
 /// - joint limits; no collision (own geometric tests: capsule segment–segment distances
