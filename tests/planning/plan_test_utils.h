@@ -8,44 +8,36 @@
 #include "core/hand_model.h"
 #include "core/object_model.h"
 #include "planning/configuration.h"
+#include "planning/local_paths.h"
+#include "planning/motion_sequences.h"
 #include "planning/plan.h"
 
 namespace dexplan::test {
 
-/// The waypoint of configuration `c`: its object pose and joints.
-inline PlanWaypoint WaypointOf(const ManipulationConfiguration& c) { return {c.X_WO, c.q}; }
-
 /// A transfer along `path` (e.g. LocalPathResult::configurations): one waypoint per
-/// configuration, held by the contacts of its first configuration.
+/// configuration, held by the contacts of its first configuration (dexplan::TransferStep).
 /// @pre `path` is not empty.
 inline PlanStep TransferStep(const std::vector<ManipulationConfiguration>& path) {
-  PlanStep step;
-  step.type = PlanStep::Type::kTransfer;
-  step.contacts = path.front().contacts;
-  for (const ManipulationConfiguration& c : path) step.waypoints.push_back(WaypointOf(c));
-  return step;
+  LocalPathResult transfer;
+  transfer.valid = true;
+  transfer.configurations = path;
+  return dexplan::TransferStep(transfer);
 }
 
 /// A regrasp of `finger` from its contact in `before` to `to` along `joint_path` (e.g.
 /// RegraspResult::joint_path): the object and the other fingers stay as in `before`, which
-/// hold it; one waypoint per joint vector of the path.
+/// hold it; one waypoint per joint vector of the path (dexplan::RegraspStep).
 /// @pre `finger` grasps in `before`.
 inline PlanStep RegraspStep(const ManipulationConfiguration& before, int finger,
                             const SurfacePoint& to,
                             const std::vector<FingerJointVector>& joint_path) {
-  PlanStep step;
-  step.type = PlanStep::Type::kRegrasp;
-  step.finger = finger;
-  step.from = *before.contacts[finger];
-  step.to = to;
-  step.contacts = before.contacts;
-  step.contacts[finger].reset();
-  for (const FingerJointVector& q : joint_path) {
-    PlanWaypoint w = WaypointOf(before);
-    w.q[finger] = q;
-    step.waypoints.push_back(w);
-  }
-  return step;
+  RegraspResult regrasp;
+  regrasp.valid = true;
+  regrasp.finger = finger;
+  regrasp.joint_path = joint_path;
+  regrasp.end = before;
+  regrasp.end.contacts[finger] = to;
+  return dexplan::RegraspStep(before, regrasp);
 }
 
 }  // namespace dexplan::test
