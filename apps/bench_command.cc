@@ -182,7 +182,7 @@ void RunBench(const BenchArgs& args, std::ostream& out, std::ostream& err) {
     if (!r.solved() || r.invalid()) ++failed;
     const std::string line = fmt::format(
         "[{}/{}] {} run {}: {}{} in {:.2f} s{}{}", finished, total, r.experiment, r.run,
-        r.status, r.invalid() ? " but INVALID" : "", r.time_s,
+        r.status, r.solved() && r.invalid() ? " but INVALID" : "", r.time_s,
         r.has_stats ? fmt::format(", {} nodes", r.nodes) : "",
         r.message.empty() || (r.solved() && !r.invalid()) ? "" : " (" + r.message + ")");
     if (tty) {

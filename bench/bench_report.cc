@@ -28,7 +28,7 @@ const std::vector<std::string>& StatusNames() {
     for (PlannerStatus s : {PlannerStatus::kSolved, PlannerStatus::kTimeout,
                             PlannerStatus::kInvalidStart, PlannerStatus::kInvalidGoal,
                             PlannerStatus::kGraphLimit, PlannerStatus::kInterrupted,
-                            PlannerStatus::kFailure}) {
+                            PlannerStatus::kFailure, PlannerStatus::kInvalidPlan}) {
       names.emplace_back(ToString(s));
     }
     names.emplace_back("crash");

@@ -24,7 +24,6 @@
 #include "bench/io_internal.h"
 #include "core/errors.h"
 #include "planning/planner.h"
-#include "planning/plan_validator.h"
 
 namespace dexplan {
 namespace {
@@ -185,8 +184,12 @@ RunRecord ExecuteRun(const BenchTask& task) {
   RunRecord r = BaseRecord(task);
   Termination termination;
   termination.time_limit = e.time_limit;
+  // The experiment's `validate` key decides the planner's final ValidatePlan() re-check
+  // (DmpPlannerOptions::validate_plan): a plan that fails it ends as invalid_plan.
+  DmpPlannerOptions options = e.options;
+  options.validate_plan = e.validate;
   const PlanResult result =
-      MakePlanner(e.planner, *task.problem, e.options, task.spec.seed)->Solve(termination);
+      MakePlanner(e.planner, *task.problem, options, task.spec.seed)->Solve(termination);
   const PlanStatistics& s = result.stats;
   r.status = std::string(ToString(result.status));
   r.message = result.message;
@@ -204,15 +207,9 @@ RunRecord ExecuteRun(const BenchTask& task) {
   r.samples = s.samples;
   r.time_graph_s = s.time_graph;
   r.time_search_s = s.time_search;
-  if (e.validate && result.solved()) {
-    const PlanValidationReport report = ValidatePlan(*task.problem, *result.plan);
-    r.valid = report.passed ? "true" : "false";
-    if (!report.passed) {
-      r.message = fmt::format(
-          "plan validation failed ({} failures), first: {}", report.failures.size(),
-          report.failures.empty() ? std::string("?") : report.failures.front().Describe());
-    }
-  }
+  if (e.validate && result.solved()) r.valid = "true";
+  if (result.status == PlannerStatus::kInvalidPlan) r.valid = "false";
+
   return r;
 }
 

@@ -32,4 +32,4 @@ dexplan_add_library(planning
     roadmap.cc
     validity.cc
   PUBLIC_DEPS dexplan::grasp dexplan::plan
-  PRIVATE_DEPS fcl dexplan_ompl nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS dexplan::plan_validator fcl dexplan_ompl nlohmann_json::nlohmann_json)

@@ -7,6 +7,8 @@
 #include <optional>
 #include <unordered_set>
 
+#include <fmt/format.h>
+
 #include "core/errors.h"
 #include "core/random.h"
 #include "planning/edge_decomposer.h"
@@ -14,6 +16,7 @@
 #include "planning/motion_sequences.h"
 #include "planning/node_sampler.h"
 #include "planning/plan_postprocess.h"
+#include "planning/plan_validator.h"
 #include "planning/roadmap.h"
 #include "planning/validity.h"
 #include "solvers/allocator_tuning.h"
@@ -309,11 +312,26 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.path_length = ObjectPathLength(steps, length_scale);
   stats.regrasps = CountRegrasps(steps);
 
-  Plan& plan = result.plan.emplace();
+  Plan plan;
   plan.problem = problem_.name;
   plan.planner = std::string(name());
   plan.seed = seed_;
   plan.steps = std::move(steps);
+  if (options_.validate_plan) {
+    // The net under the planner's own checks: the independent validator re-checks the plan
+    // more densely; a plan that fails it is never returned.
+    const double validate_start = m.now();
+    PlanValidationOptions validation;
+    validation.contact = options_.validity.contact;
+    const PlanValidationReport report = ValidatePlan(problem_, plan, validation);
+    stats.time_validate = m.now() - validate_start;
+    if (!report.passed) {
+      return finish(PlannerStatus::kInvalidPlan,
+                    fmt::format("the plan failed validation ({} failures), first: {}",
+                                report.failures.size(), report.failures.front().Describe()));
+    }
+  }
+  result.plan = std::move(plan);
   return finish(PlannerStatus::kSolved, "");
 }
 

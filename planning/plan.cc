@@ -176,6 +176,7 @@ Json StatisticsJson(const PlanStatistics& stats, bool timings) {
     PlanStatistics copy = stats;
     const std::array<double*, 7> times = TimeFields(copy);
     for (std::size_t i = 0; i < kTimeKeys.size(); ++i) json[kTimeKeys[i]] = *times[i];
+    json["time_validate"] = stats.time_validate;
   }
   json["nodes"] = stats.nodes;
   json["edges"] = stats.edges;
@@ -382,7 +383,8 @@ PlanStep ParseStep(const Node& node, const HandModel& hand) {
 
 PlanStatistics ParseStatistics(const Node& node) {
   node.CheckKeys({"time_total", "time_graph", "time_sampling", "time_search", "time_decompose",
-                  "time_minimise", "time_smooth", "nodes", "edges", "components", "samples",
+                  "time_minimise", "time_smooth", "time_validate", "nodes", "edges",
+                  "components", "samples",
                   "ik_solves", "fc_tests", "collision_checks", "regrasps",
                   "regrasps_before_minimisation", "path_length",
                   "path_length_before_smoothing"});
@@ -402,6 +404,12 @@ PlanStatistics ParseStatistics(const Node& node) {
     for (std::size_t i = 0; i < kTimeKeys.size(); ++i) {
       *times[i] = node.Key(kTimeKeys[i]).Number();
     }
+  }
+  // time_validate came later: optional beside the others (plans of older versions lack it),
+  // never alone.
+  if (node.Has("time_validate")) {
+    if (times_given == 0) node.Key(kTimeKeys[0]);  // throws: missing key
+    stats.time_validate = node.Key("time_validate").Number();
   }
   constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
   stats.nodes = static_cast<int>(node.Key("nodes").Integer(0, kIntMax));

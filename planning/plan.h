@@ -56,6 +56,8 @@ struct PlanStatistics {
   double time_decompose = 0.0;  ///< GS_n edges into transfer/regrasp sequences
   double time_minimise = 0.0;   ///< regrasp minimisation
   double time_smooth = 0.0;     ///< path smoothing
+  /// The final ValidatePlan() re-check (DmpPlannerOptions::validate_plan); 0 when off.
+  double time_validate = 0.0;
   int nodes = 0;
   int edges = 0;
   int components = 0;

@@ -14,9 +14,9 @@ std::string PlanResult::BriefReport() const {
                                 message.empty() ? "" : " (" + message + ")");
   out += fmt::format(
       "time        {:.3f} s (graph {:.3f} of which sampling {:.3f}, search {:.3f}, "
-      "decompose {:.3f}, minimise {:.3f}, smooth {:.3f})\n",
+      "decompose {:.3f}, minimise {:.3f}, smooth {:.3f}, validate {:.3f})\n",
       s.time_total, s.time_graph, s.time_sampling, s.time_search, s.time_decompose,
-      s.time_minimise, s.time_smooth);
+      s.time_minimise, s.time_smooth, s.time_validate);
   out += fmt::format("graph       {} nodes, {} edges, {} components ({} samples tried)\n",
                      s.nodes, s.edges, s.components, s.samples);
   out += fmt::format("work        {} IK solves, {} force-closure tests, {} collision checks\n",

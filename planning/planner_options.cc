@@ -30,6 +30,7 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Integer("smoothing_window", &O::smoothing_window, AtLeast(2, ">= 2"))
           .Number("smoothing_time", &O::smoothing_time,
                   NonNegativeOrInfinity("a number of seconds >= 0 (or inf)"))
+          .Flag("validate_plan", &O::validate_plan)
           .Flag("tune_allocator", &O::tune_allocator)
           .Struct("metric", &O::metric, NodeMetricTable())
           .Struct("validity", &O::validity, ValidityOptionsTable())

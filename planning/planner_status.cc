@@ -17,6 +17,8 @@ std::string_view ToString(PlannerStatus status) {
       return "graph_limit";
     case PlannerStatus::kInterrupted:
       return "interrupted";
+    case PlannerStatus::kInvalidPlan:
+      return "invalid_plan";
     case PlannerStatus::kFailure:
       return "failure";
   }

@@ -13,6 +13,9 @@ enum class PlannerStatus {
   kInvalidGoal,   ///< the goal configuration fails a validity check
   kGraphLimit,    ///< the graph reached its node cap before start and goal were connected
   kInterrupted,   ///< stopped by the caller (e.g. SIGINT)
+  /// the plan found failed the final ValidatePlan() re-check (DmpPlannerOptions::
+  /// validate_plan); the message names the first failure and no plan is returned
+  kInvalidPlan,
   kFailure,       ///< any other failure; the result message says why
 };
 

@@ -59,6 +59,28 @@ TEST(PlanCommandTest, NotSolvedInTimeExitsOne) {
   std::filesystem::remove(options);
 }
 
+// A plan that fails the final re-check (options that check motions far more coarsely than
+// the validator) is not returned: status invalid_plan, exit code 1, --out not written.
+TEST(PlanCommandTest, AnInvalidPlanExitsOneAndWritesNothing) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::filesystem::path options = dir / "dexplan_plan_command_coarse.yaml";
+  const std::filesystem::path out = dir / "dexplan_plan_command_invalid.json";
+  std::filesystem::remove(out);
+  {
+    std::ofstream file(options);
+    file << "local: {resolution: {translation_step: 0.03, rotation_step: 0.5, "
+            "contact_step: 0.03, fingertip_step: 0.03}}\n";
+  }
+  const CliResult r =
+      RunCli({"plan", DEXPLAN_SOURCE_DIR "/configs/problems/box_reorientation.yaml", "--seed",
+              "1", "--quiet", "--options", options.string(), "--out", out.string()});
+  EXPECT_EQ(r.code, kExitFailure) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("status      invalid_plan (the plan failed validation"));
+  EXPECT_THAT(r.err, HasSubstr("no plan: invalid_plan; " + out.string() + " not written"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(options);
+}
+
 // An unknown planner is bad input, and the message lists the planners.
 TEST(PlanCommandTest, UnknownPlannerExitsTwo) {
   const CliResult r = RunCli({"plan", kSphere, "--planner", "rrt"});

@@ -14,14 +14,15 @@ TEST(PlannerStatusTest, NamesAreDistinctAndStable) {
   EXPECT_EQ(ToString(PlannerStatus::kTimeout), "timeout");
   EXPECT_EQ(ToString(PlannerStatus::kInvalidStart), "invalid_start");
   EXPECT_EQ(ToString(PlannerStatus::kInvalidGoal), "invalid_goal");
+  EXPECT_EQ(ToString(PlannerStatus::kInvalidPlan), "invalid_plan");
   std::set<std::string> names;
   for (PlannerStatus s : {PlannerStatus::kSolved, PlannerStatus::kTimeout,
                           PlannerStatus::kInvalidStart, PlannerStatus::kInvalidGoal,
                           PlannerStatus::kGraphLimit, PlannerStatus::kInterrupted,
-                          PlannerStatus::kFailure}) {
+                          PlannerStatus::kFailure, PlannerStatus::kInvalidPlan}) {
     names.insert(std::string(ToString(s)));
   }
-  EXPECT_EQ(names.size(), 7u);
+  EXPECT_EQ(names.size(), 8u);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "planning/dmp_planner.h"
+#include "planning/plan_validator.h"
 #include "tests/test_utils.h"
 
 namespace dexplan {
@@ -85,6 +86,38 @@ TEST(PlannerTest, SolveTwiceRepeatsTheQuery) {
   EXPECT_EQ(a.plan->planner, "dmp");
   EXPECT_EQ(a.plan->stats.nodes, a.stats.nodes);
   EXPECT_EQ(a.stats.regrasps, a.plan->num_regrasps());
+}
+
+// Options that check motions far more coarsely than the validator re-checks them: the box
+// plan of seed 1 then has a fingertip 0.6 mm off its contact between checked poses. The
+// final re-check catches it; without it the same plan is returned as solved.
+DmpPlannerOptions CoarseChecks() {
+  DmpPlannerOptions options;
+  options.local.resolution.translation_step = 0.03;
+  options.local.resolution.rotation_step = 0.5;
+  options.local.resolution.contact_step = 0.03;
+  options.local.resolution.fingertip_step = 0.03;
+  return options;
+}
+
+TEST(PlannerTest, APlanThatFailsTheFinalCheckIsNeverReturned) {
+  const Problem problem = test::SeedProblem("box_reorientation");
+  Termination termination;
+  termination.time_limit = test::Scaled(60.0);
+  const PlanResult r = MakePlanner("dmp", problem, CoarseChecks(), 1)->Solve(termination);
+  EXPECT_EQ(r.status, PlannerStatus::kInvalidPlan);
+  EXPECT_THAT(r.message, HasSubstr("the plan failed validation ("));
+  EXPECT_THAT(r.message, HasSubstr("contact: "));
+  EXPECT_FALSE(r.plan.has_value());
+  EXPECT_GT(r.stats.time_validate, 0.0);
+  EXPECT_THAT(r.BriefReport(), HasSubstr("status      invalid_plan (the plan failed"));
+
+  DmpPlannerOptions unchecked = CoarseChecks();
+  unchecked.validate_plan = false;
+  const PlanResult u = MakePlanner("dmp", problem, unchecked, 1)->Solve(termination);
+  ASSERT_TRUE(u.solved()) << u.message;
+  EXPECT_EQ(u.stats.time_validate, 0.0);
+  EXPECT_FALSE(ValidatePlan(problem, *u.plan).passed);
 }
 
 TEST(PlanResultTest, BriefReportSaysWhatHappened) {
