@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
@@ -33,7 +35,51 @@ void OrientOutwardAboutOrigin(TriangleMesh* mesh) {
   }
 }
 
+// Splits every triangle into four at its edge midpoints, each made once by
+// `midpoint(a, b)` from the edge's end points and shared by both triangles of the edge.
+template <typename Midpoint>
+void SplitTriangles(TriangleMesh* mesh, const Midpoint& midpoint_of) {
+  std::unordered_map<std::uint64_t, int> midpoints;
+  midpoints.reserve(mesh->triangles.size() * 2);
+  auto midpoint = [&](int i, int j) {
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(std::min(i, j)) << 32) |
+        static_cast<std::uint64_t>(std::max(i, j));
+    const auto [it, inserted] = midpoints.try_emplace(key, 0);
+    if (inserted) {
+      it->second = static_cast<int>(mesh->vertices.size());
+      mesh->vertices.push_back(midpoint_of(mesh->vertices[i], mesh->vertices[j]));
+    }
+    return it->second;
+  };
+  std::vector<Eigen::Vector3i> finer;
+  finer.reserve(mesh->triangles.size() * 4);
+  for (const Eigen::Vector3i& t : mesh->triangles) {
+    const int ab = midpoint(t[0], t[1]);
+    const int bc = midpoint(t[1], t[2]);
+    const int ca = midpoint(t[2], t[0]);
+    finer.emplace_back(t[0], ab, ca);
+    finer.emplace_back(t[1], bc, ab);
+    finer.emplace_back(t[2], ca, bc);
+    finer.emplace_back(ab, bc, ca);
+  }
+  mesh->triangles = std::move(finer);
+}
+
 }  // namespace
+
+TriangleMesh SubdivideMesh(TriangleMesh mesh, int levels) {
+  if (levels < 0 || levels > 7) {
+    throw InputError(
+        fmt::format("SubdivideMesh: levels must be an integer in [0, 7], got {}", levels));
+  }
+  for (int level = 0; level < levels; ++level) {
+    SplitTriangles(&mesh, [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return Eigen::Vector3d(0.5 * (a + b));
+    });
+  }
+  return mesh;
+}
 
 TriangleMesh MakeIcosphere(double radius, int subdivisions) {
   DemandPositive("MakeIcosphere", "radius", radius);
@@ -53,32 +99,9 @@ TriangleMesh MakeIcosphere(double radius, int subdivisions) {
                     {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
 
   for (int s = 0; s < subdivisions; ++s) {
-    // Each edge's midpoint is made once and shared by both triangles that use the edge.
-    std::unordered_map<std::uint64_t, int> midpoints;
-    midpoints.reserve(mesh.triangles.size() * 2);
-    auto midpoint = [&](int i, int j) {
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(std::min(i, j)) << 32) |
-          static_cast<std::uint64_t>(std::max(i, j));
-      const auto [it, inserted] = midpoints.try_emplace(key, 0);
-      if (inserted) {
-        it->second = static_cast<int>(mesh.vertices.size());
-        mesh.vertices.push_back((mesh.vertices[i] + mesh.vertices[j]).normalized());
-      }
-      return it->second;
-    };
-    std::vector<Eigen::Vector3i> finer;
-    finer.reserve(mesh.triangles.size() * 4);
-    for (const Eigen::Vector3i& t : mesh.triangles) {
-      const int ab = midpoint(t[0], t[1]);
-      const int bc = midpoint(t[1], t[2]);
-      const int ca = midpoint(t[2], t[0]);
-      finer.emplace_back(t[0], ab, ca);
-      finer.emplace_back(t[1], bc, ab);
-      finer.emplace_back(t[2], ca, bc);
-      finer.emplace_back(ab, bc, ca);
-    }
-    mesh.triangles = std::move(finer);
+    SplitTriangles(&mesh, [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return Eigen::Vector3d((a + b).normalized());
+    });
   }
   for (Eigen::Vector3d& v : mesh.vertices) v *= radius;
   OrientOutwardAboutOrigin(&mesh);

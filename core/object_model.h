@@ -104,6 +104,11 @@ class ObjectModel {
 /// (20 * 4^s triangles), vertices projected onto the sphere. Centred at the origin.
 TriangleMesh MakeIcosphere(double radius, int subdivisions);
 
+/// `mesh` with every triangle split into four at its edge midpoints, `levels` times
+/// (4^levels times as many triangles, on the same surface: the midpoints are not moved).
+/// Throws InputError if `levels` is not in [0, 7].
+TriangleMesh SubdivideMesh(TriangleMesh mesh, int levels);
+
 /// Axis-aligned box with full edge lengths `size` (m), centred at the origin, 12 triangles.
 TriangleMesh MakeBox(const Eigen::Vector3d& size);
 

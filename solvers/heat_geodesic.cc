@@ -570,10 +570,15 @@ GeodesicPathResult HeatGeodesicSolver::TracePath(const GeodesicDistanceField& fi
   const Impl::Location src = m.Locate(field.source);
   const Impl::Location dst = m.Locate(target);
 
-  // Refined faces whose closure holds the source: the trace ends on reaching any of them.
+  // Refined faces whose closure holds the source: the trace ends on reaching any of them,
+  // with a straight segment to the source inside that face. Barycentric() projects onto a
+  // face's plane, so a face across a convex edge from the source, onto whose plane the
+  // source projects inside it, also needs the source on its plane: otherwise that segment
+  // would be a chord under the edge, off the surface.
   std::vector<int> source_faces;
   {
     const Eigen::Vector3i& t = m.faces[src.face];
+    const double plane_tolerance = 1e-9 * m.size;
     for (int k = 0; k < 3; ++k) {
       for (int q = m.vertex_face_start[t[k]]; q < m.vertex_face_start[t[k] + 1]; ++q) {
         const int f = m.vertex_faces[q];
@@ -581,7 +586,11 @@ GeodesicPathResult HeatGeodesicSolver::TracePath(const GeodesicDistanceField& fi
         const Eigen::Vector3i& g = m.faces[f];
         const Eigen::Vector3d b =
             Barycentric(src.p, m.vertices[g[0]], m.vertices[g[1]], m.vertices[g[2]]);
-        if (f == src.face || b.minCoeff() >= -kBaryTolerance) source_faces.push_back(f);
+        const bool on_plane =
+            std::abs(m.face_normal[f].dot(src.p - m.vertices[g[0]])) <= plane_tolerance;
+        if (f == src.face || (on_plane && b.minCoeff() >= -kBaryTolerance)) {
+          source_faces.push_back(f);
+        }
       }
     }
   }

@@ -67,7 +67,7 @@ SurfacePoint SurfacePath::Evaluate(double s) const {
 void SurfacePathOptions::Validate() const { geodesic.Validate(); }
 
 SurfacePathFactory::SurfacePathFactory(const ObjectModel& object, const SurfacePathOptions& options)
-    : object_(&object) {
+    : object_(&object), object_size_((object.bbox_max() - object.bbox_min()).norm()) {
   options.Validate();
   switch (options.method) {
     case SurfacePathMethod::kAuto:
@@ -130,15 +130,61 @@ SurfacePathFactory::~SurfacePathFactory() = default;
 SurfacePathFactory::SurfacePathFactory(SurfacePathFactory&&) noexcept = default;
 SurfacePathFactory& SurfacePathFactory::operator=(SurfacePathFactory&&) noexcept = default;
 
+namespace {
+
+// Largest MaxDistanceFromFaces of a path MakePath returns, relative to the object's size.
+constexpr double kOnSurfaceTolerance = 1e-7;
+
+}  // namespace
+
+double MaxDistanceFromFaces(const ObjectModel& object, const SurfacePath& path) {
+  DEXPLAN_DEMAND(path.num_points() >= 2);
+  const auto& v = object.mesh().vertices;
+  auto off_face = [&](int face, const Eigen::Vector3d& p) {
+    DEXPLAN_DEMAND(face >= 0 && face < object.num_triangles());
+    const Eigen::Vector3i& t = object.mesh().triangles[face];
+    const Eigen::Vector3d& n = object.face_normal(face);
+    double off = std::abs(n.dot(p - v[t[0]]));
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d edge = v[t[(k + 1) % 3]] - v[t[k]];
+      // Distance outside the edge's line, within the face's plane (positive outside).
+      off = std::max(off, -n.cross(edge).dot(p - v[t[k]]) / edge.norm());
+    }
+    return off;
+  };
+  const std::vector<SurfacePoint>& points = path.points();
+  double worst = off_face(points.back().face, points.back().p_OS);
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    worst = std::max({worst, off_face(points[i].face, points[i].p_OS),
+                      off_face(points[i].face, points[i + 1].p_OS)});
+  }
+  return worst;
+}
+
 SurfacePathResult SurfacePathFactory::MakePath(const SurfacePoint& start, const SurfacePoint& end) {
-  if (method_ == SurfacePathMethod::kRadial) return MakeRadialPath(start, end);
   SurfacePathResult result;
-  GeodesicPathResult geodesic = geodesic_->ComputePath(start, end);
-  result.status = geodesic.status;
-  result.message = std::move(geodesic.message);
-  result.used_edge_fallback = geodesic.used_edge_fallback;
-  if (result.status == SolverStatus::kSuccess) {
-    result.path = SurfacePath(SurfacePathMethod::kHeatGeodesic, std::move(geodesic.points));
+  if (method_ == SurfacePathMethod::kRadial) {
+    result = MakeRadialPath(start, end);
+  } else {
+    GeodesicPathResult geodesic = geodesic_->ComputePath(start, end);
+    result.status = geodesic.status;
+    result.message = std::move(geodesic.message);
+    result.used_edge_fallback = geodesic.used_edge_fallback;
+    if (result.status == SolverStatus::kSuccess) {
+      result.path = SurfacePath(SurfacePathMethod::kHeatGeodesic, std::move(geodesic.points));
+    }
+  }
+  if (result.status != SolverStatus::kSuccess) return result;
+  // A contact moved along the path must stay on the surface: a path that leaves it is a
+  // construction failure, never a motion.
+  const double tolerance = kOnSurfaceTolerance * object_size_;
+  const double off = MaxDistanceFromFaces(*object_, result.path);
+  if (!(off <= tolerance)) {
+    result.status = SolverStatus::kNumericalFailure;
+    result.message = fmt::format(
+        "the {} path leaves the object surface by {:.3g} m (tolerance {:.3g} m)",
+        ToString(method_), off, tolerance);
+    result.path = SurfacePath();
   }
   return result;
 }

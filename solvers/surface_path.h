@@ -64,6 +64,14 @@ class SurfacePath {
   std::vector<double> cumulative_;  // arc length at each point, cumulative_[0] = 0
 };
 
+/// The largest distance (m) by which a polyline vertex of `path` lies off the face that
+/// holds its segment: off the face's plane or outside one of its edges (each segment's two
+/// ends are measured against the segment's face, the last point against its own face).
+/// 0 up to rounding for a path on the surface of `object`; a segment that cuts under a
+/// convex edge is off by about the chord's depth. Precondition: the path is not empty and
+/// its faces index `object`'s triangles.
+double MaxDistanceFromFaces(const ObjectModel& object, const SurfacePath& path);
+
 /// Options of SurfacePathFactory.
 struct SurfacePathOptions {
   /// Construction to use. Default kAuto (radial for star-shaped objects).
@@ -114,13 +122,16 @@ class SurfacePathFactory {
 
   /// The path from `start` to `end`, two points on the object surface (each `face` must
   /// hold its point; otherwise the point is replaced by its radial ray cast (radial) or
-  /// closest surface point (geodesic)). Not thread-safe for geodesics (CHOLMOD workspaces).
+  /// closest surface point (geodesic)). A constructed path whose MaxDistanceFromFaces
+  /// exceeds 1e-7 of the object's bounding-box diagonal is not returned: the status is
+  /// then kNumericalFailure. Not thread-safe for geodesics (CHOLMOD workspaces).
   SurfacePathResult MakePath(const SurfacePoint& start, const SurfacePoint& end);
 
  private:
   SurfacePathResult MakeRadialPath(const SurfacePoint& start, const SurfacePoint& end) const;
 
   const ObjectModel* object_ = nullptr;
+  double object_size_ = 0.0;  // bounding-box diagonal (m)
   SurfacePathMethod method_ = SurfacePathMethod::kRadial;
   std::vector<std::array<int, 3>> neighbor_;  // face across the edge opposite corner k
   std::vector<int> vertex_face_start_;        // CSR: faces around each vertex

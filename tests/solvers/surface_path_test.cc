@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -24,6 +25,29 @@ constexpr double kPi = 3.14159265358979323846;
 
 SurfacePoint OnSurface(const ObjectModel& object, const Eigen::Vector3d& p) {
   return object.FindClosestPoint(p).point;
+}
+
+// An L-shaped prism, 6 x 4 x 3 cm with a 3 x 3 cm notch through its height (not
+// star-shaped about its centroid, so paths are geodesics): 20 triangles, each split into 4
+// by its edge midpoints `levels` times (20 * 4^levels flat triangles on the same surface).
+TriangleMesh MakeLBlock(int levels) {
+  const std::vector<Eigen::Vector2d> outline = {{-0.03, -0.02}, {0.03, -0.02}, {0.03, -0.01},
+                                                {0.0, -0.01},   {0.0, 0.02},   {-0.03, 0.02}};
+  TriangleMesh mesh;
+  for (double z : {-0.015, 0.015}) {
+    for (const Eigen::Vector2d& p : outline) mesh.vertices.emplace_back(p.x(), p.y(), z);
+  }
+  for (const Eigen::Vector3i& t : std::vector<Eigen::Vector3i>{{3, 4, 5}, {3, 5, 0}, {3, 0, 1},
+                                                               {3, 1, 2}}) {
+    mesh.triangles.emplace_back(t[2], t[1], t[0]);              // bottom, normal -z
+    mesh.triangles.push_back(t + Eigen::Vector3i::Constant(6));  // top, normal +z
+  }
+  for (int i = 0; i < 6; ++i) {
+    const int j = (i + 1) % 6;
+    mesh.triangles.emplace_back(i, j, j + 6);
+    mesh.triangles.emplace_back(i, j + 6, i + 6);
+  }
+  return SubdivideMesh(std::move(mesh), levels);
 }
 
 // Every polyline vertex and evaluated point is on the surface, each segment in the face it
@@ -246,6 +270,53 @@ TEST(SurfacePathTest, Deterministic) {
   for (int i = 0; i < p1.num_points(); ++i) {
     EXPECT_EQ(p1.points()[i].p_OS, p2.points()[i].p_OS);
     EXPECT_EQ(p1.points()[i].face, p2.points()[i].face);
+  }
+}
+
+// A segment that cuts under an edge is measured by its depth; a path through the edge is 0.
+TEST(SurfacePathTest, MaxDistanceFromFacesMeasuresAChordUnderAnEdge) {
+  const ObjectModel box("box", MakeBox(Eigen::Vector3d(0.04, 0.04, 0.04)));
+  const SurfacePoint top = OnSurface(box, Eigen::Vector3d(0.0, 0.019, 0.02));
+  const SurfacePoint side = OnSurface(box, Eigen::Vector3d(0.0, 0.02, 0.019));
+  const SurfacePoint edge = OnSurface(box, Eigen::Vector3d(0.0, 0.02, 0.02));
+  ASSERT_EQ(top.n_O, Eigen::Vector3d::UnitZ());
+  ASSERT_EQ(side.n_O, Eigen::Vector3d::UnitY());
+  SurfacePoint edge_on_side = edge;
+  edge_on_side.face = side.face;
+  EXPECT_LT(MaxDistanceFromFaces(box, SurfacePath(SurfacePathMethod::kHeatGeodesic,
+                                                  {top, edge_on_side, side})),
+            1e-15);
+  // The chord from the top to the side face, labelled with the top face: its far end is
+  // 1 mm below the top face's plane.
+  EXPECT_NEAR(MaxDistanceFromFaces(box, SurfacePath(SurfacePathMethod::kHeatGeodesic, {top, side})),
+              0.001, 1e-15);
+}
+
+// Regression: the geodesic trace ended with a straight segment to the source from any face
+// around the source onto whose plane the source projected, including faces across a convex
+// edge, so paths starting next to an edge cut under it (a contact 0.09 mm inside an L block
+// of 5120 triangles in a plan). Every segment now stays in its face, on both meshes.
+TEST(SurfacePathTest, GeodesicPathStaysOnTheSurfaceNextToConvexEdges) {
+  for (int levels : {0, 4}) {
+    const ObjectModel block("l_block", MakeLBlock(levels));
+    ASSERT_EQ(block.num_triangles(), 20 << (2 * levels));
+    SurfacePathFactory factory(block);
+    ASSERT_EQ(factory.method(), SurfacePathMethod::kHeatGeodesic);
+    // From the top face 0.3 mm from its edge with the -y side face, down that side face.
+    std::vector<std::pair<SurfacePoint, SurfacePoint>> pairs = {
+        {OnSurface(block, Eigen::Vector3d(-0.015, -0.0197, 0.015)),
+         OnSurface(block, Eigen::Vector3d(-0.015, -0.02, 0.0))}};
+    RandomGenerator rng(1);
+    for (int q = 0; q < 60; ++q) {
+      const SurfacePoint a = block.SampleSurface(&rng);
+      pairs.emplace_back(a, block.SampleSurface(&rng));
+    }
+    for (const auto& [a, b] : pairs) {
+      const SurfacePathResult result = factory.MakePath(a, b);
+      ASSERT_EQ(result.status, SolverStatus::kSuccess) << result.message;
+      EXPECT_LT(MaxDistanceFromFaces(block, result.path), 1e-12);
+      ExpectValidPath(block, result.path, a, b);
+    }
   }
 }
 
