@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `dexplan inspect PROBLEM.yaml`: a summary of a problem that a user can check by eye.
+// `dexplan inspect PROBLEM.yaml [--check]`: a summary of a problem that a user can check by
+// eye, and with --check every validity check of its start and goal.
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "apps/cli.h"
 #include "apps/commands.h"
 #include "core/problem.h"
 #include "core/se3.h"
+#include "planning/configuration.h"
+#include "planning/problem_checks.h"
+#include "planning/validity.h"
 
 namespace dexplan::cli {
 namespace {
@@ -95,14 +101,60 @@ void PrintState(const char* label, const Problem& problem, const Eigen::Isometry
   }
 }
 
+// Runs every check on one of the problem's configurations and prints them; returns the
+// number of failures (a grasp without every finger counts as one, as the planners need all).
+int PrintChecks(const char* label, const Problem& problem, const Eigen::Isometry3d& X_WO,
+                const Grasp& grasp, ValidityChecker* checker, std::ostream& out) {
+  const HandModel& hand = problem.hand;
+  ManipulationConfiguration config = MakeConfiguration(hand, X_WO, grasp);
+  const ConfigurationCheckReport report = CheckAll(checker, &config);
+  std::vector<std::string> failures;
+  if (config.num_grasping() != hand.num_fingers()) {
+    failures.push_back(fmt::format("grasp: {} of the {} fingers grasp (the planners explore "
+                                   "GS_n: every finger must grasp)",
+                                   config.num_grasping(), hand.num_fingers()));
+  }
+  for (const ValidityReport& failure : report.failures) failures.push_back(failure.Describe(hand));
+  if (!report.release.any()) failures.push_back("release: " + report.release.Describe(hand));
+
+  out << fmt::format("check     {}: {}\n", label,
+                     failures.empty() ? std::string("PASSED")
+                                      : fmt::format("FAILED ({} failures)", failures.size()));
+  std::string reach;
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    reach += fmt::format("{}{} {}", reach.empty() ? "" : ", ", hand.finger(f).name,
+                         config.grasping(f) ? fmt::format("{:.3f} mm", report.reach[f] * 1e3)
+                                            : std::string("free"));
+  }
+  out << fmt::format("  reach          {} (fingertip to contact after IK)\n", reach);
+  out << fmt::format("  force closure  {} (d* = {:.4g})\n", report.force_closure ? "yes" : "no",
+                     report.d_star);
+  out << fmt::format("  releasable     {}\n", report.release.Describe(hand));
+  int collisions = 0;
+  for (const ValidityReport& failure : report.failures) {
+    collisions += failure.failure == ValidityFailure::kCollision ? 1 : 0;
+  }
+  out << fmt::format("  collisions     {}\n", collisions == 0 ? std::string("none")
+                                                            : fmt::format("{} pairs", collisions));
+  for (const std::string& failure : failures) out << "  FAIL  " << failure << "\n";
+  return static_cast<int>(failures.size());
+}
+
 }  // namespace
 
 void AddInspectCommand(CLI::App* app, std::ostream& out) {
   CLI::App* cmd = app->add_subcommand(
-      "inspect", "Load a problem and print a summary: hand, object, start and goal.");
+      "inspect",
+      "Load a problem and print a summary: hand, object, start and goal; with --check, "
+      "also every validity check of the start and goal.");
   auto path = std::make_shared<std::string>();
   cmd->add_option("problem", *path, "Problem YAML file (docs/problem-format.md)")->required();
-  cmd->callback([path, &out] {
+  auto check = std::make_shared<bool>(false);
+  cmd->add_flag("--check", *check,
+                "Also run every validity check on the start and the goal (reach, limits, "
+                "approach, force closure, releasable fingers, collisions) and list every "
+                "failure. Exit 0 if both pass, 1 if a check fails, 2 on bad input.");
+  cmd->callback([path, check, &out] {
     const Problem problem = LoadProblem(*path);
     out << fmt::format("problem   {} ({})\n", problem.name, problem.source.string());
     PrintHand(problem.hand, out);
@@ -111,6 +163,21 @@ void AddInspectCommand(CLI::App* app, std::ostream& out) {
                        problem.contact_tolerance);
     PrintState("start", problem, problem.X_WO_start, problem.start_grasp, out);
     PrintState("goal", problem, problem.X_WO_goal, problem.goal_grasp, out);
+    if (!*check) return;
+    ValidityChecker checker(problem.hand, problem.object);
+    const int start_failures =
+        PrintChecks("start", problem, problem.X_WO_start, problem.start_grasp, &checker, out);
+    const int goal_failures =
+        PrintChecks("goal", problem, problem.X_WO_goal, problem.goal_grasp, &checker, out);
+    if (start_failures + goal_failures == 0) {
+      out << "result    PASSED\n";
+      return;
+    }
+    out << fmt::format("result    FAILED: {} start and {} goal failures\n", start_failures,
+                       goal_failures);
+    throw CommandFailure(fmt::format("{}: the start or goal fails its checks ({} start and {} "
+                                     "goal failures)",
+                                     *path, start_failures, goal_failures));
   });
 }
 

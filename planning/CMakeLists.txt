@@ -29,6 +29,7 @@ dexplan_add_library(planning
     planner.cc
     planner_options.cc
     planner_options_io.cc
+    problem_checks.cc
     roadmap.cc
     validity.cc
   PUBLIC_DEPS dexplan::grasp dexplan::plan

@@ -267,6 +267,15 @@ CollisionReport CollisionWorld::CheckFinger(int finger) {
   return {};
 }
 
+std::vector<CollisionReport> CollisionWorld::CollidingPairs() {
+  ++stats_.queries;
+  std::vector<CollisionReport> pairs;
+  for (const Impl::Pair& pair : impl_->pairs) {
+    if (impl_->Collide(pair, &stats_)) pairs.push_back(impl_->Report(pair));
+  }
+  return pairs;
+}
+
 DistanceReport CollisionWorld::MinimumDistance() {
   ++stats_.queries;
   DistanceReport best;

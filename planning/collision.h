@@ -94,6 +94,9 @@ class CollisionWorld {
   /// Only the pairs that involve finger `finger` (its links against the object, the palm and
   /// the other fingers): the check of a finger moving alone during a regrasp.
   CollisionReport CheckFinger(int finger);
+  /// Every colliding pair, in the order CheckCollision() tests them (a diagnosis, not the
+  /// planner's fast path).
+  std::vector<CollisionReport> CollidingPairs();
   /// Smallest signed distance over all pairs (clearance).
   DistanceReport MinimumDistance();
   /// Smallest distance between finger `finger`'s links and the object, with the tip stretch

@@ -14,6 +14,7 @@
 #include "planning/motion_sequences.h"
 #include "planning/node_sampler.h"
 #include "planning/plan_postprocess.h"
+#include "planning/problem_checks.h"
 #include "planning/roadmap.h"
 #include "planning/validity.h"
 #include "solvers/allocator_tuning.h"
@@ -251,6 +252,18 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   }
   if (const ValidityReport r = m.checker.Check(&goal); !r.valid()) {
     return finish(PlannerStatus::kInvalidGoal, "invalid goal: " + r.Describe(problem_.hand));
+  }
+  // Transfers keep the contacts and a regrasp needs the other fingers to be force closure:
+  // unless the goal has the start's contacts, both must let some finger go.
+  if (!SameContacts(start, goal)) {
+    if (const ReleaseReport r = CheckReleasable(problem_.object, start, options_.validity);
+        !r.any()) {
+      return finish(PlannerStatus::kInvalidStart, "invalid start: " + r.Describe(problem_.hand));
+    }
+    if (const ReleaseReport r = CheckReleasable(problem_.object, goal, options_.validity);
+        !r.any()) {
+      return finish(PlannerStatus::kInvalidGoal, "invalid goal: " + r.Describe(problem_.hand));
+    }
   }
   graph.AddNode(start);
   graph.AddNode(goal);

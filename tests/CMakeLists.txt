@@ -64,6 +64,7 @@ dexplan_add_tests(dexplan_planning_tests
     planning/planner_options_io_test.cc
     planning/planner_status_test.cc
     planning/planner_test.cc
+    planning/problem_checks_test.cc
     planning/validity_test.cc
   DEPS dexplan::planning dexplan::plan_validator fmt::fmt)
 
@@ -79,6 +80,7 @@ dexplan_add_tests(dexplan_bench_tests
 dexplan_add_tests(dexplan_cli_tests
   SOURCES
     apps/cli_test.cc
+    apps/inspect_command_test.cc
     apps/plan_command_test.cc
     apps/quality_command_test.cc
     apps/validate_command_test.cc
