@@ -311,6 +311,18 @@
   exit: 1
   stderr: "dexplan: no plan: invalid_goal"
   stdout_contains: "status      invalid_goal (invalid goal: ik: east cannot reach its contact (closest 184 mm))"
+- id: plan_start_no_finger_can_let_go
+  input: "a valid start grasp no finger can let go (no 3 of its 4 contacts are force closure)"
+  args: ["plan", "tests/data/problems/box_no_finger_can_let_go.yaml", "--quiet"]
+  exit: 1
+  stderr: "dexplan: no plan: invalid_start"
+  stdout_contains: "status      invalid_start (invalid start: no finger can let go: no 3 of the 4 contacts are force closure)"
+- id: inspect_check_goal_in_palm
+  input: "`inspect --check` of a goal sunk into the palm (every failure is listed on stdout)"
+  args: ["inspect", "--check", "tests/data/problems/sphere_goal_in_palm.yaml"]
+  exit: 1
+  stderr: "dexplan: tests/data/problems/sphere_goal_in_palm.yaml: the start or goal fails its checks (0 start and 33 goal failures)"
+  stdout_contains: "  FAIL  collision: object / palm"
 - id: plan_time_limit_tiny
   input: "a time limit too short to plan (exit 1, not bad input)"
   args: ["plan", "configs/problems/pencil_inverting.yaml", "--time-limit", "0.001", "--quiet"]

@@ -163,7 +163,8 @@ TEST(ThreeFingerTest, SoftFingersRegraspWithTwoFingersHolding) {
 
 TEST(ThreeFingerTest, PointContactsCannotRegraspWithThreeFingers) {
   // Every finger must relocate (the goal contacts differ from the start's), and a regrasp
-  // leaves two point contacts holding, never force closure (rank 5): no plan exists.
+  // leaves two point contacts holding, never force closure (rank 5): no plan exists, and the
+  // planner says so at once instead of spending its time limit.
   ContactModelOptions point_contacts;
   point_contacts.mu = 1.2;
   const Problem problem = ThreeFingerSphere();
@@ -173,7 +174,10 @@ TEST(ThreeFingerTest, PointContactsCannotRegraspWithThreeFingers) {
   Termination termination;
   termination.time_limit = 2.0;  // s
   const PlanResult result = planner.Solve(termination);
-  EXPECT_EQ(result.status, PlannerStatus::kTimeout) << result.message;
+  EXPECT_EQ(result.status, PlannerStatus::kInvalidStart) << result.message;
+  EXPECT_EQ(result.message,
+            "invalid start: no finger can let go: no 2 of the 3 contacts are force closure");
+  EXPECT_EQ(result.stats.samples, 0);
 }
 
 }  // namespace
