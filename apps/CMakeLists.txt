@@ -4,6 +4,7 @@ dexplan_add_library(cli
   SOURCES
     bench_command.cc
     cli.cc
+    generate_command.cc
     signals.cc
     inspect_command.cc
     plan_command.cc

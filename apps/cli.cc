@@ -27,6 +27,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   AddValidateCommand(&app, out, err);
   AddViewCommand(&app, out, err);
   AddBenchCommand(&app, out, err);
+  AddGenerateCommand(&app, out, err);
 
   try {
     // CLI11 would say "A subcommand is required" for a mistyped command: name it instead.

@@ -26,4 +26,8 @@ void AddViewCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 /// to `out`, progress to `err`.
 void AddBenchCommand(CLI::App* app, std::ostream& out, std::ostream& err);
 
+/// Registers `dexplan generate` (a random soak problem) on `app`; the YAML path goes to `out`,
+/// the attempt counts to `err`.
+void AddGenerateCommand(CLI::App* app, std::ostream& out, std::ostream& err);
+
 }  // namespace dexplan::cli

@@ -5,10 +5,11 @@ dexplan_add_library(bench
     bench_config.cc
     bench_report.cc
     bench_runner.cc
+    problem_generator.cc
     run_list.cc
     run_record.cc
   PUBLIC_DEPS dexplan::planning dexplan::plan_validator
-  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json Qhull::qhull_r)
 
 if(DEXPLAN_BUILD_BENCHMARKS)
   # One binary for every inner-loop benchmark; KDL is a benchmark-only peer for the IK.

@@ -72,6 +72,7 @@ dexplan_add_tests(dexplan_bench_tests
     bench/bench_config_test.cc
     bench/bench_report_test.cc
     bench/bench_runner_test.cc
+    bench/problem_generator_test.cc
     bench/run_list_test.cc
     bench/run_record_test.cc
   DEPS dexplan::bench)
@@ -136,6 +137,12 @@ foreach(name bench_smoke bench_shard_merge bench_interrupt_resume)
   set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${name}: passed"
                                           TIMEOUT 300)
 endforeach()
+# The short planner soak (scripts/soak.sh): random problems of every object class, a few
+# seeds each with a short limit; fails on a crash, a hang or an invalid plan.
+add_test(NAME soak_short
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak.sh --dexplan $<TARGET_FILE:dexplan>
+                 --out ${PROJECT_BINARY_DIR}/soak_short --problems 8 --seeds 2 --time-limit 4)
+set_tests_properties(soak_short PROPERTIES PASS_REGULAR_EXPRESSION "soak: passed" TIMEOUT 600)
 # cmake --install, then a separate project builds against the installed package.
 add_test(NAME install_and_find_package
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}
