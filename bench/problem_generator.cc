@@ -171,7 +171,7 @@ Polygon BoxUnionOutline(RandomGenerator* rng) {
 
 // A star-shaped polygon about the origin: sorted random angles, random radii.
 Polygon RandomPolygon(RandomGenerator* rng) {
-  const int n = 3 + static_cast<int>(rng->UniformIndex(10));
+  const int n = 4 + static_cast<int>(rng->UniformIndex(9));  // 12 triangles at least
   std::vector<double> angles;
   for (int i = 0; i < n; ++i) angles.push_back(2 * kPi * (i + rng->Uniform(0.1, 0.9)) / n);
   Polygon polygon;

@@ -138,10 +138,12 @@ foreach(name bench_smoke bench_shard_merge bench_interrupt_resume)
                                           TIMEOUT 300)
 endforeach()
 # The short planner soak (scripts/soak.sh): random problems of every object class, a few
-# seeds each with a short limit; fails on a crash, a hang or an invalid plan.
+# seeds each with a short limit; fails on a crash, a hang or an invalid plan. The slack of one
+# limit on the wall-time bound catches a planner that does not stop; the strict bound is the
+# long soak's (docs/BENCHMARKS.md, "Soak on random objects").
 add_test(NAME soak_short
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak.sh --dexplan $<TARGET_FILE:dexplan>
-                 --out ${PROJECT_BINARY_DIR}/soak_short --problems 8 --seeds 2 --time-limit 4)
+                 --out ${PROJECT_BINARY_DIR}/soak_short --problems 12 --seeds 2 --time-limit 4 --slack 4)
 set_tests_properties(soak_short PROPERTIES PASS_REGULAR_EXPRESSION "soak: passed" TIMEOUT 600)
 # cmake --install, then a separate project builds against the installed package.
 add_test(NAME install_and_find_package
