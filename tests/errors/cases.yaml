@@ -242,7 +242,7 @@
   input: "an unknown subcommand"
   args: ["frobnicate"]
   exit: 2
-  stderr: "dexplan: error: unknown command 'frobnicate' (commands: inspect, quality, plan, validate, view, bench)\nRun 'dexplan --help' for usage."
+  stderr: "dexplan: error: unknown command 'frobnicate' (commands: inspect, quality, plan, validate, view, bench, generate)\nRun 'dexplan --help' for usage."
 - id: cli_unknown_option
   input: "an unknown option"
   args: ["plan", "configs/problems/sphere_reorientation.yaml", "--bogus"]
