@@ -22,7 +22,7 @@
 # same problem: start-up and loading) + S s of slack (default 0; the CTest soak_short allows
 # one limit more, so it catches a planner that does not stop, not a late last sample on a
 # machine shared by other jobs).
-# Exit status: 0 if no run crashed (exit code 3 or a signal), hung or returned an invalid
+# Exit status: 0 if no run crashed (exit code 3 or a signal), hung, returned an invalid
 # plan; 1 otherwise; 2 on bad usage. The last line says "soak: passed" or "soak: FAILED".
 set -uo pipefail
 dexplan=build/dexplan
@@ -113,7 +113,14 @@ for ((i = 0; i < problems; ++i)); do
     hang=$(awk -v w="$wall" -v l="$limit" -v p="$start_s" -v k="$kill_after" -v x="$slack" \
       'BEGIN { print (w > l * 1.05 + 0.05 + p + x || w >= k) ? 1 : 0 }')
     validate=
-    if ((rc == 0)) && [[ -f $plan ]]; then
+    if [[ $status == invalid_plan ]]; then
+      # The planner's final ValidatePlan re-check caught an invalid plan: the net worked,
+      # but the planner produced one, which the soak counts like an invalid plan returned.
+      validate=CAUGHT
+      mkdir -p "$out/invalid"
+      cp "$yaml" "$out/problems/$name.off" "$log" "$out/invalid/"
+      echo "soak: INVALID PLAN caught by the planner's final check: $name seed $s (kept in $out/invalid/)"
+    elif ((rc == 0)) && [[ -f $plan ]]; then
       if "$dexplan" validate "$plan" --problem "$yaml" > "$log.validate" 2>&1; then
         validate=passed
       else
@@ -147,7 +154,7 @@ for c, rs in groups.items():
     solved = [r for r in runs if r["exit"] == "0"]
     times = [float(r["wall_s"]) for r in runs]
     stimes = [float(r["wall_s"]) for r in solved]
-    invalid = sum(r["validate"] == "FAILED" for r in runs)
+    invalid = sum(r["validate"] in ("FAILED", "CAUGHT") for r in runs)
     crashes = sum(r["exit"] == "3" or r["signal"] != "" for r in rs)
     hangs = sum(r["hang"] == "1" for r in runs)
     start = max([float(r["start_s"]) for r in runs if r["start_s"]] or [0])

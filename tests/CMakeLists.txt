@@ -143,10 +143,15 @@ endforeach()
 # seeds each with a short limit; fails on a crash, a hang or an invalid plan. The slack of one
 # limit on the wall-time bound catches a planner that does not stop; the strict bound is the
 # long soak's (docs/BENCHMARKS.md, "Soak on random objects").
-add_test(NAME soak_short
-         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak.sh --dexplan $<TARGET_FILE:dexplan>
-                 --out ${PROJECT_BINARY_DIR}/soak_short --problems 12 --seeds 2 --time-limit 4 --slack 4)
-set_tests_properties(soak_short PROPERTIES PASS_REGULAR_EXPRESSION "soak: passed" TIMEOUT 600)
+# Not in sanitizer builds: there the planner runs 10-20x slower, so the same wall-clock
+# limits would test the machine, not the planner (docs/errors.md, "Sanitizers").
+if(NOT DEXPLAN_SANITIZE)
+  add_test(NAME soak_short
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak.sh --dexplan $<TARGET_FILE:dexplan>
+                   --out ${PROJECT_BINARY_DIR}/soak_short --problems 12 --seeds 2 --time-limit 4
+                   --slack 4)
+  set_tests_properties(soak_short PROPERTIES PASS_REGULAR_EXPRESSION "soak: passed" TIMEOUT 600)
+endif()
 # cmake --install, then a separate project builds against the installed package.
 add_test(NAME install_and_find_package
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}
