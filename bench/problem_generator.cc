@@ -133,26 +133,6 @@ std::optional<TriangleMesh> ConvexHull(const std::vector<Eigen::Vector3d>& point
   return mesh;
 }
 
-TriangleMesh MakeTorus(double major, double minor, int n_major, int n_minor) {
-  TriangleMesh mesh;
-  for (int i = 0; i < n_major; ++i) {
-    const double u = 2 * kPi * i / n_major;
-    for (int j = 0; j < n_minor; ++j) {
-      const double v = 2 * kPi * j / n_minor;
-      const double r = major + minor * std::cos(v);
-      mesh.vertices.emplace_back(r * std::cos(u), r * std::sin(u), minor * std::sin(v));
-    }
-  }
-  auto id = [&](int i, int j) { return (i % n_major) * n_minor + (j % n_minor); };
-  for (int i = 0; i < n_major; ++i) {
-    for (int j = 0; j < n_minor; ++j) {
-      mesh.triangles.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      mesh.triangles.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  }
-  return mesh;
-}
-
 // An L, T or U outline (two or three rectangles), counter-clockwise, unit scale.
 Polygon BoxUnionOutline(RandomGenerator* rng) {
   const double a = rng->Uniform(0.6, 1.0);   // half-width of the base bar

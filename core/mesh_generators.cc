@@ -169,4 +169,31 @@ TriangleMesh MakePencil(double length, double width, double tip_length) {
   return mesh;
 }
 
+TriangleMesh MakeTorus(double major, double minor, int n_major, int n_minor) {
+  if (!(minor > 0.0) || !(major > minor) || !std::isfinite(major) || n_major < 3 ||
+      n_minor < 3) {
+    throw InputError(fmt::format(
+        "torus: need major > minor > 0 (finite) and at least 3 segments each way, got major {} "
+        "m, minor {} m, {} x {} segments",
+        major, minor, n_major, n_minor));
+  }
+  TriangleMesh mesh;
+  for (int i = 0; i < n_major; ++i) {
+    const double u = 2 * std::numbers::pi * i / n_major;
+    for (int j = 0; j < n_minor; ++j) {
+      const double v = 2 * std::numbers::pi * j / n_minor;
+      const double r = major + minor * std::cos(v);
+      mesh.vertices.emplace_back(r * std::cos(u), r * std::sin(u), minor * std::sin(v));
+    }
+  }
+  auto id = [&](int i, int j) { return (i % n_major) * n_minor + (j % n_minor); };
+  for (int i = 0; i < n_major; ++i) {
+    for (int j = 0; j < n_minor; ++j) {
+      mesh.triangles.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      mesh.triangles.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  }
+  return mesh;
+}
+
 }  // namespace dexplan

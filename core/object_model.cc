@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <tuple>
 #include <utility>
 
@@ -307,6 +308,26 @@ ClosestPoint ObjectModel::FindClosestPoint(const Eigen::Vector3d& p_OQ) const {
   out.point.n_O = normals_[out.point.face];
   out.distance = std::sqrt(best_squared);
   return out;
+}
+
+double ObjectModel::WindingNumber(const Eigen::Vector3d& p_OQ) const {
+  // tan(omega / 2) = a . (b x c) / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|) for the
+  // triangle's vertices a, b, c relative to the query point; atan2 keeps the quadrant, so
+  // omega is the signed solid angle in (-2 pi, 2 pi), positive when the query point is on
+  // the inner side of an outward-wound face.
+  double total = 0.0;
+  for (const Eigen::Vector3i& t : mesh_.triangles) {
+    const Eigen::Vector3d a = mesh_.vertices[t[0]] - p_OQ;
+    const Eigen::Vector3d b = mesh_.vertices[t[1]] - p_OQ;
+    const Eigen::Vector3d c = mesh_.vertices[t[2]] - p_OQ;
+    const double la = a.norm();
+    const double lb = b.norm();
+    const double lc = c.norm();
+    const double numerator = a.dot(b.cross(c));
+    const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    total += 2.0 * std::atan2(numerator, denominator);
+  }
+  return total / (4.0 * std::numbers::pi);
 }
 
 std::optional<SurfacePoint> ObjectModel::RadialRayCast(const Eigen::Vector3d& u_O) const {

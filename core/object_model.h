@@ -83,6 +83,14 @@ class ObjectModel {
   /// is the farthest crossing, where the ray finally leaves the mesh. Rays through shared
   /// edges and vertices hit (a small barycentric tolerance absorbs rounding).
   std::optional<SurfacePoint> RadialRayCast(const Eigen::Vector3d& u_O) const;
+  /// Generalised winding number of the surface about p_OQ: the sum of the solid angles of
+  /// the triangles seen from p_OQ over 4 pi (Van Oosterom and Strackee's formula). The mesh
+  /// is closed and wound outward, so it is 1 inside and 0 outside, up to rounding, for any
+  /// shape. On the surface itself it is undefined: either value, or one between, may come
+  /// out. Exact, over all triangles.
+  double WindingNumber(const Eigen::Vector3d& p_OQ) const;
+  /// True if p_OQ is inside the object: its winding number is above 1/2.
+  bool Contains(const Eigen::Vector3d& p_OQ) const { return WindingNumber(p_OQ) > 0.5; }
 
  private:
   std::string name_;
@@ -116,6 +124,12 @@ TriangleMesh MakeBox(const Eigen::Vector3d& size);
 /// `width` (m) across flats, centred at the origin. With `tip_length` > 0 the +z end is
 /// sharpened into a hexagonal pyramid of that height (included in `length`).
 TriangleMesh MakePencil(double length, double width, double tip_length);
+
+/// Torus about the z axis, centred at the origin: tube centre radius `major` (m), tube radius
+/// `minor` (m), `n_major` segments around z and `n_minor` around the tube (2 n_major n_minor
+/// triangles, wound outward). Throws InputError unless major > minor > 0 and both counts are
+/// at least 3.
+TriangleMesh MakeTorus(double major, double minor, int n_major, int n_minor);
 
 /// Reads a triangle mesh file (STL, OBJ, or any format assimp reads), joining identical
 /// vertices and scaling by `scale`. Throws InputError naming the file if it cannot be read

@@ -129,7 +129,9 @@ double PointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 
 // The object in the world: signed distance (negative inside) by an exact closest-point query
 // and an inside test (radial ray cast for star-shaped objects: inside iff nearer to c than
-// the surface along that ray; otherwise the side of the closest face's plane).
+// the surface along that ray; otherwise the winding number. The side of the closest face's
+// plane would not do: where the closest point is a vertex or an edge, the face the query
+// picked may have the point behind its plane from outside, e.g. off a torus' outer rim).
 class ObjectGeometry {
  public:
   explicit ObjectGeometry(const ObjectModel& object) : object_(&object) {
@@ -145,9 +147,9 @@ class ObjectGeometry {
   double SignedDistance(const Eigen::Vector3d& p_W) const {
     const Eigen::Vector3d p_O = X_OW_ * p_W;
     const ClosestPoint closest = object_->FindClosestPoint(p_O);
-    return Inside(p_O, closest) ? -closest.distance : closest.distance;
+    return Inside(p_O) ? -closest.distance : closest.distance;
   }
-  bool Inside(const Eigen::Vector3d& p_O, const ClosestPoint& closest) const {
+  bool Inside(const Eigen::Vector3d& p_O) const {
     if (object_->is_star_shaped()) {
       const Eigen::Vector3d u = p_O - object_->reference_point();
       if (u.norm() == 0.0) return true;
@@ -155,7 +157,7 @@ class ObjectGeometry {
       if (!hit) return false;
       return u.norm() < (hit->p_OS - object_->reference_point()).norm();
     }
-    return (p_O - closest.point.p_OS).dot(closest.point.n_O) < 0.0;
+    return object_->Contains(p_O);
   }
   const Eigen::Vector3d& p_WC() const { return p_WC_; }
   double bounding_radius() const { return bounding_radius_; }

@@ -102,27 +102,4 @@ inline std::string InputErrorMessage(const std::function<void()>& fn) {
   return {};
 }
 
-/// Torus about the z axis (tube radius r around a circle of radius R, nu x nv quads): a
-/// closed mesh that is not star-shaped about its centre.
-inline TriangleMesh MakeTorus(double R, double r, int nu, int nv) {
-  constexpr double kPi = std::numbers::pi;
-  TriangleMesh mesh;
-  for (int i = 0; i < nu; ++i) {
-    const double u = 2.0 * kPi * i / nu;
-    for (int j = 0; j < nv; ++j) {
-      const double v = 2.0 * kPi * j / nv;
-      mesh.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u),
-                                 (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
-    }
-  }
-  auto id = [&](int i, int j) { return ((i + nu) % nu) * nv + (j + nv) % nv; };
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      mesh.triangles.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      mesh.triangles.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  }
-  return mesh;
-}
-
 }  // namespace dexplan::test

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "core/config_node.h"
 #include "core/errors.h"
 #include "core/random.h"
+#include "core/ray_triangle.h"
 
 namespace dexplan {
 namespace {
@@ -362,6 +364,108 @@ TEST(ObjectModelTest, RadialRayCastOnNonConvexMesh) {
     EXPECT_LT(dented.FindClosestPoint(hit->p_OS).distance, 1e-12);
   }
   EXPECT_GT(multiple, 5);  // the dent was actually crossed
+}
+
+// ---------------------------------------------------------------- inside test
+
+TEST(ObjectModelTest, WindingNumberAgreesWithTheRadialTestOnStarShapedObjects) {
+  // Two inside tests on objects where both apply: the winding number, and "nearer to c
+  // than the surface along the ray from c".
+  const ObjectModel sphere = MakeUnitIcosphere(2);
+  const ObjectModel box("box", MakeBox({0.06, 0.03, 0.02}));
+  RandomGenerator rng(11);
+  for (const ObjectModel* object : {&sphere, &box}) {
+    const Eigen::Vector3d lo = object->bbox_min() * 1.5;
+    const Eigen::Vector3d hi = object->bbox_max() * 1.5;
+    int inside = 0;
+    for (int i = 0; i < 400; ++i) {
+      Eigen::Vector3d p;
+      for (int k = 0; k < 3; ++k) p[k] = rng.Uniform(lo[k], hi[k]);
+      const Eigen::Vector3d u = p - object->reference_point();
+      const std::optional<SurfacePoint> hit = object->RadialRayCast(u);
+      ASSERT_TRUE(hit.has_value());
+      const bool radial = u.norm() < (hit->p_OS - object->reference_point()).norm();
+      const double w = object->WindingNumber(p);
+      EXPECT_EQ(object->Contains(p), radial) << object->name() << " at " << p.transpose();
+      EXPECT_NEAR(w, radial ? 1.0 : 0.0, 1e-9) << object->name() << " at " << p.transpose();
+      inside += radial;
+    }
+    EXPECT_GT(inside, 40) << object->name();  // both sides were sampled
+    EXPECT_LT(inside, 360) << object->name();
+  }
+}
+
+TEST(ObjectModelTest, TorusInsideTestMatchesTheAnalyticTorus) {
+  // A fine torus: away from the surface by more than the mesh's sagitta, the mesh and the
+  // analytic torus agree on inside and outside, the hole included.
+  const double major = 0.04;
+  const double minor = 0.012;
+  const ObjectModel torus("torus", MakeTorus(major, minor, 64, 32));
+  EXPECT_FALSE(torus.is_star_shaped());
+  const double sagitta = (major + minor) * (1.0 - std::cos(kPi / 64)) +
+                         minor * (1.0 - std::cos(kPi / 32));
+  RandomGenerator rng(5);
+  int inside = 0;
+  int checked = 0;
+  for (int i = 0; i < 600; ++i) {
+    const Eigen::Vector3d p(rng.Uniform(-0.06, 0.06), rng.Uniform(-0.06, 0.06),
+                            rng.Uniform(-0.02, 0.02));
+    const double analytic = std::hypot(std::hypot(p.x(), p.y()) - major, p.z()) - minor;
+    if (std::abs(analytic) < 2.0 * sagitta) continue;
+    ++checked;
+    EXPECT_EQ(torus.Contains(p), analytic < 0.0) << p.transpose();
+    inside += analytic < 0.0;
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(checked - inside, 200);
+  EXPECT_FALSE(torus.Contains(Eigen::Vector3d::Zero()));  // the centre is in the hole
+  EXPECT_NEAR(torus.WindingNumber(Eigen::Vector3d(major, 0, 0)), 1.0, 1e-9);
+}
+
+TEST(ObjectModelTest, PointsOffACoarseTorusRimAreOutside) {
+  // The regression behind the validator's inside test: off a coarse torus (4 x 3 segments,
+  // a ring of triangular cross-section), many outside points lie behind the plane of the
+  // face the closest-point query picks at a vertex or an edge, so the side of that plane
+  // calls them inside. Reference: the parity of the crossings of a ray from the point
+  // (three random directions, which must agree; a ray through an edge is skipped).
+  const ObjectModel torus("torus", MakeTorus(0.03, 0.0137, 4, 3));
+  ASSERT_FALSE(torus.is_star_shaped());
+  RandomGenerator rng(3);
+  auto parity = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& u) -> std::optional<bool> {
+    int crossings = 0;
+    for (const Eigen::Vector3i& t : torus.mesh().triangles) {
+      const std::optional<LineTriangleCrossing> x =
+          IntersectLineTriangle(p, u, torus.mesh().vertices[t[0]], torus.mesh().vertices[t[1]],
+                                torus.mesh().vertices[t[2]], 1e-6);
+      if (!x || x->t <= 0.0) continue;
+      const double b0 = 1.0 - x->b1 - x->b2;
+      if (std::min({x->b1, x->b2, b0}) < 1e-6) return std::nullopt;  // near an edge
+      ++crossings;
+    }
+    return crossings % 2 == 1;
+  };
+  int checked = 0;
+  int plane_wrong = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d v = torus.mesh().vertices[rng.UniformIndex(torus.num_vertices())];
+    const Eigen::Vector3d p = v + rng.Uniform(0.002, 0.08) * rng.UnitVector();
+    std::optional<bool> reference;
+    bool agreed = true;
+    for (int k = 0; k < 3 && agreed; ++k) {
+      const std::optional<bool> r = parity(p, rng.UnitVector());
+      if (!r || (reference && *reference != *r)) agreed = false;
+      reference = r;
+    }
+    if (!agreed) continue;
+    ++checked;
+    const double w = torus.WindingNumber(p);
+    EXPECT_TRUE(std::abs(w) < 1e-9 || std::abs(w - 1.0) < 1e-9) << w;
+    EXPECT_EQ(torus.Contains(p), *reference) << p.transpose();
+    const ClosestPoint closest = torus.FindClosestPoint(p);
+    plane_wrong += ((p - closest.point.p_OS).dot(closest.point.n_O) < 0.0) != *reference;
+  }
+  EXPECT_GT(checked, 1500);
+  EXPECT_GT(plane_wrong, 0);  // the closest face's plane was wrong for some of them
 }
 
 // ---------------------------------------------------------------- closest point

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
+#include <optional>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -348,23 +350,24 @@ TEST_F(PlanValidatorTest, ClearanceIsMeasured) {
   }
 }
 
-TEST_F(PlanValidatorTest, CollisionVerdictsAgreeWithFcl) {
-  // The validator's own geometry against the planner's FCL world, on random joint
-  // configurations near the start grasp (each joint within 0.4 rad of it), the ball at its
-  // start pose: with free fingers (whole capsules checked) and with grasping ones (tip
-  // stretch excluded against the object). Where FCL finds a clearance or penetration of
-  // more than 0.5 mm, the two must agree.
-  const HandModel& hand = problem().hand;
-  CollisionWorld world(hand, problem().object);
-  world.SetObjectPose(problem().X_WO_start);
+// The validator's own geometry against the planner's FCL world, on random joint
+// configurations near `q_start` (each joint within 0.4 rad of it), the object at its start
+// pose: with free fingers (whole capsules checked) and with the fingers of `grasp` holding
+// (tip stretch excluded against the object). Where FCL finds a clearance or penetration of more than
+// 0.5 mm, the two must agree.
+void ExpectCollisionVerdictsAgreeWithFcl(const Problem& problem,
+                                         const std::vector<FingerJointVector>& q_start,
+                                         const std::vector<std::optional<SurfacePoint>>& grasp) {
+  const HandModel& hand = problem.hand;
+  CollisionWorld world(hand, problem.object);
+  world.SetObjectPose(problem.X_WO_start);
   HandData data(hand);
-  const std::vector<FingerJointVector> q_start = plan().steps[0].waypoints[0].q;
   for (const bool grasping : {false, true}) {
     SCOPED_TRACE(grasping ? "grasping" : "free");
     RandomGenerator rng(7);
     int agreed = 0, colliding = 0, compared = 0;
     for (int trial = 0; trial < 150; ++trial) {
-      PlanWaypoint w{problem().X_WO_start, {}};
+      PlanWaypoint w{problem.X_WO_start, {}};
       for (int f = 0; f < hand.num_fingers(); ++f) {
         FingerJointVector q(hand.num_joints(f));
         for (int j = 0; j < q.size(); ++j) {
@@ -373,19 +376,19 @@ TEST_F(PlanValidatorTest, CollisionVerdictsAgreeWithFcl) {
         }
         w.q.push_back(q);
         UpdateFingerKinematics(hand, f, q, &data.fingers[f]);
-        world.SetFinger(f, data.fingers[f], grasping);
+        world.SetFinger(f, data.fingers[f], grasping && grasp[f].has_value());
       }
       const DistanceReport distance = world.MinimumDistance();
       if (std::abs(distance.distance) < 5e-4) continue;
       ++compared;
       const bool fcl = world.CheckCollision().in_collision;
       PlanStep step;
-      step.contacts = plan().steps[0].contacts;
+      step.contacts = grasp;
       if (!grasping) step.contacts.assign(hand.num_fingers(), std::nullopt);
       step.waypoints = {w, w};
       Plan p;
       p.steps = {step};
-      const bool ours = ValidatePlan(problem(), p).Has("collision");
+      const bool ours = ValidatePlan(problem, p).Has("collision");
       agreed += fcl == ours ? 1 : 0;
       colliding += fcl ? 1 : 0;
     }
@@ -394,6 +397,46 @@ TEST_F(PlanValidatorTest, CollisionVerdictsAgreeWithFcl) {
     EXPECT_LT(colliding, compared - 8);
     EXPECT_EQ(agreed, compared);
   }
+}
+
+TEST_F(PlanValidatorTest, CollisionVerdictsAgreeWithFcl) {
+  ExpectCollisionVerdictsAgreeWithFcl(problem(), plan().steps[0].waypoints[0].q,
+                                      plan().steps[0].contacts);
+}
+
+// A coarse torus (4 x 3 segments, tests/data/problems/torus_coarse.yaml) is not
+// star-shaped, so the validator's inside test is the winding number. Outside points near its
+// rim's vertices lie behind the plane of a face the closest-point query may pick, which made
+// the validator report links tens of millimetres inside the object on this valid plan.
+class CoarseTorusTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    problem_ = std::make_unique<Problem>(
+        LoadProblem(DEXPLAN_SOURCE_DIR "/tests/data/problems/torus_coarse.yaml"));
+    plan_ = std::make_unique<Plan>(
+        LoadPlan(DEXPLAN_SOURCE_DIR "/tests/data/plans/torus_coarse_seed2.json", problem_->hand));
+  }
+  static void TearDownTestSuite() {
+    plan_.reset();
+    problem_.reset();
+  }
+  static std::unique_ptr<Problem> problem_;
+  static std::unique_ptr<Plan> plan_;
+};
+
+std::unique_ptr<Problem> CoarseTorusTest::problem_;
+std::unique_ptr<Plan> CoarseTorusTest::plan_;
+
+TEST_F(CoarseTorusTest, ValidPlanPasses) {
+  ASSERT_FALSE(problem_->object.is_star_shaped());
+  const PlanValidationReport report = ValidatePlan(*problem_, *plan_);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+  EXPECT_GT(report.collision_tests, 100000);  // the plan was checked, not skipped
+}
+
+TEST_F(CoarseTorusTest, CollisionVerdictsAgreeWithFcl) {
+  ExpectCollisionVerdictsAgreeWithFcl(*problem_, plan_->steps[0].waypoints[0].q,
+                                      plan_->steps[0].contacts);
 }
 
 TEST(PlanValidationOptionsTest, RejectsNonsense) {

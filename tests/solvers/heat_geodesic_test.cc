@@ -18,8 +18,6 @@
 namespace dexplan {
 namespace {
 
-using test::MakeTorus;
-
 constexpr double kPi = 3.14159265358979323846;
 
 const ObjectModel& Sphere() {

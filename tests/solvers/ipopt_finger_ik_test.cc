@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -18,8 +17,6 @@ namespace {
 using test::RedundantHand;
 using test::FourFingerHand;
 using test::RandomInLimits;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 class FingerIkNlpDerivativesTest : public ::testing::TestWithParam<bool> {};
 

@@ -19,10 +19,6 @@
 namespace dexplan {
 namespace {
 
-using test::MakeTorus;
-
-constexpr double kPi = 3.14159265358979323846;
-
 SurfacePoint OnSurface(const ObjectModel& object, const Eigen::Vector3d& p) {
   return object.FindClosestPoint(p).point;
 }
