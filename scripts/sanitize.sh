@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
-# Builds dexplan with AddressSanitizer + UndefinedBehaviorSanitizer (g++, every finding
+# Builds dexplan with AddressSanitizer + UndefinedBehaviorSanitizer (clang 14, every finding
 # fatal) and runs the whole test suite in that build.
 #
 #   scripts/sanitize.sh [CTEST ARGS...]        e.g. scripts/sanitize.sh -R errors
 #
-# Environment: BUILD_DIR (default build-asan), JOBS (default 2), DEXPLAN_TEST_TIME_SCALE
-# (default 8: the factor on the tests' time limits, see below); TEST_BINARIES (e.g.
+# Environment: BUILD_DIR (default build-asan), JOBS (default 2), CC/CXX (default clang-14,
+# clang++-14), DEXPLAN_TEST_TIME_SCALE (default 8: the factor on the tests' time limits,
+# see below); TEST_BINARIES (e.g.
 # "dexplan_core_tests dexplan_solvers_tests"): build and run only these test executables
 # instead of the whole suite (.ci/run runs the whole suite). docs/errors.md, "Sanitizers".
 set -euo pipefail
@@ -14,8 +15,12 @@ cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-asan}
 jobs=${JOBS:-2}
 # No Google Benchmark micro-benchmarks (bench/micro): no test runs them, and their sanitizer
-# build is CI time for nothing.
+# build is CI time for nothing. clang 14 at -O1 -g1 (line tables, enough for the reports'
+# stack traces): the sanitized build with g++ 12 at -O2 -g takes about three times as long
+# (docs/errors.md, "CI time"). CC/CXX choose another compiler.
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXPLAN_WERROR=ON \
+  -DCMAKE_C_COMPILER="${CC:-clang-14}" -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DDEXPLAN_SANITIZE=address,undefined -DDEXPLAN_BUILD_BENCHMARKS=OFF >/dev/null
 if [[ -n ${TEST_BINARIES:-} ]]; then
   read -r -a binaries <<<"$TEST_BINARIES"
