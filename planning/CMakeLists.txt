@@ -13,6 +13,7 @@ dexplan_add_library(plan
 dexplan_add_library(plan_validator
   SOURCES
     plan_validator.cc
+    validator_geometry.cc
   PUBLIC_DEPS dexplan::grasp dexplan::plan)
 
 dexplan_add_library(planning

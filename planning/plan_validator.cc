@@ -17,6 +17,7 @@
 #include "core/se3.h"
 #include "grasp/quality.h"
 #include "grasp/wrench.h"
+#include "planning/validator_geometry.h"
 
 namespace dexplan {
 
@@ -84,118 +85,13 @@ std::string PlanValidationReport::DescribeFailures() const {
 
 namespace {
 
+using internal::ObjectGeometry;
+using internal::PalmSignedDistance;
+using internal::PointSegmentDistance;
+using internal::SegmentSegmentDistance;
+using internal::TraceClearance;
+
 constexpr double kMm = 1000.0;
-
-// ------------------------------------------------------------------ geometry
-
-// Closest points of segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection,
-// §5.1.9); returns the distance.
-double SegmentSegmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
-                              const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
-  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  constexpr double kEps = 1e-18;
-  double s = 0.0, t = 0.0;
-  if (a <= kEps && e <= kEps) return r.norm();
-  if (a <= kEps) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= kEps) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > kEps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
-}
-
-double PointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                            const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
-// The object in the world: signed distance (negative inside) by an exact closest-point query
-// and an inside test (radial ray cast for star-shaped objects: inside iff nearer to c than
-// the surface along that ray; otherwise the winding number. The side of the closest face's
-// plane would not do: where the closest point is a vertex or an edge, the face the query
-// picked may have the point behind its plane from outside, e.g. off a torus' outer rim).
-class ObjectGeometry {
- public:
-  explicit ObjectGeometry(const ObjectModel& object) : object_(&object) {
-    for (const Eigen::Vector3d& v : object.mesh().vertices) {
-      bounding_radius_ = std::max(bounding_radius_, (v - object.reference_point()).norm());
-    }
-  }
-  void SetPose(const Eigen::Isometry3d& X_WO) {
-    X_WO_ = X_WO;
-    X_OW_ = X_WO.inverse();
-    p_WC_ = X_WO * object_->reference_point();
-  }
-  double SignedDistance(const Eigen::Vector3d& p_W) const {
-    const Eigen::Vector3d p_O = X_OW_ * p_W;
-    const ClosestPoint closest = object_->FindClosestPoint(p_O);
-    return Inside(p_O) ? -closest.distance : closest.distance;
-  }
-  bool Inside(const Eigen::Vector3d& p_O) const {
-    if (object_->is_star_shaped()) {
-      const Eigen::Vector3d u = p_O - object_->reference_point();
-      if (u.norm() == 0.0) return true;
-      const std::optional<SurfacePoint> hit = object_->RadialRayCast(u);
-      if (!hit) return false;
-      return u.norm() < (hit->p_OS - object_->reference_point()).norm();
-    }
-    return object_->Contains(p_O);
-  }
-  const Eigen::Vector3d& p_WC() const { return p_WC_; }
-  double bounding_radius() const { return bounding_radius_; }
-  const Eigen::Isometry3d& X_WO() const { return X_WO_; }
-
- private:
-  const ObjectModel* object_;
-  Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d p_WC_ = Eigen::Vector3d::Zero();
-  double bounding_radius_ = 0.0;
-};
-
-// Signed distance from a world point to the palm box.
-double PalmSignedDistance(const Eigen::Isometry3d& X_BoxW, const Eigen::Vector3d& half,
-                          const Eigen::Vector3d& p_W) {
-  const Eigen::Vector3d q = (X_BoxW * p_W).cwiseAbs() - half;
-  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
-}
-
-// Smallest value of distance(x) - radius along segment [a, b], by sphere tracing: distance
-// is 1-Lipschitz, so no point within (clearance - margin) of a traced point is closer than
-// `margin`, and the trace advances by that much (at least `min_step`). Once below `margin`
-// (a failure), it goes on at `min_step` to report the smallest clearance along the segment.
-template <typename Distance>
-double TraceClearance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
-                      double margin, double min_step, Distance distance) {
-  const double length = (b - a).norm();
-  double clearance = distance(a) - radius;
-  double smallest = clearance;
-  double t = 0.0;
-  while (t < length) {
-    t = std::min(length, t + std::max(min_step, clearance - margin));
-    clearance = distance(a + (b - a) * (t / length)) - radius;
-    smallest = std::min(smallest, clearance);
-  }
-  return smallest;
-}
 
 // ------------------------------------------------------------------ the validator
 

@@ -9,6 +9,7 @@ dexplan_add_library(solvers
     gs_projection.cc
     gs_projection_options.cc
     heat_geodesic.cc
+    heat_geodesic_path.cc
     ipopt_finger_ik.cc
     ipopt_nlp.cc
     solver_status.cc
