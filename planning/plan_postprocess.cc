@@ -68,10 +68,13 @@ int MinimiseRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* steps) {
       continue;
     }
     PlanStep replacement = RegraspStep(before, r);
-    // Keep the joints the next step starts from (the second regrasp's end).
+    // End the regrasping finger on the joints the next step starts from (the second
+    // regrasp's end). Only that finger: the object and the holding fingers stay exactly
+    // where the merged step started, even where b started within the continuity tolerance
+    // of a's end rather than on it.
     if (SameContact(replacement.to, b.to)) {
       a = std::move(replacement);
-      a.waypoints.back() = b.waypoints.back();
+      a.waypoints.back().q[a.finger] = b.waypoints.back().q[a.finger];
       steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(i) + 1);
       ++merged;
     } else {
@@ -151,7 +154,14 @@ int Smooth(MotionSequencer* sequencer, RandomGenerator* rng, const SmoothingOpti
     const auto window_end = steps->begin() + static_cast<std::ptrdiff_t>(j) + 1;
     const double old_length = ObjectPathLength({window_begin, window_end}, options.length_scale);
     if (!(ObjectPathLength(replayed, options.length_scale) < old_length - 1e-9)) continue;
-    replayed.back().waypoints.back() = old_end;  // the next step starts exactly there
+    // The next step starts exactly where the window now ends. A last regrasp takes only its
+    // finger's joints: the object and the holding fingers stay as they were during it.
+    PlanStep& last = replayed.back();
+    if (last.type == PlanStep::Type::kTransfer) {
+      last.waypoints.back() = old_end;
+    } else {
+      last.waypoints.back().q[last.finger] = old_end.q[last.finger];
+    }
     steps->erase(window_begin, window_end);
     steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(i), replayed.begin(),
                   replayed.end());
