@@ -77,7 +77,7 @@ struct GeneratedProblem {
 /// angle uniform in [pi/6, pi] about a random axis (the vertical half of the time). Each
 /// grasp uses every finger: one random surface contact per finger in its cone, accepted when
 /// ValidityChecker::Check passes (reach within the joint limits, approach, force closure,
-/// collision). Deterministic in `options.seed`.
+/// collision) and some finger can let go (CheckReleasable). Deterministic in `options.seed`.
 /// @throws std::runtime_error naming the seed and class if no valid start or goal was found
 ///         within `options.max_attempts` candidates each.
 /// @throws InputError if `options` are out of range.

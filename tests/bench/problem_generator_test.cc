@@ -12,6 +12,7 @@
 #include "core/hand_loader.h"
 #include "core/problem.h"
 #include "planning/configuration.h"
+#include "planning/problem_checks.h"
 #include "planning/validity.h"
 
 namespace dexplan {
@@ -75,13 +76,13 @@ TEST(ProblemGeneratorTest, SubdivisionKeepsTheSolid) {
 }
 
 // Every generated problem loads, and its start and goal pass the planner's validity checks
-// after the round trip through the files.
+// and can each release a finger, after the round trip through the files.
 TEST(ProblemGeneratorTest, GeneratedProblemsLoadAndTheirStartAndGoalAreValid) {
   const HandModel hand = LoadHandFile(kHandFile);
   const auto dir = TestDir("valid");
   for (ObjectClass c : {ObjectClass::kHull, ObjectClass::kExtrusion, ObjectClass::kBoxUnion,
                         ObjectClass::kTorus}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       SCOPED_TRACE(std::string(ToString(c)) + " seed " + std::to_string(seed));
       ProblemGeneratorOptions options;
       options.seed = seed;
@@ -102,6 +103,12 @@ TEST(ProblemGeneratorTest, GeneratedProblemsLoadAndTheirStartAndGoalAreValid) {
           MakeConfiguration(problem.hand, problem.X_WO_goal, problem.goal_grasp);
       EXPECT_TRUE(checker.Check(&start).valid()) << checker.Check(&start).Describe(hand);
       EXPECT_TRUE(checker.Check(&goal).valid()) << checker.Check(&goal).Describe(hand);
+      // Some finger can let go in each, so the planner does not reject the problem up front.
+      const ReleaseReport start_release =
+          CheckReleasable(problem.object, start, checker.options());
+      const ReleaseReport goal_release = CheckReleasable(problem.object, goal, checker.options());
+      EXPECT_TRUE(start_release.any()) << start_release.Describe(hand);
+      EXPECT_TRUE(goal_release.any()) << goal_release.Describe(hand);
     }
   }
 }
