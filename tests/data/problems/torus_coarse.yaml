@@ -1,4 +1,4 @@
-# The soak problem soak_torus_60 (docs/results/soak/): a coarse torus (4 x 3 segments), not
+# The soak problem soak_torus_60 (docs/results/soak-b2052b7/): a coarse torus (4 x 3 segments), not
 # star-shaped. Its plan tests/data/plans/torus_coarse_seed2.json (`dexplan plan --seed 2`,
 # validate_plan off) is valid; the validator once called it invalid (the side of the
 # closest face's plane as its inside test).
