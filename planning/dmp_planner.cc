@@ -47,6 +47,7 @@ struct Query {
         strategy(s),
         termination(t),
         now(t.clock ? t.clock : std::function<double()>(SteadySeconds)),
+        t0(now()),
         rng(seed),
         checker(p.hand, p.object, o.validity),
         paths(p.object),
@@ -57,7 +58,7 @@ struct Query {
         sequencer(&local, seed, [this] { return TimeUp(); }),
         decomposer(&roadmap, &sequencer, o.decomposition, o.min_decomposition_fraction) {
     local.SetStop([this] { return TimeUp(); });
-    t0 = now();
+    projector.SetStop([this] { return TimeUp(); });
   }
 
   const Problem& problem;
@@ -65,6 +66,8 @@ struct Query {
   ConnectionStrategy strategy;
   const Termination& termination;
   std::function<double()> now;
+  // The query's clock starts before the members below are built (the geodesic solver's
+  // factorisation, the collision models), so the time limit counts that set-up too.
   double t0 = 0.0;
   RandomGenerator rng;
   ValidityChecker checker;
@@ -336,8 +339,17 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     const double validate_start = m.now();
     PlanValidationOptions validation;
     validation.contact = options_.validity.contact;
+    validation.stop = [&m] { return m.TimeUp(); };
     const PlanValidationReport report = ValidatePlan(problem_, plan, validation);
     stats.time_validate = m.now() - validate_start;
+    if (report.interrupted) {
+      // An unchecked plan is never returned, and the limit bounds the check too.
+      return m.Stopped()
+                 ? finish(PlannerStatus::kInterrupted, "stopped during the final check of a plan")
+                 : finish(PlannerStatus::kTimeout,
+                          "the time limit ran out during the final check of a plan "
+                          "(validate_plan); a longer limit would let it finish");
+    }
     if (!report.passed) {
       return finish(PlannerStatus::kInvalidPlan,
                     fmt::format("the plan failed validation ({} failures), first: {}",

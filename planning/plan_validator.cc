@@ -147,7 +147,7 @@ class Validator {
     // The grasp carried from step to step, starting with the problem's start grasp.
     std::vector<std::optional<SurfacePoint>> grasp(hand_.num_fingers());
     for (const Contact& c : problem_.start_grasp.contacts) grasp[c.finger] = c.point;
-    for (int k = 0; k < report_.steps; ++k) {
+    for (int k = 0; k < report_.steps && !report_.interrupted; ++k) {
       const PlanStep& step = plan_.steps[k];
       step_ = k;
       (step.type == PlanStep::Type::kTransfer ? report_.transfers : report_.regrasps) += 1;
@@ -170,6 +170,7 @@ class Validator {
       CheckStep(step);
       grasp = GraspAfter(step);
     }
+    if (report_.interrupted) return std::move(report_);
     CheckEnds(grasp);
     report_.passed = report_.failures.empty();
     return std::move(report_);
@@ -442,6 +443,10 @@ class Validator {
                                       std::ceil(joints / options_.joint_step)});
       const int m = static_cast<int>(std::min<double>(pieces, options_.max_samples_per_segment));
       for (int k = i == 0 ? 0 : 1; k <= m; ++k) {
+        if (options_.stop && options_.stop()) {
+          report_.interrupted = true;
+          return;
+        }
         const double s = static_cast<double>(k) / m;
         PlanWaypoint sample;
         sample.X_WO = InterpolatePose(a.X_WO, b.X_WO, s);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,10 @@ struct PlanValidationOptions {
   /// Smallest advance (m) of the sphere-traced capsule-against-object and -palm checks (a
   /// penetration shallower than half of this between two traced points may go unseen).
   double collision_min_step = 2e-4;
+  /// If set, polled before every checked sample: when it returns true, ValidatePlan()
+  /// returns at once with `interrupted` set and `passed` false (the failures found so far
+  /// are kept). Lets a caller's time limit bound the check. Empty: never stops.
+  std::function<bool()> stop;
 
   /// @throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where = "validation") const;
@@ -86,7 +91,10 @@ struct PlanValidationFailure {
 
 /// Outcome of ValidatePlan(): every failure found (not only the first) and what was checked.
 struct PlanValidationReport {
+  /// Every check ran and none failed.
   bool passed = false;
+  /// PlanValidationOptions::stop ended the check before every sample was checked.
+  bool interrupted = false;
   std::vector<PlanValidationFailure> failures;
   int steps = 0;
   int transfers = 0;

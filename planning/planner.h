@@ -28,9 +28,13 @@ struct PlannerProgress {
 /// When a planning query stops (whichever comes first), and how it reports progress, in the
 /// manner of OMPL's PlannerTerminationCondition.
 struct Termination {
-  /// Seconds of the query's clock, > 0. The query stops min(50 ms, limit / 4) early: room
-  /// for its last motion check or sample projection, which cannot be interrupted, to finish,
-  /// so that Solve() returns within the limit plus 5 % plus 50 ms.
+  /// Seconds of the query's clock, > 0, counted from the start of Solve() (its set-up
+  /// included) to its return (the final check included). Sample projections, motion checks
+  /// and the final check poll the limit; the query stops min(50 ms, limit / 4) early, room
+  /// for the step in progress when it is polled, so that Solve() returns within the limit
+  /// plus 5 % plus 50 ms. What no poll can cut short is the set-up (on fine meshes, the
+  /// geodesic solver's factorisation) and the start and goal checks. A plan whose final
+  /// check the limit cut short is not returned (kTimeout).
   double time_limit = 60.0;
   /// If not null, set to true (from any thread) to stop the query: status kInterrupted.
   const std::atomic<bool>* stop = nullptr;

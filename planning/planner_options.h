@@ -75,8 +75,9 @@ struct DmpPlannerOptions {
   double smoothing_time = SmoothingOptions{}.time;
   /// Re-check the final plan with ValidatePlan() (the independent validator, with
   /// `validity.contact` as its contact model) before returning it: a plan that fails is
-  /// never returned; the status is then kInvalidPlan with the first failure. The check's
-  /// cost is PlanStatistics::time_validate.
+  /// never returned; the status is then kInvalidPlan with the first failure. The time
+  /// limit bounds the check: one it cuts short ends the query as kTimeout, without a plan.
+  /// The check's cost is PlanStatistics::time_validate.
   bool validate_plan = true;
   /// Call TuneAllocatorForSolvers() (process-wide glibc malloc settings that keep Ipopt's
   /// per-solve workspaces in the heap) when the planner is built. Process-wide: it affects

@@ -419,6 +419,10 @@ std::vector<std::pair<int, int>> GsProjectionNlp::HessianStructure() const {
   return entries;
 }
 
+bool GsProjectionNlp::OnIteration(int, double, double, double) {
+  return stop_ == nullptr || !*stop_ || !(*stop_)();
+}
+
 struct GsProjector::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
@@ -471,6 +475,7 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
   }
   Ipopt::SmartPtr<internal::IpoptBridge> bridge = new internal::IpoptBridge(&nlp);
   bridge->set_starting_point(nlp.SamplePoint(q0));
+  nlp.set_stop(&stop_);
   const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(bridge);
 
   GsProjectionResult result;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -152,6 +153,12 @@ class GsProjectionNlp final : public DenseNlp {
   /// Object pose of x (quaternion normalised).
   Eigen::Isometry3d Pose(const Eigen::VectorXd& x) const;
 
+  /// If set, polled at every Ipopt iteration: returning true stops the solve (Ipopt's
+  /// User_Requested_Stop). `stop` must outlive the NLP.
+  void set_stop(const std::function<bool()>* stop) { stop_ = stop; }
+  bool OnIteration(int iteration, double objective, double primal_infeasibility,
+                   double dual_infeasibility) override;
+
  private:
   struct ContactChart {
     int finger = 0;
@@ -186,6 +193,7 @@ class GsProjectionNlp final : public DenseNlp {
   Eigen::VectorXd x_evaluated_;
   bool evaluation_ok_ = false;
   std::vector<ContactEval> evals_;
+  const std::function<bool()>* stop_ = nullptr;
 };
 
 /// Projects random samples onto GS_k^I (DESIGN.md §3, "Sample projection"; the seed
@@ -207,8 +215,14 @@ class GsProjector {
   GsProjector& operator=(const GsProjector&) = delete;
 
   /// Projects one sample. Throws InputError for a malformed sample (see GsProjectionNlp).
-  /// Deterministic: the same sample gives the same result.
+  /// Deterministic: the same sample gives the same result, unless the stop predicate cut
+  /// the solve short.
   GsProjectionResult Project(const GsSample& sample);
+
+  /// A predicate polled at every Ipopt iteration of Project(): when it returns true, the
+  /// solve stops at its current point, which is judged like any other (usually
+  /// kMaxIterations). Lets a planner's time limit bound a projection. Empty: never stops.
+  void SetStop(std::function<bool()> stop) { stop_ = std::move(stop); }
 
   const GsProjectionOptions& options() const { return options_; }
 
@@ -219,6 +233,7 @@ class GsProjector {
   GsProjectionOptions options_;
   std::vector<std::unique_ptr<FastFingerIk>> ik_;
   std::unique_ptr<Impl> impl_;
+  std::function<bool()> stop_;
 };
 
 }  // namespace dexplan

@@ -135,6 +135,34 @@ TEST_F(PlanValidatorTest, PlanFromTheLocalPlannersPasses) {
   EXPECT_TRUE(ValidatePlan(problem(), back).passed);
 }
 
+// The stop predicate is polled before every sample: one that fires ends the check there,
+// interrupted and not passed; one that never fires changes nothing.
+TEST_F(PlanValidatorTest, StopPredicateInterruptsTheCheck) {
+  const Plan p = plan();
+  const PlanValidationReport full = ValidatePlan(problem(), p);
+  PlanValidationOptions never;
+  std::int64_t polls = 0;
+  never.stop = [&polls] {
+    ++polls;
+    return false;
+  };
+  const PlanValidationReport unstopped = ValidatePlan(problem(), p, never);
+  EXPECT_TRUE(unstopped.passed);
+  EXPECT_FALSE(unstopped.interrupted);
+  EXPECT_EQ(polls, full.samples);
+  EXPECT_EQ(unstopped.samples, full.samples);
+  EXPECT_EQ(unstopped.collision_tests, full.collision_tests);
+
+  PlanValidationOptions early;
+  std::int64_t early_polls = 0;
+  early.stop = [&early_polls] { return ++early_polls > 10; };
+  const PlanValidationReport cut = ValidatePlan(problem(), p, early);
+  EXPECT_TRUE(cut.interrupted);
+  EXPECT_FALSE(cut.passed);
+  EXPECT_TRUE(cut.failures.empty());
+  EXPECT_EQ(cut.samples, 10);
+}
+
 TEST_F(PlanValidatorTest, WaypointOffItsContactIsLocated) {
   Plan p = plan();
   const int north = Finger("north");

@@ -120,6 +120,47 @@ TEST(PlannerTest, APlanThatFailsTheFinalCheckIsNeverReturned) {
   EXPECT_FALSE(ValidatePlan(problem, *u.plan).passed);
 }
 
+// A clock that reads 0 until it has been read `reads` times, then jumps far past any
+// limit (`reads` < 0: it never jumps). It counts its reads in *count.
+std::function<double()> JumpingClock(std::int64_t reads, std::shared_ptr<std::int64_t> count) {
+  return [reads, count] {
+    const std::int64_t read = (*count)++;
+    return reads >= 0 && read >= reads ? 1e9 : 0.0;
+  };
+}
+
+// The limit bounds the final check too. With a clock that never advances, the sphere query
+// solves and reads the clock T times; its last three reads are the final check's last poll,
+// the check's end and the total time. The same query with the clock jumping at that last
+// poll must stop the check there and return no plan.
+TEST(PlannerTest, TheTimeLimitBoundsTheFinalCheck) {
+  const Problem problem = test::SeedProblem("sphere_reorientation");
+  Termination termination;
+  termination.time_limit = 60.0;
+  auto count = std::make_shared<std::int64_t>(0);
+  termination.clock = JumpingClock(-1, count);
+  const PlanResult solved = MakePlanner("dmp", problem, {}, 3)->Solve(termination);
+  ASSERT_TRUE(solved.solved()) << solved.message;
+  const std::int64_t reads = *count;
+  ASSERT_GT(reads, 3);
+
+  auto jump_count = std::make_shared<std::int64_t>(0);
+  termination.clock = JumpingClock(reads - 3, jump_count);
+  const PlanResult cut = MakePlanner("dmp", problem, {}, 3)->Solve(termination);
+  EXPECT_EQ(cut.status, PlannerStatus::kTimeout);
+  EXPECT_EQ(cut.message,
+            "the time limit ran out during the final check of a plan (validate_plan); a "
+            "longer limit would let it finish");
+  EXPECT_FALSE(cut.plan.has_value());
+  EXPECT_GT(cut.stats.time_validate, 0.0);
+
+  // One read later the check has finished: the plan is returned.
+  auto late_count = std::make_shared<std::int64_t>(0);
+  termination.clock = JumpingClock(reads - 2, late_count);
+  const PlanResult late = MakePlanner("dmp", problem, {}, 3)->Solve(termination);
+  EXPECT_TRUE(late.solved()) << late.message;
+}
+
 TEST(PlanResultTest, BriefReportSaysWhatHappened) {
   PlanResult r;
   r.status = PlannerStatus::kTimeout;

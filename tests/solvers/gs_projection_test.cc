@@ -310,6 +310,41 @@ TEST(GsProjectorTest, TangentPlaneChartProjectsOnTheBox) {
   EXPECT_GE(successes, 5);
 }
 
+// The stop predicate is polled at every Ipopt iteration: one that fires at its k-th poll
+// ends the solve after at most k iterations, not converged; one that never fires leaves the
+// result exactly as without a predicate.
+TEST(GsProjectorTest, StopPredicateCutsTheSolveShort) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  GsProjectionOptions options;
+  options.return_feasible_samples = false;
+  RandomGenerator rng(6007);
+  const GsSample sample = PerturbedSample(problem, {0, 1, 2, 3}, 0.015, 0.4, 0.3, &rng);
+  GsProjector free_running(problem.hand, problem.object, options);
+  const GsProjectionResult reference = free_running.Project(sample);
+  ASSERT_GT(reference.iterations, 3);
+
+  GsProjector never(problem.hand, problem.object, options);
+  int never_polls = 0;
+  never.SetStop([&never_polls] {
+    ++never_polls;
+    return false;
+  });
+  const GsProjectionResult unstopped = never.Project(sample);
+  EXPECT_GT(never_polls, reference.iterations);  // iteration 0 is polled too
+  EXPECT_EQ(unstopped.status, reference.status);
+  EXPECT_EQ(unstopped.iterations, reference.iterations);
+  EXPECT_EQ(unstopped.X_WO.matrix(), reference.X_WO.matrix());
+
+  GsProjector stopped(problem.hand, problem.object, options);
+  int polls = 0;
+  stopped.SetStop([&polls] { return ++polls >= 3; });
+  const GsProjectionResult cut = stopped.Project(sample);
+  EXPECT_EQ(polls, 3);
+  EXPECT_LE(cut.iterations, 2);
+  EXPECT_FALSE(cut.converged);
+  EXPECT_NE(cut.status, SolverStatus::kSuccess);
+}
+
 // A sample already in GS_4 is its own projection. The shortcut (no Ipopt) and Ipopt itself
 // (run on the same samples) agree: Ipopt returns the sample at distance ~0 too.
 TEST(GsProjectorTest, FeasibleSamplesAreReturnedWithoutIpopt) {
