@@ -183,7 +183,7 @@ void RunBench(const BenchArgs& args, std::ostream& out, std::ostream& err) {
     const std::string line = fmt::format(
         "[{}/{}] {} run {}: {}{} in {:.2f} s{}{}", finished, total, r.experiment, r.run,
         r.status, r.solved() && r.invalid() ? " but INVALID" : "", r.time_s,
-        r.has_stats ? fmt::format(", {} nodes", r.nodes) : "",
+        r.stats ? fmt::format(", {} nodes", r.stats->nodes) : "",
         r.message.empty() || (r.solved() && !r.invalid()) ? "" : " (" + r.message + ")");
     if (tty) {
       if (!r.solved() || r.invalid()) err << "\r\033[K" << line << "\n";

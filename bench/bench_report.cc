@@ -144,8 +144,10 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
         if (!r->valid.empty()) ++s.validated;
         if (r->invalid()) ++s.invalid;
         times.push_back(r->time_s);
-        nodes.push_back(r->nodes);
-        regrasps.push_back(r->regrasps);
+        if (r->stats) {
+          nodes.push_back(r->stats->nodes);
+          regrasps.push_back(r->stats->regrasps);
+        }
       } else if (r->status == "timeout") {
         ++s.timeouts;
       } else if (r->status == "crash") {
@@ -295,13 +297,14 @@ std::string OmplBenchmarkLog(const std::vector<RunRecord>& runs) {
     const auto& names = StatusNames();
     auto it = std::find(names.begin(), names.end(), r.status);
     if (it == names.end()) it = std::find(names.begin(), names.end(), "failure");
-    auto stat = [&](auto v) { return r.has_stats ? fmt::format("{}", v) : std::string(); };
+    const PlanStatistics s = r.stats.value_or(PlanStatistics());
+    auto stat = [&](auto v) { return r.stats ? fmt::format("{}", v) : std::string(); };
     log += fmt::format("{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n",
-                       r.time_s, r.solved() ? 1 : 0, it - names.begin(), stat(r.nodes),
-                       stat(r.edges), stat(r.components), stat(r.regrasps),
-                       stat(r.regrasps_before_min), stat(r.ik_solves), stat(r.fc_tests),
-                       stat(r.collision_checks), stat(r.path_length), stat(r.samples),
-                       r.max_rss_mb, r.run, r.seed);
+                       r.time_s, r.solved() ? 1 : 0, it - names.begin(), stat(s.nodes),
+                       stat(s.edges), stat(s.components), stat(s.regrasps),
+                       stat(s.regrasps_before_minimisation), stat(s.counters.ik_solves),
+                       stat(s.counters.fc_tests), stat(s.counters.collision_checks),
+                       stat(s.path_length), stat(s.samples), r.max_rss_mb, r.run, r.seed);
   }
   log += ".\n";
   return log;

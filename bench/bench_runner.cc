@@ -190,23 +190,10 @@ RunRecord ExecuteRun(const BenchTask& task) {
   options.validate_plan = e.validate;
   const PlanResult result =
       MakePlanner(e.planner, *task.problem, options, task.spec.seed)->Solve(termination);
-  const PlanStatistics& s = result.stats;
   r.status = std::string(ToString(result.status));
   r.message = result.message;
-  r.time_s = s.time_total;
-  r.has_stats = true;
-  r.nodes = s.nodes;
-  r.edges = s.edges;
-  r.components = s.components;
-  r.regrasps = s.regrasps;
-  r.regrasps_before_min = s.regrasps_before_minimisation;
-  r.ik_solves = s.counters.ik_solves;
-  r.fc_tests = s.counters.fc_tests;
-  r.collision_checks = s.counters.collision_checks;
-  r.path_length = s.path_length;
-  r.samples = s.samples;
-  r.time_graph_s = s.time_graph;
-  r.time_search_s = s.time_search;
+  r.time_s = result.stats.time_total;
+  r.stats = result.stats;
   if (e.validate && result.solved()) r.valid = "true";
   if (result.status == PlannerStatus::kInvalidPlan) r.valid = "false";
 

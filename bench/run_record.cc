@@ -55,6 +55,11 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return fields;
 }
 
+// The JSON line's fields besides `stats`, which PlanStatisticsToJson() writes.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunRecord, experiment, problem, planner, run, seed, status,
+                                   valid, time_s, params, time_limit_s, memory_limit_mb,
+                                   max_rss_mb, host, start_time, message)
+
 std::string OneLine(std::string text) {
   std::replace(text.begin(), text.end(), '\n', ' ');
   std::replace(text.begin(), text.end(), '\r', ' ');
@@ -80,13 +85,16 @@ std::string RunCsvHeader() {
 }
 
 std::string ToCsvRow(const RunRecord& r) {
-  auto stat = [&](auto value) { return r.has_stats ? fmt::format("{}", value) : std::string(); };
+  // The statistics columns are empty when the run reported no statistics.
+  const PlanStatistics s = r.stats.value_or(PlanStatistics());
+  auto stat = [&](auto value) { return r.stats ? fmt::format("{}", value) : std::string(); };
   const std::vector<std::string> fields = {
       Quote(r.experiment), Quote(r.problem), Quote(r.planner), fmt::format("{}", r.run),
-      fmt::format("{}", r.seed), r.status, fmt::format("{}", r.time_s), stat(r.nodes),
-      stat(r.edges), stat(r.components), stat(r.regrasps), stat(r.regrasps_before_min),
-      stat(r.ik_solves), stat(r.fc_tests), stat(r.collision_checks), stat(r.path_length),
-      r.valid, Quote(r.params), stat(r.samples), stat(r.time_graph_s), stat(r.time_search_s),
+      fmt::format("{}", r.seed), r.status, fmt::format("{}", r.time_s), stat(s.nodes),
+      stat(s.edges), stat(s.components), stat(s.regrasps),
+      stat(s.regrasps_before_minimisation), stat(s.counters.ik_solves),
+      stat(s.counters.fc_tests), stat(s.counters.collision_checks), stat(s.path_length),
+      r.valid, Quote(r.params), stat(s.samples), stat(s.time_graph), stat(s.time_search),
       fmt::format("{}", r.time_limit_s), fmt::format("{}", r.memory_limit_mb),
       fmt::format("{}", r.max_rss_mb), Quote(r.host), Quote(r.start_time),
       Quote(OneLine(r.message))};
@@ -171,20 +179,20 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
           fmt::format("{}: expected true, false or nothing, got '{}'", where("valid"), r.valid));
     }
     r.time_s = number("time_s");
-    r.has_stats = !field("nodes").empty();
-    if (r.has_stats) {
-      r.nodes = static_cast<int>(integer("nodes"));
-      r.edges = static_cast<int>(integer("edges"));
-      r.components = static_cast<int>(integer("components"));
-      r.regrasps = static_cast<int>(integer("regrasps"));
-      r.regrasps_before_min = static_cast<int>(integer("regrasps_before_min"));
-      r.ik_solves = integer("ik_solves");
-      r.fc_tests = integer("fc_tests");
-      r.collision_checks = integer("collision_checks");
-      r.path_length = number("path_length");
-      r.samples = static_cast<int>(integer("samples"));
-      r.time_graph_s = number("time_graph_s");
-      r.time_search_s = number("time_search_s");
+    if (!field("nodes").empty()) {
+      PlanStatistics& stats = r.stats.emplace();
+      stats.nodes = static_cast<int>(integer("nodes"));
+      stats.edges = static_cast<int>(integer("edges"));
+      stats.components = static_cast<int>(integer("components"));
+      stats.regrasps = static_cast<int>(integer("regrasps"));
+      stats.regrasps_before_minimisation = static_cast<int>(integer("regrasps_before_min"));
+      stats.counters.ik_solves = integer("ik_solves");
+      stats.counters.fc_tests = integer("fc_tests");
+      stats.counters.collision_checks = integer("collision_checks");
+      stats.path_length = number("path_length");
+      stats.samples = static_cast<int>(integer("samples"));
+      stats.time_graph = number("time_graph_s");
+      stats.time_search = number("time_search_s");
     }
     r.params = field("params");
     r.time_limit_s = number("time_limit_s");
@@ -232,34 +240,11 @@ void RunsCsvAppender::Append(const RunRecord& record) {
 }
 
 std::string ToJsonLine(const RunRecord& r) {
-  nlohmann::json j = {{"experiment", r.experiment},
-                      {"problem", r.problem},
-                      {"planner", r.planner},
-                      {"run", r.run},
-                      {"seed", r.seed},
-                      {"status", r.status},
-                      {"valid", r.valid},
-                      {"time_s", r.time_s},
-                      {"has_stats", r.has_stats},
-                      {"nodes", r.nodes},
-                      {"edges", r.edges},
-                      {"components", r.components},
-                      {"regrasps", r.regrasps},
-                      {"regrasps_before_min", r.regrasps_before_min},
-                      {"ik_solves", r.ik_solves},
-                      {"fc_tests", r.fc_tests},
-                      {"collision_checks", r.collision_checks},
-                      {"path_length", r.path_length},
-                      {"params", r.params},
-                      {"samples", r.samples},
-                      {"time_graph_s", r.time_graph_s},
-                      {"time_search_s", r.time_search_s},
-                      {"time_limit_s", r.time_limit_s},
-                      {"memory_limit_mb", r.memory_limit_mb},
-                      {"max_rss_mb", r.max_rss_mb},
-                      {"host", r.host},
-                      {"start_time", r.start_time},
-                      {"message", r.message}};
+  nlohmann::json j;
+  to_json(j, r);
+  // With timings: the batch process writes time_graph_s and time_search_s.
+  j["stats"] = r.stats ? nlohmann::json::parse(PlanStatisticsToJson(*r.stats))
+                       : nlohmann::json(nullptr);
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
@@ -267,34 +252,9 @@ RunRecord FromJsonLine(const std::string& line) {
   try {
     const nlohmann::json j = nlohmann::json::parse(line);
     RunRecord r;
-    j.at("experiment").get_to(r.experiment);
-    j.at("problem").get_to(r.problem);
-    j.at("planner").get_to(r.planner);
-    j.at("run").get_to(r.run);
-    j.at("seed").get_to(r.seed);
-    j.at("status").get_to(r.status);
-    j.at("valid").get_to(r.valid);
-    j.at("time_s").get_to(r.time_s);
-    j.at("has_stats").get_to(r.has_stats);
-    j.at("nodes").get_to(r.nodes);
-    j.at("edges").get_to(r.edges);
-    j.at("components").get_to(r.components);
-    j.at("regrasps").get_to(r.regrasps);
-    j.at("regrasps_before_min").get_to(r.regrasps_before_min);
-    j.at("ik_solves").get_to(r.ik_solves);
-    j.at("fc_tests").get_to(r.fc_tests);
-    j.at("collision_checks").get_to(r.collision_checks);
-    j.at("path_length").get_to(r.path_length);
-    j.at("params").get_to(r.params);
-    j.at("samples").get_to(r.samples);
-    j.at("time_graph_s").get_to(r.time_graph_s);
-    j.at("time_search_s").get_to(r.time_search_s);
-    j.at("time_limit_s").get_to(r.time_limit_s);
-    j.at("memory_limit_mb").get_to(r.memory_limit_mb);
-    j.at("max_rss_mb").get_to(r.max_rss_mb);
-    j.at("host").get_to(r.host);
-    j.at("start_time").get_to(r.start_time);
-    j.at("message").get_to(r.message);
+    from_json(j, r);
+    const nlohmann::json& stats = j.at("stats");
+    if (!stats.is_null()) r.stats = PlanStatisticsFromJson(stats.dump(), "run record: stats");
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("run record: {}", e.what()));

@@ -3,8 +3,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "planning/plan.h"
 
 namespace dexplan {
 
@@ -25,23 +28,13 @@ struct RunRecord {
   /// this column existed).
   std::string valid;
   double time_s = 0.0;  ///< wall-clock planning time (the killed process's lifetime if killed)
-  /// False when the run's process reported no statistics (crash, killed); the statistics
-  /// columns are then empty.
-  bool has_stats = false;
-  int nodes = 0;
-  int edges = 0;
-  int components = 0;
-  int regrasps = 0;
-  int regrasps_before_min = 0;
-  std::int64_t ik_solves = 0;
-  std::int64_t fc_tests = 0;
-  std::int64_t collision_checks = 0;
-  double path_length = 0.0;
-  // Beyond the columns:
+  /// What planning cost, as the planner reported it; absent when the run's process reported
+  /// nothing (crash, killed), and the statistics columns of runs.csv are then empty. Read
+  /// from runs.csv, only the fields of its columns are set (nodes, edges, components,
+  /// regrasps, regrasps_before_minimisation, the counters, path_length, samples, time_graph,
+  /// time_search); the others are 0.
+  std::optional<PlanStatistics> stats;
   std::string params;           ///< parameter set
-  int samples = 0;              ///< explore() samples tried
-  double time_graph_s = 0.0;    ///< graph construction (the seed's "resolution time" is this
-  double time_search_s = 0.0;   ///< ... plus the search)
   double time_limit_s = 0.0;
   double memory_limit_mb = 0.0;  ///< MiB, 0: none
   double max_rss_mb = 0.0;       ///< peak resident memory of the run's process (MiB)
@@ -86,7 +79,9 @@ class RunsCsvAppender {
   int fd_ = -1;
 };
 
-/// One JSON line (the record a run's process sends to the batch process).
+/// One JSON line (the record a run's process sends to the batch process): the record's
+/// fields, with `stats` as PlanStatisticsToJson() writes it with timings (null if absent).
+/// Reads back exactly.
 std::string ToJsonLine(const RunRecord& record);
 /// Reads ToJsonLine()'s output. Throws InputError if it is not such a record.
 RunRecord FromJsonLine(const std::string& line);

@@ -503,6 +503,20 @@ Plan PlanFromJson(const std::string& text, const HandModel& hand, const std::str
   return plan;
 }
 
+std::string PlanStatisticsToJson(const PlanStatistics& stats, const PlanJsonOptions& options) {
+  return StatisticsJson(stats, options.timings).dump();
+}
+
+PlanStatistics PlanStatisticsFromJson(const std::string& text, const std::string& source) {
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: invalid JSON: {}", source, e.what()));
+  }
+  return ParseStatistics(Node(json, "", &source));
+}
+
 void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file,
               const PlanJsonOptions& options) {
   const std::string text = PlanToJson(plan, hand, options);

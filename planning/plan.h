@@ -150,6 +150,17 @@ std::string PlanToJson(const Plan& plan, const HandModel& hand,
 /// fewer than two waypoints, some but not all `time_*` keys).
 Plan PlanFromJson(const std::string& json, const HandModel& hand, const std::string& source);
 
+/// Writes plan statistics as the `statistics` object of a plan file (docs/plan-format.md) on
+/// one line, numbers in the shortest form that reads back to the same double. The benchmark
+/// sends a run's statistics to the batch process in this form.
+std::string PlanStatisticsToJson(const PlanStatistics& stats,
+                                 const PlanJsonOptions& options = {});
+
+/// Reads PlanStatisticsToJson()'s output, with PlanFromJson()'s checks of `statistics`.
+/// Written without timings, every time reads as 0.
+/// @throws InputError naming `source` and the first problem.
+PlanStatistics PlanStatisticsFromJson(const std::string& json, const std::string& source);
+
 /// File versions of the two; throw InputError if the file cannot be written or read.
 void SavePlan(const Plan& plan, const HandModel& hand, const std::filesystem::path& file,
               const PlanJsonOptions& options = {});

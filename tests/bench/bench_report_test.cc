@@ -29,9 +29,11 @@ RunRecord Run(const std::string& planner, int run, const std::string& status, do
   r.seed = 100 + run;
   r.status = status;
   r.time_s = time;
-  r.has_stats = status != "crash";
-  r.nodes = nodes;
-  r.regrasps = regrasps;
+  if (status != "crash") {
+    r.stats.emplace();
+    r.stats->nodes = nodes;
+    r.stats->regrasps = regrasps;
+  }
   r.time_limit_s = 60;
   r.memory_limit_mb = 4096;
   r.host = "h";

@@ -63,8 +63,10 @@ TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
     // The sphere solves far within its limit; a solved run is what makes the check of
     // `valid` below a check.
     EXPECT_EQ(r.status, "solved") << r.message;
-    EXPECT_TRUE(r.has_stats);
-    EXPECT_GE(r.nodes, 2);
+    ASSERT_TRUE(r.stats.has_value());
+    EXPECT_GE(r.stats->nodes, 2);
+    EXPECT_EQ(r.time_s, r.stats->time_total);
+    EXPECT_GT(r.stats->time_graph, 0.0);  // the timings reach the batch process
     EXPECT_GT(r.max_rss_mb, 0.0);
     EXPECT_EQ(r.time_limit_s, e.time_limit);
     // Every solved plan is re-checked by ValidatePlan in the run's process.
@@ -84,11 +86,15 @@ TEST_F(BenchRunnerTest, SameSeedGivesTheSameRunInAnotherProcess) {
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].status, "solved") << records[0].message;
   EXPECT_EQ(records[0].status, records[1].status);
-  EXPECT_EQ(records[0].nodes, records[1].nodes);
-  EXPECT_EQ(records[0].edges, records[1].edges);
-  EXPECT_EQ(records[0].regrasps, records[1].regrasps);
-  EXPECT_EQ(records[0].ik_solves, records[1].ik_solves);
-  EXPECT_EQ(records[0].path_length, records[1].path_length);
+  ASSERT_TRUE(records[0].stats.has_value());
+  ASSERT_TRUE(records[1].stats.has_value());
+  const PlanStatistics& a = *records[0].stats;
+  const PlanStatistics& b = *records[1].stats;
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.edges, b.edges);
+  EXPECT_EQ(a.regrasps, b.regrasps);
+  EXPECT_EQ(a.counters.ik_solves, b.counters.ik_solves);
+  EXPECT_EQ(a.path_length, b.path_length);
 }
 
 TEST_F(BenchRunnerTest, ARunOverItsMemoryLimitIsACrashAndTheBatchGoesOn) {
@@ -106,7 +112,9 @@ TEST_F(BenchRunnerTest, ARunOverItsMemoryLimitIsACrashAndTheBatchGoesOn) {
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[0].status, "crash");
   EXPECT_FALSE(records[0].message.empty());
+  EXPECT_FALSE(records[0].stats.has_value());  // the process died before reporting any
   EXPECT_NE(records[1].status, "crash") << records[1].message;
+  EXPECT_TRUE(records[1].stats.has_value());
 }
 
 // Whether the planner stops itself at its limit or the batch kills it at limit + grace (here
@@ -147,7 +155,10 @@ TEST_F(BenchRunnerTest, ValidateFalseLeavesTheValidColumnEmpty) {
   const RunRecord checked = ExecuteRun(Tasks(e, 1).front());
   ASSERT_TRUE(checked.solved()) << checked.message;
   EXPECT_EQ(checked.valid, "true") << checked.message;
-  EXPECT_EQ(checked.nodes, unchecked.nodes);  // validation does not touch the run
+  // Validation does not touch the run.
+  ASSERT_TRUE(checked.stats && unchecked.stats);
+  EXPECT_EQ(checked.stats->nodes, unchecked.stats->nodes);
+  EXPECT_EQ(unchecked.stats->time_validate, 0.0);
 }
 
 TEST_F(BenchRunnerTest, ZeroJobsIsAnInputError) {

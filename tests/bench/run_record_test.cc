@@ -16,6 +16,32 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
+// Statistics with every field set to a distinct value; the times are not exactly
+// representable in short decimal.
+PlanStatistics SampleStatistics() {
+  PlanStatistics s;
+  s.time_total = 0.1 + 0.2;
+  s.time_graph = 1.1 * 1.1;
+  s.time_sampling = 1.0 / 7.0;
+  s.time_search = 0.0625 / 3.0;
+  s.time_decompose = 2.0 / 9.0;
+  s.time_minimise = 1.0 / 11.0;
+  s.time_smooth = 1.0 / 13.0;
+  s.time_validate = 1.0 / 17.0;
+  s.nodes = 41;
+  s.edges = 60;
+  s.components = 2;
+  s.samples = 80;
+  s.counters.ik_solves = 123456789012;
+  s.counters.fc_tests = 55;
+  s.counters.collision_checks = 66;
+  s.regrasps = 9;
+  s.regrasps_before_minimisation = 17;
+  s.path_length = 1.0 / 3.0;
+  s.path_length_before_smoothing = 2.0 / 3.0;
+  return s;
+}
+
 RunRecord Sample() {
   RunRecord r;
   r.experiment = "sphere.dmp";
@@ -25,21 +51,9 @@ RunRecord Sample() {
   r.seed = 18446744073709551557ull;  // needs all 64 bits
   r.status = "solved";
   r.time_s = 0.1 + 0.2;  // not exactly representable in short decimal
-  r.has_stats = true;
-  r.nodes = 41;
-  r.edges = 60;
-  r.components = 1;
-  r.regrasps = 9;
-  r.regrasps_before_min = 17;
-  r.ik_solves = 123456789012;
-  r.fc_tests = 55;
-  r.collision_checks = 66;
-  r.path_length = 1.0 / 3.0;
+  r.stats = SampleStatistics();
   r.valid = "true";
   r.params = "default";
-  r.samples = 80;
-  r.time_graph_s = 0.125;
-  r.time_search_s = 0.0625;
   r.time_limit_s = 60;
   r.memory_limit_mb = 4096;
   r.max_rss_mb = 123.5;
@@ -49,7 +63,8 @@ RunRecord Sample() {
   return r;
 }
 
-void ExpectSame(const RunRecord& a, const RunRecord& b) {
+// The record's own fields (not `message`, which the CSV writes on one line, nor `stats`).
+void ExpectSameFields(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.experiment, b.experiment);
   EXPECT_EQ(a.problem, b.problem);
   EXPECT_EQ(a.planner, b.planner);
@@ -58,16 +73,40 @@ void ExpectSame(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.valid, b.valid);
   EXPECT_EQ(a.time_s, b.time_s);
-  EXPECT_EQ(a.has_stats, b.has_stats);
-  EXPECT_EQ(a.nodes, b.nodes);
-  EXPECT_EQ(a.regrasps_before_min, b.regrasps_before_min);
-  EXPECT_EQ(a.ik_solves, b.ik_solves);
-  EXPECT_EQ(a.path_length, b.path_length);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.time_graph_s, b.time_graph_s);
+  EXPECT_EQ(a.params, b.params);
+  EXPECT_EQ(a.time_limit_s, b.time_limit_s);
+  EXPECT_EQ(a.memory_limit_mb, b.memory_limit_mb);
   EXPECT_EQ(a.max_rss_mb, b.max_rss_mb);
   EXPECT_EQ(a.host, b.host);
   EXPECT_EQ(a.start_time, b.start_time);
+}
+
+// The statistics that runs.csv has columns for.
+void ExpectSameCsvStatistics(const PlanStatistics& a, const PlanStatistics& b) {
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.edges, b.edges);
+  EXPECT_EQ(a.components, b.components);
+  EXPECT_EQ(a.regrasps, b.regrasps);
+  EXPECT_EQ(a.regrasps_before_minimisation, b.regrasps_before_minimisation);
+  EXPECT_EQ(a.counters.ik_solves, b.counters.ik_solves);
+  EXPECT_EQ(a.counters.fc_tests, b.counters.fc_tests);
+  EXPECT_EQ(a.counters.collision_checks, b.counters.collision_checks);
+  EXPECT_EQ(a.path_length, b.path_length);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.time_graph, b.time_graph);
+  EXPECT_EQ(a.time_search, b.time_search);
+}
+
+// Every field of the statistics.
+void ExpectSameStatistics(const PlanStatistics& a, const PlanStatistics& b) {
+  ExpectSameCsvStatistics(a, b);
+  EXPECT_EQ(a.time_total, b.time_total);
+  EXPECT_EQ(a.time_sampling, b.time_sampling);
+  EXPECT_EQ(a.time_decompose, b.time_decompose);
+  EXPECT_EQ(a.time_minimise, b.time_minimise);
+  EXPECT_EQ(a.time_smooth, b.time_smooth);
+  EXPECT_EQ(a.time_validate, b.time_validate);
+  EXPECT_EQ(a.path_length_before_smoothing, b.path_length_before_smoothing);
 }
 
 class RunRecordTest : public ::testing::Test {
@@ -94,23 +133,36 @@ TEST_F(RunRecordTest, CsvRoundTripIsExactAndMessagesStayOnOneLine) {
   RunRecord crashed = Sample();
   crashed.run = 4;
   crashed.status = "crash";
-  crashed.has_stats = false;
-  crashed.nodes = crashed.edges = crashed.components = crashed.regrasps = 0;
-  crashed.regrasps_before_min = crashed.samples = 0;
-  crashed.ik_solves = crashed.fc_tests = crashed.collision_checks = 0;
-  crashed.path_length = crashed.time_graph_s = crashed.time_search_s = 0.0;
+  crashed.stats.reset();
   crashed.valid = "";
   crashed.message = "killed by signal 11";
   WriteRunsCsv(dir_ / "runs.csv", {Sample(), crashed});
   const auto back = ReadRunsCsv(dir_ / "runs.csv");
   ASSERT_EQ(back.size(), 2u);
-  ExpectSame(back[0], Sample());
+  ExpectSameFields(back[0], Sample());
   EXPECT_EQ(back[0].message, "a, \"quoted\" message");
-  ExpectSame(back[1], crashed);
-  EXPECT_FALSE(back[1].has_stats);
+  ASSERT_TRUE(back[0].stats.has_value());
+  ExpectSameCsvStatistics(*back[0].stats, SampleStatistics());
+  // The statistics without a column read as 0.
+  EXPECT_EQ(back[0].stats->time_total, 0.0);
+  EXPECT_EQ(back[0].stats->time_sampling, 0.0);
+  EXPECT_EQ(back[0].stats->time_validate, 0.0);
+  EXPECT_EQ(back[0].stats->path_length_before_smoothing, 0.0);
+  ExpectSameFields(back[1], crashed);
+  EXPECT_EQ(back[1].message, crashed.message);
+  EXPECT_FALSE(back[1].stats.has_value());
   // The statistics columns of a run without statistics are empty.
   const std::string row = ToCsvRow(crashed);
   EXPECT_NE(row.find(",crash,0.30000000000000004,,,,,,,,,,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",default,,,,60,4096,"), std::string::npos) << row;
+}
+
+TEST_F(RunRecordTest, CsvRowHasTheStatisticsInTheirColumns) {
+  EXPECT_EQ(ToCsvRow(Sample()),
+            "sphere.dmp,sphere,dmp,3,18446744073709551557,solved,0.30000000000000004,41,60,2,"
+            "9,17,123456789012,55,66,0.3333333333333333,true,default,80,1.2100000000000002,"
+            "0.020833333333333332,60,4096,123.5,node-1,2026-12-13T21:00:00Z,"
+            "\"a, \"\"quoted\"\" message\"\n");
 }
 
 TEST_F(RunRecordTest, MalformedFilesNameTheLine) {
@@ -149,10 +201,14 @@ TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeTheValidColumn) {
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].experiment, "box.dmp");
   EXPECT_EQ(back[0].seed, 42u);
-  EXPECT_EQ(back[0].nodes, 46);
-  EXPECT_EQ(back[0].path_length, 0.75);
+  ASSERT_TRUE(back[0].stats.has_value());
+  EXPECT_EQ(back[0].stats->nodes, 46);
+  EXPECT_EQ(back[0].stats->regrasps_before_minimisation, 20);
+  EXPECT_EQ(back[0].stats->counters.collision_checks, 3000);
+  EXPECT_EQ(back[0].stats->path_length, 0.75);
   EXPECT_EQ(back[0].params, "default");
-  EXPECT_EQ(back[0].samples, 90);
+  EXPECT_EQ(back[0].stats->samples, 90);
+  EXPECT_EQ(back[0].stats->time_search, 0.125);
   EXPECT_EQ(back[0].max_rss_mb, 30.5);
   EXPECT_EQ(back[0].valid, "");
   EXPECT_FALSE(back[0].invalid());
@@ -175,15 +231,43 @@ TEST_F(RunRecordTest, AValidFieldOtherThanTrueFalseOrEmptyIsAnError) {
   EXPECT_TRUE(back[0].invalid());
 }
 
-TEST_F(RunRecordTest, JsonLineRoundTrip) {
+TEST_F(RunRecordTest, JsonLineRoundTripIsExactWithAndWithoutStatistics) {
   const std::string line = ToJsonLine(Sample());
   EXPECT_EQ(line.back(), '\n');
   EXPECT_EQ(line.find('\n'), line.size() - 1);
   const RunRecord back = FromJsonLine(line);
-  ExpectSame(back, Sample());
+  ExpectSameFields(back, Sample());
   EXPECT_EQ(back.message, Sample().message);
+  ASSERT_TRUE(back.stats.has_value());
+  ExpectSameStatistics(*back.stats, SampleStatistics());
+
+  RunRecord crashed = Sample();
+  crashed.status = "crash";
+  crashed.stats.reset();
+  const RunRecord crashed_back = FromJsonLine(ToJsonLine(crashed));
+  ExpectSameFields(crashed_back, crashed);
+  EXPECT_FALSE(crashed_back.stats.has_value());
+}
+
+TEST_F(RunRecordTest, MalformedJsonLinesAreInputErrors) {
   EXPECT_THROW(FromJsonLine("{\"experiment\": 1}"), InputError);
   EXPECT_THROW(FromJsonLine("not json"), InputError);
+  // A record without its `stats` key, and one whose statistics break a check of a plan
+  // file's `statistics`.
+  const std::string line = ToJsonLine(Sample());
+  ASSERT_NE(line.find("\"stats\":"), std::string::npos) << line;
+  ASSERT_NE(line.find("\"nodes\":41,"), std::string::npos) << line;
+  std::string no_stats = line;
+  no_stats.replace(no_stats.find("\"stats\":"), 8, "\"other\":");
+  EXPECT_THROW(FromJsonLine(no_stats), InputError);
+  std::string negative = line;
+  negative.replace(negative.find("\"nodes\":41,"), 11, "\"nodes\":-1,");
+  try {
+    FromJsonLine(negative);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("run record: stats: nodes: expected an integer in [0,"));
+  }
 }
 
 TEST_F(RunRecordTest, SortsByExperimentThenRun) {
