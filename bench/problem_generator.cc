@@ -2,6 +2,7 @@
 #include "bench/problem_generator.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,6 +10,8 @@
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -200,6 +203,34 @@ void DemandOptions(const ProblemGeneratorOptions& options) {
     throw InputError(fmt::format("generate: max_offset must be >= 0 (m), got {}",
                                  options.max_offset));
   }
+  if (options.mesh) {
+    if (options.mesh->triangles.empty()) throw InputError("generate: the mesh has no triangles");
+    const bool safe = !options.name.empty() &&
+                      std::all_of(options.name.begin(), options.name.end(), [](char c) {
+                        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+                               c == '-' || c == '.';
+                      });
+    if (!safe || options.name.front() == '.') {
+      throw InputError(fmt::format(
+          "generate: name '{}': expected letters, digits, '_', '-' or '.' (a file name "
+          "stem)",
+          options.name));
+    }
+  }
+  if (options.start_rotation) {
+    const Eigen::Matrix3d& R = *options.start_rotation;
+    if (!R.allFinite() || !(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-9) ||
+        !(R.determinant() > 0)) {
+      throw InputError("generate: the start orientation is not a rotation");
+    }
+  }
+  if (options.turn) {
+    const Eigen::Vector3d& axis = options.turn->axis();
+    if (!axis.allFinite() || !(axis.norm() > 0) || !std::isfinite(options.turn->angle())) {
+      throw InputError(
+          "generate: the goal turn needs a finite, non-zero axis and a finite angle");
+    }
+  }
 }
 
 // One random surface contact per finger for the object at X_WO, each within the cone
@@ -322,10 +353,14 @@ GeneratedProblem GenerateProblem(const HandModel& hand, const ProblemGeneratorOp
   GeneratedProblem problem;
   problem.object_class = options.object_class;
   problem.seed = options.seed;
-  problem.name = fmt::format("soak_{}_{}", ToString(options.object_class), options.seed);
-  problem.mesh = MakeRandomObject(options.object_class, &rng);
-  const ObjectModel object(std::string(ToString(options.object_class)), problem.mesh,
-                           problem.name);
+  problem.given_mesh = options.mesh.has_value();
+  problem.name = problem.given_mesh
+                     ? options.name
+                     : fmt::format("soak_{}_{}", ToString(options.object_class), options.seed);
+  problem.mesh = problem.given_mesh ? *options.mesh : MakeRandomObject(options.object_class, &rng);
+  const std::string object_name =
+      problem.given_mesh ? options.name : std::string(ToString(options.object_class));
+  const ObjectModel object(object_name, problem.mesh, problem.name);
   ValidityChecker checker(hand, object);
   // Valid, and some finger can let go: without one, no one-finger regrasp can leave the
   // start or reach the goal, and the planner rejects the problem up front.
@@ -335,9 +370,10 @@ GeneratedProblem GenerateProblem(const HandModel& hand, const ProblemGeneratorOp
   };
   const auto fail = [&](const char* which, int attempts) {
     return std::runtime_error(fmt::format(
-        "generate: no valid {} grasp found for class {} seed {} ({} triangles, {:.3f} m) in "
+        "generate: no valid {} grasp found for {} {} seed {} ({} triangles, {:.3f} m) in "
         "{} attempts",
-        which, ToString(options.object_class), options.seed, object.num_triangles(),
+        which, problem.given_mesh ? "mesh" : "class", object_name, options.seed,
+        object.num_triangles(),
         (object.bbox_max() - object.bbox_min()).maxCoeff(), attempts));
   };
 
@@ -345,7 +381,7 @@ GeneratedProblem GenerateProblem(const HandModel& hand, const ProblemGeneratorOp
   bool found = false;
   for (int attempt = 1; attempt <= options.max_attempts && !found; ++attempt) {
     Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-    X_WO.linear() = RandomRotation(&rng);
+    X_WO.linear() = options.start_rotation ? *options.start_rotation : RandomRotation(&rng);
     const Eigen::Vector3d offset(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
     // The reference point (where torques are taken) goes to the nominal position.
     X_WO.translation() = options.nominal_position + options.max_offset * offset -
@@ -363,9 +399,15 @@ GeneratedProblem GenerateProblem(const HandModel& hand, const ProblemGeneratorOp
   found = false;
   Eigen::Isometry3d X_WO_goal = Eigen::Isometry3d::Identity();
   for (int attempt = 1; attempt <= options.max_attempts && !found; ++attempt) {
-    if (attempt % 20 == 1) {
-      problem.turn_angle = rng.Uniform(kPi / 6, kPi);
-      problem.turn_axis = rng.Uniform01() < 0.5 ? Eigen::Vector3d::UnitZ() : rng.UnitVector();
+    if (attempt == 1 || (attempt % 20 == 1 && !options.turn)) {
+      if (options.turn) {
+        problem.turn_angle = options.turn->angle();
+        problem.turn_axis = options.turn->axis().normalized();
+      } else {
+        problem.turn_angle = rng.Uniform(kPi / 6, kPi);
+        problem.turn_axis =
+            rng.Uniform01() < 0.5 ? Eigen::Vector3d::UnitZ() : rng.UnitVector();
+      }
       const Eigen::Matrix3d R(Eigen::AngleAxisd(problem.turn_angle, problem.turn_axis));
       const Eigen::Vector3d c_W = problem.start.X_WO * object.reference_point();
       X_WO_goal.linear() = R * problem.start.X_WO.linear();
@@ -405,17 +447,21 @@ std::filesystem::path WriteGeneratedProblem(const GeneratedProblem& problem,
   const std::filesystem::path hand_ref = std::filesystem::relative(
       std::filesystem::absolute(hand_file), std::filesystem::absolute(dir));
   std::ofstream yaml(yaml_path);
+  const std::string origin =
+      problem.given_mesh ? fmt::format("--mesh ... --name {}", problem.name)
+                         : fmt::format("--class {}", ToString(problem.object_class));
   yaml << fmt::format(
-      "# Generated by `dexplan generate --class {} --seed {}`: {} triangles, goal turned by\n"
+      "# Generated by `dexplan generate {} --seed {}`: {} triangles, goal turned by\n"
       "# {:.1f} deg about [{:.4f}, {:.4f}, {:.4f}]; start and goal pass the validity checks,\n"
       "# and in each some finger can let go.\n",
-      ToString(problem.object_class), problem.seed, problem.mesh.triangles.size(),
+      origin, problem.seed, problem.mesh.triangles.size(),
       problem.turn_angle * 180 / kPi, problem.turn_axis.x(), problem.turn_axis.y(),
       problem.turn_axis.z());
   yaml << "name: " << problem.name << "\n";
   yaml << "hand: " << hand_ref.string() << "\n";
-  yaml << "object: {name: " << ToString(problem.object_class) << ", shape: mesh, file: "
-       << mesh_path.filename().string() << "}\n";
+  yaml << "object: {name: "
+       << (problem.given_mesh ? std::string_view(problem.name) : ToString(problem.object_class))
+       << ", shape: mesh, file: " << mesh_path.filename().string() << "}\n";
   yaml << "start:\n  object_pose: " << PoseYaml(problem.start.X_WO) << "\n  grasp:\n"
        << GraspYaml(hand, problem.start);
   yaml << "goal:\n  object_pose: " << PoseYaml(problem.goal.X_WO) << "\n  grasp:\n"

@@ -54,13 +54,23 @@ struct ProblemGeneratorOptions {
   /// Random contacts per finger are drawn within this angle (rad) of the horizontal
   /// direction from the object to the finger's base, on surface facing that direction.
   double contact_cone_angle = 1.0471975511965976;  // 60 degrees
+  /// The object: this closed mesh (m, object frame) instead of a random one of
+  /// `object_class`, named `name` (then required: letters, digits, `_`, `-`, `.`).
+  std::optional<TriangleMesh> mesh;
+  std::string name;
+  /// The start orientation of the object frame in the world; nullopt: uniformly random.
+  std::optional<Eigen::Matrix3d> start_rotation;
+  /// The goal's turn about the object's reference point (axis in the world frame);
+  /// nullopt: random (see GenerateProblem).
+  std::optional<Eigen::AngleAxisd> turn;
 };
 
 /// A generated query: the object mesh and start and goal configurations of GS_n whose
 /// joints were filled by the validity check they passed.
 struct GeneratedProblem {
-  std::string name;  ///< `soak_<class>_<seed>`
+  std::string name;  ///< `soak_<class>_<seed>`, or the options' name for a given mesh
   ObjectClass object_class = ObjectClass::kHull;
+  bool given_mesh = false;  ///< the mesh came from ProblemGeneratorOptions::mesh
   std::uint64_t seed = 0;
   TriangleMesh mesh;
   ManipulationConfiguration start;
@@ -72,15 +82,18 @@ struct GeneratedProblem {
   int goal_attempts = 0;   ///< candidates tried for the goal
 };
 
-/// Generates a random problem for `hand`: a random object of the options' class, a random
-/// start pose near the nominal position (uniform orientation), and a goal pose turned by an
-/// angle uniform in [pi/6, pi] about a random axis (the vertical half of the time). Each
+/// Generates a random problem for `hand`: a random object of the options' class (or the
+/// options' mesh), a random start pose near the nominal position (uniform orientation unless
+/// `start_rotation` is given), and a goal pose turned by an angle uniform in [pi/6, pi] about
+/// a random axis (the vertical half of the time), or by the options' `turn`. Each
 /// grasp uses every finger: one random surface contact per finger in its cone, accepted when
 /// ValidityChecker::Check passes (reach within the joint limits, approach, force closure,
 /// collision) and some finger can let go (CheckReleasable). Deterministic in `options.seed`.
-/// @throws std::runtime_error naming the seed and class if no valid start or goal was found
-///         within `options.max_attempts` candidates each.
-/// @throws InputError if `options` are out of range.
+/// @throws std::runtime_error naming the seed and class (or mesh name) if no valid start or
+///         goal was found within `options.max_attempts` candidates each.
+/// @throws InputError if `options` are out of range: attempts < 1, a negative offset, a given
+///         mesh without triangles or a valid name, a start rotation that is not one, a turn
+///         whose axis is not a finite non-zero vector or whose angle is not finite.
 GeneratedProblem GenerateProblem(const HandModel& hand, const ProblemGeneratorOptions& options);
 
 /// Writes `problem` into `dir` (created if missing) as `<name>.off` (the mesh, 17 significant

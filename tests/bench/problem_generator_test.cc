@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -10,6 +11,7 @@
 
 #include "core/errors.h"
 #include "core/hand_loader.h"
+#include "core/object_model.h"
 #include "core/problem.h"
 #include "planning/configuration.h"
 #include "planning/problem_checks.h"
@@ -130,6 +132,64 @@ TEST(ProblemGeneratorTest, SameSeedSameFiles) {
                                        TestDir("other"));
   EXPECT_NE(ReadText(c.parent_path() / "soak_boxes_12.off"),
             ReadText(a.parent_path() / "soak_boxes_11.off"));
+}
+
+// A given mesh, start orientation and goal turn are used as given: the written problem has
+// that mesh, the start's object frame has that orientation, the goal is the start turned
+// about the reference point, and both grasps are valid and let some finger go.
+TEST(ProblemGeneratorTest, AGivenMeshStartAndTurnAreUsed) {
+  const HandModel hand = LoadHandFile(kHandFile);
+  ProblemGeneratorOptions options;
+  options.seed = 3;
+  options.mesh = MakeBox(Eigen::Vector3d(0.05, 0.035, 0.03));
+  options.name = "my_box";
+  const Eigen::Matrix3d R_start(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  options.start_rotation = R_start;
+  options.turn = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ());
+  const GeneratedProblem generated = GenerateProblem(hand, options);
+  EXPECT_EQ(generated.name, "my_box");
+  EXPECT_TRUE(generated.given_mesh);
+  EXPECT_EQ(generated.mesh.triangles, options.mesh->triangles);
+  EXPECT_EQ(generated.turn_angle, std::numbers::pi / 2);
+  EXPECT_EQ(generated.turn_axis, Eigen::Vector3d::UnitZ());
+
+  const auto yaml = WriteGeneratedProblem(generated, hand, kHandFile, TestDir("given"));
+  EXPECT_EQ(yaml.filename(), "my_box.yaml");
+  EXPECT_NE(ReadText(yaml).find("object: {name: my_box, shape: mesh, file: my_box.off}"),
+            std::string::npos);
+  const Problem problem = LoadProblem(yaml);
+  EXPECT_EQ(problem.object.num_triangles(), 12);
+  EXPECT_TRUE(problem.X_WO_start.linear().isApprox(R_start, 1e-12));
+  const Eigen::Matrix3d R_turn = problem.X_WO_goal.linear() * problem.X_WO_start.linear().transpose();
+  EXPECT_TRUE(R_turn.isApprox(options.turn->toRotationMatrix(), 1e-12));
+  const Eigen::Vector3d c = problem.object.reference_point();
+  EXPECT_LT((problem.X_WO_goal * c - problem.X_WO_start * c).norm(), 1e-12);
+  ValidityChecker checker(problem.hand, problem.object);
+  for (const auto& [X_WO, grasp] : {std::pair{problem.X_WO_start, problem.start_grasp},
+                                    std::pair{problem.X_WO_goal, problem.goal_grasp}}) {
+    ManipulationConfiguration config = MakeConfiguration(problem.hand, X_WO, grasp);
+    EXPECT_TRUE(checker.Check(&config).valid()) << checker.Check(&config).Describe(hand);
+    EXPECT_TRUE(CheckReleasable(problem.object, config, checker.options()).any());
+  }
+}
+
+TEST(ProblemGeneratorTest, BadGivenInputsAreInputErrors) {
+  const HandModel hand = LoadHandFile(kHandFile);
+  ProblemGeneratorOptions options;
+  options.mesh = MakeBox(Eigen::Vector3d(0.05, 0.035, 0.03));
+  options.name = "";
+  EXPECT_THROW(GenerateProblem(hand, options), InputError);
+  options.name = "../escape";
+  EXPECT_THROW(GenerateProblem(hand, options), InputError);
+  options.name = "ok";
+  options.mesh->triangles.clear();
+  EXPECT_THROW(GenerateProblem(hand, options), InputError);
+  options.mesh = MakeBox(Eigen::Vector3d(0.05, 0.035, 0.03));
+  options.start_rotation = 2.0 * Eigen::Matrix3d::Identity();
+  EXPECT_THROW(GenerateProblem(hand, options), InputError);
+  options.start_rotation.reset();
+  options.turn = Eigen::AngleAxisd(1.0, Eigen::Vector3d::Zero());
+  EXPECT_THROW(GenerateProblem(hand, options), InputError);
 }
 
 TEST(ProblemGeneratorTest, GivesUpWithAClearError) {
