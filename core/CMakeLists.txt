@@ -13,5 +13,6 @@ dexplan_add_library(core
     problem.cc
     random.cc
     se3.cc
+    triangle_bvh.cc
   PUBLIC_DEPS Eigen3::Eigen yaml-cpp
   PRIVATE_DEPS fmt::fmt assimp::assimp dexplan_urdfdom)

@@ -39,49 +39,80 @@ std::string Fmt(const Eigen::Vector3d& v) {
   return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z());
 }
 
-// Ericson, Real-Time Collision Detection, §5.1.5: closest point of triangle abc to p by
-// its Voronoi regions.
-Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a;
-  const Eigen::Vector3d ac = c - a;
-  const Eigen::Vector3d ap = p - a;
-  const double d1 = ab.dot(ap);
-  const double d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
-
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp);
-  const double d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
-
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
-    const double v = d1 / (d1 - d3);
-    return a + v * ab;
+// Calls visit(f, a, b, c) for every face of `object` in index order.
+template <typename Visitor>
+void ForEachFace(const ObjectModel& object, Visitor&& visit) {
+  const TriangleMesh& mesh = object.mesh();
+  for (int f = 0; f < object.num_triangles(); ++f) {
+    const Eigen::Vector3i& t = mesh.triangles[f];
+    visit(f, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
   }
+}
 
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp);
-  const double d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
+ClosestPoint ToClosestPoint(const ObjectModel& object,
+                            const internal::ClosestTriangleSearch& search) {
+  ClosestPoint out;
+  out.point.p_OS = search.point;
+  out.point.face = search.face;
+  out.point.n_O = object.face_normal(search.face);
+  out.distance = std::sqrt(search.squared_distance);
+  return out;
+}
 
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
-    const double w = d2 / (d2 - d6);
-    return a + w * ac;
+// The radial ray cast over the faces that for_each_candidate(origin, u, tolerance, visit)
+// passes to visit(f, a, b, c): all faces, or the tree's candidates.
+template <typename CandidateEnumerator>
+std::optional<SurfacePoint> RadialRayCastOver(const ObjectModel& object,
+                                              const Eigen::Vector3d& u_O,
+                                              CandidateEnumerator&& for_each_candidate) {
+  const double length = u_O.norm();
+  if (!(length > 0.0) || !std::isfinite(length)) return std::nullopt;
+  const Eigen::Vector3d u = u_O / length;
+  const Eigen::Vector3d& origin = object.reference_point();
+  const double size = (object.bbox_max() - object.bbox_min()).norm();
+
+  // Möller–Trumbore over the faces, keeping only exits (u·n > 0). Two candidates: the
+  // farthest hit strictly inside a triangle and the farthest within the barycentric
+  // tolerance. The tolerant hit catches rays through shared edges and vertices; the strict
+  // one is preferred when both describe the same exit, because a tolerant hit on a
+  // neighbouring face's plane lies slightly off the surface.
+  internal::RadialExitSearch search;
+  search.t_min = 1e-12 * size;
+  for_each_candidate(origin, u, kRayBarycentricTolerance,
+                     [&](int f, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& c) {
+                       if (object.face_normal(f).dot(u) <= 0.0) return;
+                       search.Offer(f, IntersectLineTriangle(origin, u, a, b, c,
+                                                             kRayBarycentricTolerance));
+                     });
+  if (search.best_tolerant_face < 0) return std::nullopt;
+  double t = search.best_tolerant_t;
+  int face = search.best_tolerant_face;
+  if (search.best_strict_face >= 0 &&
+      search.best_strict_t >= search.best_tolerant_t - 1e-9 * size) {
+    t = search.best_strict_t;
+    face = search.best_strict_face;
   }
+  SurfacePoint out;
+  out.p_OS = origin + t * u;
+  out.n_O = object.face_normal(face);
+  out.face = face;
+  return out;
+}
 
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return b + w * (c - b);
+// Enumerates all faces, for the brute-force references.
+struct AllFaces {
+  const ObjectModel& object;
+  template <typename Visitor>
+  void operator()(const Eigen::Vector3d& /*origin*/, const Eigen::Vector3d& /*direction*/,
+                  double /*tolerance*/, Visitor&& visit) const {
+    ForEachFace(object, visit);
   }
+};
 
-  const double denom = 1.0 / (va + vb + vc);
-  const double v = vb * denom;
-  const double w = vc * denom;
-  return a + ab * v + ac * w;
+std::optional<MeshLineCrossing> ToLineCrossing(const internal::NearestCrossingSearch& search) {
+  if (search.face < 0) return std::nullopt;
+  return MeshLineCrossing{search.t, search.face};
 }
 
 }  // namespace
@@ -266,6 +297,7 @@ ObjectModel::ObjectModel(std::string name, TriangleMesh mesh, const std::string&
     star_margin_ = std::min(star_margin_, normals_[f].dot(a - reference_point_));
   }
   star_shaped_ = star_margin_ > kStarMarginRelativeTolerance * diagonal;
+  bvh_ = internal::TriangleBvh(mesh_.vertices, mesh_.triangles);
 }
 
 SurfacePoint ObjectModel::SampleSurface(RandomGenerator* rng) const {
@@ -289,25 +321,9 @@ SurfacePoint ObjectModel::SampleSurface(RandomGenerator* rng) const {
 
 ClosestPoint ObjectModel::FindClosestPoint(const Eigen::Vector3d& p_OQ) const {
   DEXPLAN_DEMAND(!mesh_.triangles.empty());
-  // Brute force over all triangles: objects have a few thousand faces. A BVH can come
-  // later if a benchmark shows the need.
-  double best_squared = std::numeric_limits<double>::infinity();
-  ClosestPoint out;
-  for (int f = 0; f < num_triangles(); ++f) {
-    const Eigen::Vector3i& t = mesh_.triangles[f];
-    const Eigen::Vector3d q = ClosestPointOnTriangle(p_OQ, mesh_.vertices[t[0]],
-                                                     mesh_.vertices[t[1]],
-                                                     mesh_.vertices[t[2]]);
-    const double squared = (q - p_OQ).squaredNorm();
-    if (squared < best_squared) {
-      best_squared = squared;
-      out.point.p_OS = q;
-      out.point.face = f;
-    }
-  }
-  out.point.n_O = normals_[out.point.face];
-  out.distance = std::sqrt(best_squared);
-  return out;
+  internal::ClosestTriangleSearch search;
+  bvh_.FindClosest(p_OQ, &search);
+  return ToClosestPoint(*this, search);
 }
 
 double ObjectModel::WindingNumber(const Eigen::Vector3d& p_OQ) const {
@@ -331,52 +347,52 @@ double ObjectModel::WindingNumber(const Eigen::Vector3d& p_OQ) const {
 }
 
 std::optional<SurfacePoint> ObjectModel::RadialRayCast(const Eigen::Vector3d& u_O) const {
-  const double length = u_O.norm();
-  if (!(length > 0.0) || !std::isfinite(length)) return std::nullopt;
-  const Eigen::Vector3d u = u_O / length;
-  const Eigen::Vector3d& origin = reference_point_;
-  const double size = (bbox_max_ - bbox_min_).norm();
-  const double t_min = 1e-12 * size;
-
-  // Möller–Trumbore over all faces, keeping only exits (u·n > 0). Two candidates: the
-  // farthest hit strictly inside a triangle and the farthest within the barycentric
-  // tolerance. The tolerant hit catches rays through shared edges and vertices; the strict
-  // one is preferred when both describe the same exit, because a tolerant hit on a
-  // neighbouring face's plane lies slightly off the surface.
-  double best_strict_t = -1.0;
-  int best_strict_face = -1;
-  double best_tolerant_t = -1.0;
-  int best_tolerant_face = -1;
-  for (int f = 0; f < num_triangles(); ++f) {
-    if (normals_[f].dot(u) <= 0.0) continue;
-    const Eigen::Vector3i& tri = mesh_.triangles[f];
-    const std::optional<LineTriangleCrossing> crossing =
-        IntersectLineTriangle(origin, u, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]],
-                              mesh_.vertices[tri[2]], kRayBarycentricTolerance);
-    if (!crossing.has_value()) continue;
-    const double t = crossing->t;
-    if (!(t > t_min)) continue;
-    if (t > best_tolerant_t) {
-      best_tolerant_t = t;
-      best_tolerant_face = f;
-    }
-    if (crossing->strictly_inside() && t > best_strict_t) {
-      best_strict_t = t;
-      best_strict_face = f;
-    }
-  }
-  if (best_tolerant_face < 0) return std::nullopt;
-  double t = best_tolerant_t;
-  int face = best_tolerant_face;
-  if (best_strict_face >= 0 && best_strict_t >= best_tolerant_t - 1e-9 * size) {
-    t = best_strict_t;
-    face = best_strict_face;
-  }
-  SurfacePoint out;
-  out.p_OS = origin + t * u;
-  out.n_O = normals_[face];
-  out.face = face;
-  return out;
+  return RadialRayCastOver(*this, u_O,
+                           [this](const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
+                                  double tolerance, auto&& visit) {
+                             bvh_.ForEachLineCandidate(origin, u, tolerance, visit);
+                           });
 }
 
+std::optional<MeshLineCrossing> ObjectModel::NearestLineCrossing(
+    const Eigen::Vector3d& origin_O, const Eigen::Vector3d& direction_O,
+    double barycentric_tolerance) const {
+  internal::NearestCrossingSearch search;
+  bvh_.ForEachLineCandidate(
+      origin_O, direction_O, barycentric_tolerance,
+      [&](int f, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+        search.Offer(f, IntersectLineTriangle(origin_O, direction_O, a, b, c,
+                                              barycentric_tolerance));
+      });
+  return ToLineCrossing(search);
+}
+
+namespace internal {
+
+ClosestPoint FindClosestPointBruteForce(const ObjectModel& object, const Eigen::Vector3d& p_OQ) {
+  DEXPLAN_DEMAND(object.num_triangles() > 0);
+  ClosestTriangleSearch search;
+  ForEachFace(object, [&](int f, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& c) { search.Offer(f, p_OQ, a, b, c); });
+  return ToClosestPoint(object, search);
+}
+
+std::optional<SurfacePoint> RadialRayCastBruteForce(const ObjectModel& object,
+                                                    const Eigen::Vector3d& u_O) {
+  return RadialRayCastOver(object, u_O, AllFaces{object});
+}
+
+std::optional<MeshLineCrossing> NearestLineCrossingBruteForce(
+    const ObjectModel& object, const Eigen::Vector3d& origin_O,
+    const Eigen::Vector3d& direction_O, double barycentric_tolerance) {
+  NearestCrossingSearch search;
+  ForEachFace(object, [&](int f, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& c) {
+    search.Offer(f, IntersectLineTriangle(origin_O, direction_O, a, b, c,
+                                          barycentric_tolerance));
+  });
+  return ToLineCrossing(search);
+}
+
+}  // namespace internal
 }  // namespace dexplan

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "core/random.h"
+#include "core/triangle_bvh.h"
 
 namespace dexplan {
 
@@ -33,13 +34,20 @@ struct ClosestPoint {
   double distance = 0.0;  ///< |query - point| (m), >= 0
 };
 
+/// A crossing of a line with an object's surface.
+struct MeshLineCrossing {
+  double t = 0.0;  ///< line parameter, in units of the direction's length
+  int face = -1;   ///< triangle index
+};
+
 /// An immutable rigid object: a closed, consistently oriented triangle mesh with outward
 /// face normals, expressed in the object frame O.
 ///
 /// The constructor checks the mesh and derives everything a query needs: face normals and
 /// areas, the area table for sampling, the reference point `c` (the volume centroid unless
 /// given), the torque scale `rho` (largest vertex distance from `c`, GraspIt!'s convention,
-/// unless given) and whether the mesh is star-shaped about `c`.
+/// unless given), whether the mesh is star-shaped about `c`, and a bounding-box tree over
+/// the faces for the closest-point and ray queries.
 class ObjectModel {
  public:
   ObjectModel() = default;
@@ -75,7 +83,8 @@ class ObjectModel {
 
   /// Area-weighted uniform sample of the surface.
   SurfacePoint SampleSurface(RandomGenerator* rng) const;
-  /// Closest point of the surface to p_OQ (exact, over all triangles).
+  /// Closest point of the surface to p_OQ: exact, the same as a loop over all triangles
+  /// (the lowest face index among equally close ones).
   ClosestPoint FindClosestPoint(const Eigen::Vector3d& p_OQ) const;
   /// The surface point where the ray from c in direction `u_O` (any nonzero length) leaves
   /// the mesh; nullopt if u is zero or no face is hit. For star-shaped objects it exists and
@@ -83,6 +92,13 @@ class ObjectModel {
   /// is the farthest crossing, where the ray finally leaves the mesh. Rays through shared
   /// edges and vertices hit (a small barycentric tolerance absorbs rounding).
   std::optional<SurfacePoint> RadialRayCast(const Eigen::Vector3d& u_O) const;
+  /// Among the faces the line origin_O + t·direction_O (t ∈ R) crosses, by
+  /// IntersectLineTriangle with `barycentric_tolerance`, the crossing with the smallest |t|,
+  /// the lowest face index among equal ones; nullopt if it crosses none.
+  /// @pre barycentric_tolerance >= 0.
+  std::optional<MeshLineCrossing> NearestLineCrossing(const Eigen::Vector3d& origin_O,
+                                                      const Eigen::Vector3d& direction_O,
+                                                      double barycentric_tolerance) const;
   /// Generalised winding number of the surface about p_OQ: the sum of the solid angles of
   /// the triangles seen from p_OQ over 4 pi (Van Oosterom and Strackee's formula). The mesh
   /// is closed and wound outward, so it is 1 inside and 0 outside, up to rounding, for any
@@ -106,6 +122,7 @@ class ObjectModel {
   Eigen::Vector3d bbox_max_ = Eigen::Vector3d::Zero();
   bool star_shaped_ = false;
   double star_margin_ = 0.0;
+  internal::TriangleBvh bvh_;
 };
 
 /// Icosphere of the given radius (m): an icosahedron subdivided `subdivisions` times
@@ -140,5 +157,21 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale = 1.0)
 /// pencil or mesh with its size keys, optional `name`, `reference_point` and `rho`. Throws
 /// InputError naming the file, line and key of any bad or unknown entry.
 ObjectModel LoadObject(const ConfigNode& node);
+
+namespace internal {
+
+/// Reference implementations of ObjectModel's mesh queries by loops over all faces in index
+/// order (no tree), for tests and benchmarks: ObjectModel's answers must equal them bit for
+/// bit.
+ClosestPoint FindClosestPointBruteForce(const ObjectModel& object, const Eigen::Vector3d& p_OQ);
+/// See FindClosestPointBruteForce.
+std::optional<SurfacePoint> RadialRayCastBruteForce(const ObjectModel& object,
+                                                    const Eigen::Vector3d& u_O);
+/// See FindClosestPointBruteForce.
+std::optional<MeshLineCrossing> NearestLineCrossingBruteForce(
+    const ObjectModel& object, const Eigen::Vector3d& origin_O,
+    const Eigen::Vector3d& direction_O, double barycentric_tolerance);
+
+}  // namespace internal
 
 }  // namespace dexplan

@@ -218,21 +218,12 @@ bool GsProjectionNlp::EvaluateChart(const ContactChart& chart, const Eigen::Vect
   // Tangent-plane chart: the line through L along −n0, its crossing nearest to the plane.
   const Eigen::Vector3d L = chart.origin_O + u[0] * chart.t1_O + u[1] * chart.t2_O;
   const Eigen::Vector3d d = -chart.normal_O;
-  const TriangleMesh& mesh = object_->mesh();
   constexpr double kBarycentricTolerance = 1e-12;
-  double best_t = std::numeric_limits<double>::infinity();
-  int best_face = -1;
-  for (int f = 0; f < object_->num_triangles(); ++f) {
-    const Eigen::Vector3i& tri = mesh.triangles[f];
-    const std::optional<LineTriangleCrossing> crossing =
-        IntersectLineTriangle(L, d, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
-                              mesh.vertices[tri[2]], kBarycentricTolerance);
-    if (crossing.has_value() && std::abs(crossing->t) < std::abs(best_t)) {
-      best_t = crossing->t;
-      best_face = f;
-    }
-  }
-  if (best_face < 0) return false;
+  const std::optional<MeshLineCrossing> crossing =
+      object_->NearestLineCrossing(L, d, kBarycentricTolerance);
+  if (!crossing.has_value()) return false;
+  const double best_t = crossing->t;
+  const int best_face = crossing->face;
   const Eigen::Vector3d& n = object_->face_normal(best_face);
   const double nd = n.dot(d);
   if (std::abs(nd) < 1e-9) return false;

@@ -24,6 +24,7 @@ dexplan_add_tests(dexplan_core_tests
     core/random_test.cc
     core/ray_triangle_test.cc
     core/se3_test.cc
+    core/triangle_bvh_test.cc
   DEPS dexplan::core fmt::fmt)
 
 dexplan_add_tests(dexplan_solvers_tests
