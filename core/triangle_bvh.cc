@@ -22,6 +22,13 @@ constexpr double kBoxMarginRelative = 1e-12;
 constexpr double kPruneRelativeMargin = 1e-12;
 // IntersectLineTriangle rejects |det| <= kParallelTolerance |e1| |e2|.
 constexpr double kParallelTolerance = 1e-14;
+constexpr double kUnitRoundoff = 0.5 * std::numeric_limits<double>::epsilon();
+// Absolute slack on stored sines and normal components, above their rounding.
+constexpr double kUnitSlack = 16.0 * kUnitRoundoff;
+// IntersectLineTriangle's computed det is within this many unit roundoffs times
+// |e1| |direction| |e2| of the exact one (the rounding of the edges, the cross and the dot
+// product add up to about 10).
+constexpr double kDetRoundingFactor = 16.0;
 // Bound factor on how far rounding in IntersectLineTriangle moves an accepted crossing,
 // per (|origin - a| + |edge|) |direction| / (|det| / (|e1| |e2|)). The first-order rounding
 // analysis of the Möller–Trumbore test gives about 30 unit roundoffs (7e-15); this is 15
@@ -134,36 +141,51 @@ TriangleBvh::TriangleBvh(const std::vector<Eigen::Vector3d>& vertices,
     faces.longest_edges[f] = std::max({e1.norm(), e2.norm(), (corners[f].c - corners[f].b).norm()});
   }
 
-  order_.resize(n);
-  std::iota(order_.begin(), order_.end(), 0);
-  nodes_.reserve(2 * static_cast<std::size_t>(n) / kLeafSize + 1);
-  Build(0, n, faces);
-
-  triangles_.resize(n);
-  for (int s = 0; s < n; ++s) triangles_[s] = corners[order_[s]];
+  BuildTree(faces, faces.centroids, &spatial_);
+  BuildTree(faces, faces.unit_normals, &normal_);
 }
 
-int TriangleBvh::Build(int begin, int end, const FaceData& faces) {
+void TriangleBvh::BuildTree(const FaceData& faces, const std::vector<Eigen::Vector3d>& keys,
+                            Tree* tree) {
+  const int n = static_cast<int>(keys.size());
+  tree->order.resize(n);
+  std::iota(tree->order.begin(), tree->order.end(), 0);
+  tree->nodes.reserve(2 * static_cast<std::size_t>(n) / kLeafSize + 1);
+  Build(0, n, faces, keys, tree);
+  tree->triangles.resize(n);
+  tree->normals.resize(n);
+  tree->sines.resize(n);
+  for (int s = 0; s < n; ++s) {
+    const int f = tree->order[s];
+    tree->triangles[s] = faces.corners[f];
+    tree->normals[s] = faces.unit_normals[f];
+    tree->sines[s] = faces.sines[f];
+  }
+}
+
+int TriangleBvh::Build(int begin, int end, const FaceData& faces,
+                       const std::vector<Eigen::Vector3d>& keys, Tree* tree) {
   const std::vector<Corners>& corners = faces.corners;
-  const std::vector<Eigen::Vector3d>& centroids = faces.centroids;
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
+  std::vector<int>& order = tree->order;
+  const int index = static_cast<int>(tree->nodes.size());
+  tree->nodes.emplace_back();
   Node node;
   node.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   node.hi = -node.lo;
   node.normal_lo = Eigen::Vector3d::Constant(1.0);
   node.normal_hi = Eigen::Vector3d::Constant(-1.0);
   node.min_sine = 1.0;
-  Eigen::Vector3d centroid_lo = node.lo;
-  Eigen::Vector3d centroid_hi = node.hi;
+  node.max_sine = 0.0;
+  Eigen::Vector3d key_lo = node.lo;
+  Eigen::Vector3d key_hi = node.hi;
   for (int s = begin; s < end; ++s) {
-    const int f = order_[s];
+    const int f = order[s];
     for (const Eigen::Vector3d* v : {&corners[f].a, &corners[f].b, &corners[f].c}) {
       node.lo = node.lo.cwiseMin(*v);
       node.hi = node.hi.cwiseMax(*v);
     }
-    centroid_lo = centroid_lo.cwiseMin(centroids[f]);
-    centroid_hi = centroid_hi.cwiseMax(centroids[f]);
+    key_lo = key_lo.cwiseMin(keys[f]);
+    key_hi = key_hi.cwiseMax(keys[f]);
     if (faces.sines[f] > 0.0) {
       node.normal_lo = node.normal_lo.cwiseMin(faces.unit_normals[f]);
       node.normal_hi = node.normal_hi.cwiseMax(faces.unit_normals[f]);
@@ -172,6 +194,7 @@ int TriangleBvh::Build(int begin, int end, const FaceData& faces) {
       node.normal_hi.setConstant(1.0);
     }
     node.min_sine = std::min(node.min_sine, faces.sines[f]);
+    node.max_sine = std::max(node.max_sine, faces.sines[f]);
     node.max_edge = std::max(node.max_edge, faces.longest_edges[f]);
   }
   node.lo.array() -= margin_;
@@ -184,50 +207,51 @@ int TriangleBvh::Build(int begin, int end, const FaceData& faces) {
   if (end - begin <= kLeafSize) {
     node.first = begin;
     node.count = end - begin;
-    nodes_[index] = node;
+    tree->nodes[index] = node;
     return index;
   }
   int axis = 0;
-  (centroid_hi - centroid_lo).maxCoeff(&axis);
+  (key_hi - key_lo).maxCoeff(&axis);
   const int middle = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
+  std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
                    [&](int x, int y) {
-                     const double cx = centroids[x][axis];
-                     const double cy = centroids[y][axis];
-                     return cx < cy || (cx == cy && x < y);
+                     const double kx = keys[x][axis];
+                     const double ky = keys[y][axis];
+                     return kx < ky || (kx == ky && x < y);
                    });
-  Build(begin, middle, faces);
-  node.first = Build(middle, end, faces);
+  Build(begin, middle, faces, keys, tree);
+  node.first = Build(middle, end, faces, keys, tree);
   node.count = 0;
-  nodes_[index] = node;
+  tree->nodes[index] = node;
   return index;
 }
 
 void TriangleBvh::FindClosest(const Eigen::Vector3d& p, ClosestTriangleSearch* search) const {
   DEXPLAN_DEMAND(search != nullptr);
-  if (nodes_.empty()) return;
+  const std::vector<Node>& nodes = spatial_.nodes;
+  if (nodes.empty()) return;
   struct Entry {
     int node;
     double squared_distance;
   };
   std::array<Entry, kMaxStack> stack;
   int top = 0;
-  stack[top++] = {0, BoxSquaredDistance(nodes_[0].lo, nodes_[0].hi, p)};
+  stack[top++] = {0, BoxSquaredDistance(nodes[0].lo, nodes[0].hi, p)};
   while (top > 0) {
     const Entry entry = stack[--top];
     if (!CanBeat(entry.squared_distance, search->squared_distance)) continue;
-    const Node& node = nodes_[entry.node];
+    const Node& node = nodes[entry.node];
     if (node.count > 0) {
       for (int s = node.first; s < node.first + node.count; ++s) {
-        const Corners& k = triangles_[s];
-        search->Offer(order_[s], p, k.a, k.b, k.c);
+        const Corners& k = spatial_.triangles[s];
+        search->Offer(spatial_.order[s], p, k.a, k.b, k.c);
       }
       continue;
     }
     const int left = entry.node + 1;
     const int right = node.first;
-    const double left_distance = BoxSquaredDistance(nodes_[left].lo, nodes_[left].hi, p);
-    const double right_distance = BoxSquaredDistance(nodes_[right].lo, nodes_[right].hi, p);
+    const double left_distance = BoxSquaredDistance(nodes[left].lo, nodes[left].hi, p);
+    const double right_distance = BoxSquaredDistance(nodes[right].lo, nodes[right].hi, p);
     DEXPLAN_DEMAND(top + 2 <= kMaxStack);
     // The nearer child goes on top, to be searched first.
     if (left_distance <= right_distance) {
@@ -240,24 +264,41 @@ void TriangleBvh::FindClosest(const Eigen::Vector3d& p, ClosestTriangleSearch* s
   }
 }
 
-double TriangleBvh::LinePad(const Node& node, const Eigen::Vector3d& direction,
-                            double direction_norm, double reach,
-                            double barycentric_tolerance) const {
-  // Range of n·d over the node's normals, by interval arithmetic on the components.
+void TriangleBvh::CosineRange(const Eigen::Vector3d& normal_lo,
+                              const Eigen::Vector3d& normal_hi, const Eigen::Vector3d& d,
+                              double d_norm, double* lower, double* upper) {
+  double lo = 0.0;
+  double hi = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double x = normal_lo[i] * d[i];
+    const double y = normal_hi[i] * d[i];
+    lo += std::min(x, y);
+    hi += std::max(x, y);
+  }
+  const double slack = kUnitSlack * d_norm;
+  *lower = std::max(0.0, (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - slack);
+  *upper = std::max(std::abs(lo), std::abs(hi)) + slack;
+}
+
+double TriangleBvh::LinePad(const Node& node, const Eigen::Vector3d& d, double d_norm,
+                            double reach, double barycentric_tolerance) {
   double lower = 0.0;
   double upper = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const double x = node.normal_lo[i] * direction[i];
-    const double y = node.normal_hi[i] * direction[i];
-    lower += std::min(x, y);
-    upper += std::max(x, y);
-  }
-  const double cosine = lower > 0.0 ? lower : (upper < 0.0 ? -upper : 0.0);
-  // |det| / (|e1| |e2|) = sine · |n·d| of each face, and an accepted face has it above
-  // kParallelTolerance.
-  const double relative_det = std::max(node.min_sine * cosine, kParallelTolerance);
+  CosineRange(node.normal_lo, node.normal_hi, d, d_norm, &lower, &upper);
+  // δ of the faces this tree must find: at least kGrazing (the normal tree has the others).
+  const double delta = std::max(std::max(0.0, node.min_sine - kUnitSlack) * lower, kGrazing);
   return 4.0 * barycentric_tolerance * node.max_edge +
-         kCrossingRoundingFactor * direction_norm * (reach + 2.0 * node.max_edge) / relative_det;
+         kCrossingRoundingFactor * d_norm * (reach + 2.0 * node.max_edge) / delta;
+}
+
+bool TriangleBvh::MayBeGrazing(double lower, double upper, double min_sine, double max_sine,
+                               double d_norm) {
+  // All faces have δ >= kGrazing: the spatial tree finds them.
+  if (std::max(0.0, min_sine - kUnitSlack) * lower * (1.0 - 1e-12) >= kGrazing) return false;
+  // All faces have δ so small that the computed |det| is surely at most the threshold.
+  const double sure_rejection =
+      kParallelTolerance * (1.0 - 1e-12) - kDetRoundingFactor * kUnitRoundoff * d_norm;
+  return !((max_sine + kUnitSlack) * upper * (1.0 + 1e-12) < sure_rejection);
 }
 
 bool TriangleBvh::LineMeetsBox(const Eigen::Vector3d& m, const Eigen::Vector3d& d,

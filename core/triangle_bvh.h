@@ -95,31 +95,37 @@ struct RadialExitSearch {
 /// Hand-written rather than taken from FCL: FCL's BVH has no ray or line queries, and its
 /// distance code does different arithmetic and breaks ties in a different order, while the
 /// object's queries must return bit-identical results to the brute-force loops over all
-/// faces. The tree only decides which faces to
-/// evaluate; each face is evaluated by the very same per-triangle function and the results
-/// are combined by the order-independent searches above (ObjectModel keeps the loops, in
-/// namespace internal). docs/BENCHMARKS.md ("Mesh queries
-/// (BVH)") has the measured speedups.
+/// faces. The tree only decides which faces to evaluate; each face is evaluated by the very
+/// same per-triangle function and the results are combined by the order-independent
+/// searches above (ObjectModel keeps the loops, in namespace internal). docs/BENCHMARKS.md
+/// ("Mesh queries (BVH)") has the measured speedups.
 ///
 /// Pruning is conservative against rounding. A closest-point search skips a box only if its
 /// distance exceeds the best squared distance by a relative margin far above rounding; boxes
-/// are padded by a margin above the rounding of ClosestPointOnTriangle. A line query visits
-/// every box the line meets after padding it by (a) four times the barycentric tolerance
-/// times the box's longest edge, which covers a crossing accepted within the tolerance, and
-/// (b) a bound on how far rounding in the Möller–Trumbore test can move an accepted
-/// crossing, which grows as the line becomes parallel to a face; each node keeps the range
-/// of its faces' normals and their smallest corner sine, so this term stays tiny except for
-/// boxes holding faces nearly parallel to the line.
+/// are padded by a margin above the rounding of ClosestPointOnTriangle.
+///
+/// A line query must visit every face IntersectLineTriangle accepts, and rounding in that
+/// test can accept a face the line passes at a distance of up to about 30 unit roundoffs
+/// times (|origin − a| + |edge|) / δ, where δ = |det| / (|e1| |e2|) = sine of the face's
+/// corner angle × |n·d| (it rejects δ ≤ 1e-14, so near the parallel limit that distance
+/// is a sizeable fraction of the object). So faces are split by δ, using a second tree over
+/// the faces' unit normals: faces with δ ≥ kGrazing are found in the spatial tree, visiting
+/// every box the line meets once padded by 4 × tolerance × its longest edge (a crossing
+/// accepted within the barycentric tolerance) plus that rounding bound with δ ≥ kGrazing;
+/// the few faces with δ < kGrazing are found in the normal tree (a band about the plane
+/// n·d = 0), skipping those whose δ is so small that the test surely rejects them (faces
+/// exactly parallel to the line, common on boxes).
 class TriangleBvh {
  public:
   TriangleBvh() = default;
-  /// Builds the tree over `triangles` (vertex index triples into `vertices`). Degenerate
+  /// Builds the trees over `triangles` (vertex index triples into `vertices`). Degenerate
   /// triangles are allowed. The arrays are copied.
   TriangleBvh(const std::vector<Eigen::Vector3d>& vertices,
               const std::vector<Eigen::Vector3i>& triangles);
 
-  int num_triangles() const { return static_cast<int>(triangles_.size()); }
-  int num_nodes() const { return static_cast<int>(nodes_.size()); }
+  int num_triangles() const { return static_cast<int>(spatial_.triangles.size()); }
+  /// Nodes of the spatial tree.
+  int num_nodes() const { return static_cast<int>(spatial_.nodes.size()); }
 
   /// Offers every face to `search` that could beat its current result: the same result as
   /// offering all faces in index order.
@@ -127,7 +133,8 @@ class TriangleBvh {
 
   /// Calls visit(f, a, b, c) for each face f = (a, b, c) that
   /// IntersectLineTriangle(origin, direction, a, b, c, barycentric_tolerance) could accept
-  /// (and some others), in no particular order. All faces if the line is not finite.
+  /// (and some others; a face may come twice), in no particular order. All faces if the
+  /// line is not finite.
   /// @pre barycentric_tolerance >= 0.
   template <typename Visitor>
   void ForEachLineCandidate(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -136,17 +143,20 @@ class TriangleBvh {
  private:
   // Depth bound of the traversal stacks: the median split gives depth <= log2(n) + 1.
   static constexpr int kMaxStack = 64;
+  // Faces with δ below this are left to the normal tree.
+  static constexpr double kGrazing = 1e-6;
 
   struct Node {
     Eigen::Vector3d lo;          // box, padded by margin_
     Eigen::Vector3d hi;
     Eigen::Vector3d center;      // (lo + hi) / 2
-    Eigen::Vector3d half;        // (hi - lo) / 2, rounded up
+    Eigen::Vector3d half;        // (hi - lo) / 2
     Eigen::Vector3d normal_lo;   // componentwise range of the faces' unit normals
     Eigen::Vector3d normal_hi;
     double max_edge = 0.0;       // longest edge of its faces
-    double min_sine = 0.0;       // smallest |e1 x e2| / (|e1| |e2|) at the faces' first vertex
-    int first = 0;               // leaf: first slot in order_; inner: right child
+    double min_sine = 0.0;       // range of |e1 x e2| / (|e1| |e2|) at the faces' first vertex
+    double max_sine = 0.0;
+    int first = 0;               // leaf: first slot; inner: right child
     int count = 0;               // leaf: number of faces; inner: 0 (left child is next)
   };
 
@@ -154,17 +164,36 @@ class TriangleBvh {
     Eigen::Vector3d a, b, c;
   };
 
+  // A tree: its nodes, the face of each slot, the face's corners (copied), unit normal
+  // (zero if degenerate) and sine.
+  struct Tree {
+    std::vector<Node> nodes;
+    std::vector<int> order;
+    std::vector<Corners> triangles;
+    std::vector<Eigen::Vector3d> normals;
+    std::vector<double> sines;
+  };
+
   struct FaceData;  // per-face inputs of the build
 
-  int Build(int begin, int end, const FaceData& faces);
-  double LinePad(const Node& node, const Eigen::Vector3d& direction, double direction_norm,
-                 double reach, double barycentric_tolerance) const;
+  void BuildTree(const FaceData& faces, const std::vector<Eigen::Vector3d>& keys, Tree* tree);
+  int Build(int begin, int end, const FaceData& faces, const std::vector<Eigen::Vector3d>& keys,
+            Tree* tree);
+  // Bounds of |n·d| over the node's normals, by interval arithmetic, widened by the rounding
+  // of the stored normals.
+  static void CosineRange(const Eigen::Vector3d& normal_lo, const Eigen::Vector3d& normal_hi,
+                          const Eigen::Vector3d& d, double d_norm, double* lower, double* upper);
+  static double LinePad(const Node& node, const Eigen::Vector3d& d, double d_norm,
+                        double reach, double barycentric_tolerance);
   static bool LineMeetsBox(const Eigen::Vector3d& m, const Eigen::Vector3d& d,
                            const Eigen::Vector3d& half, double pad);
+  // Whether faces with cosine range [lower, upper] and sine range [min_sine, max_sine] may
+  // have δ < kGrazing without being surely rejected.
+  static bool MayBeGrazing(double lower, double upper, double min_sine, double max_sine,
+                           double d_norm);
 
-  std::vector<Node> nodes_;
-  std::vector<int> order_;            // face index of each slot
-  std::vector<Corners> triangles_;    // corners of each slot's face, copied
+  Tree spatial_;  // split on the face centroids
+  Tree normal_;   // split on the face normals
   double margin_ = 0.0;
 };
 
@@ -172,35 +201,68 @@ template <typename Visitor>
 void TriangleBvh::ForEachLineCandidate(const Eigen::Vector3d& origin,
                                        const Eigen::Vector3d& direction,
                                        double barycentric_tolerance, Visitor&& visit) const {
-  if (nodes_.empty()) return;
-  const double direction_norm = direction.norm();
-  const Node& root = nodes_[0];
+  if (spatial_.nodes.empty()) return;
+  const double d_norm = direction.norm();
+  const Node& root = spatial_.nodes[0];
   // Bounds |origin - a| for every vertex a.
   const double reach = (origin - root.center).norm() + root.half.norm();
-  if (!std::isfinite(reach) || !std::isfinite(direction_norm)) {
+  if (!std::isfinite(reach) || !std::isfinite(d_norm)) {
     for (int s = 0; s < num_triangles(); ++s) {
-      const Corners& k = triangles_[s];
-      visit(order_[s], k.a, k.b, k.c);
+      const Corners& k = spatial_.triangles[s];
+      visit(spatial_.order[s], k.a, k.b, k.c);
     }
     return;
   }
+  const auto visit_leaf = [&](const Tree& tree, const Node& node) {
+    for (int s = node.first; s < node.first + node.count; ++s) {
+      const Corners& k = tree.triangles[s];
+      visit(tree.order[s], k.a, k.b, k.c);
+    }
+  };
   std::array<int, kMaxStack> stack;
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    const double pad = LinePad(node, direction, direction_norm, reach, barycentric_tolerance);
+    const int index = stack[--top];
+    const Node& node = spatial_.nodes[index];
+    const double pad = LinePad(node, direction, d_norm, reach, barycentric_tolerance);
     if (!LineMeetsBox(node.center - origin, direction, node.half, pad)) continue;
     if (node.count > 0) {
+      visit_leaf(spatial_, node);
+      continue;
+    }
+    DEXPLAN_DEMAND(top + 2 <= kMaxStack);
+    stack[top++] = node.first;
+    stack[top++] = index + 1;
+  }
+  top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int index = stack[--top];
+    const Node& node = normal_.nodes[index];
+    double lower = 0.0;
+    double upper = 0.0;
+    CosineRange(node.normal_lo, node.normal_hi, direction, d_norm, &lower, &upper);
+    if (!MayBeGrazing(lower, upper, node.min_sine, node.max_sine, d_norm)) continue;
+    if (node.count > 0) {
       for (int s = node.first; s < node.first + node.count; ++s) {
-        const Corners& k = triangles_[s];
-        visit(order_[s], k.a, k.b, k.c);
+        const Eigen::Vector3d& n = normal_.normals[s];
+        const double sine = normal_.sines[s];
+        if (sine > 0.0) {
+          CosineRange(n, n, direction, d_norm, &lower, &upper);
+        } else {
+          lower = 0.0;
+          upper = d_norm;
+        }
+        if (!MayBeGrazing(lower, upper, sine, sine, d_norm)) continue;
+        const Corners& k = normal_.triangles[s];
+        visit(normal_.order[s], k.a, k.b, k.c);
       }
       continue;
     }
     DEXPLAN_DEMAND(top + 2 <= kMaxStack);
     stack[top++] = node.first;
-    stack[top++] = static_cast<int>(&node - nodes_.data()) + 1;
+    stack[top++] = index + 1;
   }
 }
 

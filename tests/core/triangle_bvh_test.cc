@@ -404,8 +404,8 @@ TEST(TriangleBvhTest, OneTriangleMeshWorks) {
 }
 
 TEST(TriangleBvhTest, LineQueriesVisitFewFaces) {
-  // The tree must actually prune: a line through a fine sphere meets a small fraction of the
-  // leaves.
+  // The trees must actually prune: a line through a fine sphere (20,480 faces) is offered a
+  // few dozen faces at most (about a dozen: the leaves about its two crossings).
   const TriangleMesh mesh = MakeIcosphere(1.0, 5);
   const TriangleBvh bvh(mesh.vertices, mesh.triangles);
   RandomGenerator rng(8);
@@ -416,7 +416,7 @@ TEST(TriangleBvhTest, LineQueriesVisitFewFaces) {
                              [&](int, const Eigen::Vector3d&, const Eigen::Vector3d&,
                                  const Eigen::Vector3d&) { ++visited; });
   }
-  EXPECT_LT(visited / queries, static_cast<long>(mesh.triangles.size()) / 20);
+  EXPECT_LT(visited / queries, 48);
 }
 
 }  // namespace
