@@ -11,8 +11,11 @@
 namespace dexplan::internal {
 namespace {
 
-// Faces per leaf at most.
-constexpr int kLeafSize = 4;
+// Faces per leaf at most, in the spatial and in the normal tree. A line query visits the
+// normal tree's nodes along a band (those whose normals straddle n·d = 0), many of them, and
+// checks each face of their leaves by one dot product, so larger leaves pay.
+constexpr int kSpatialLeafSize = 4;
+constexpr int kNormalLeafSize = 32;
 // Box padding for closest-point queries, relative to the mesh's coordinates and size: far
 // above the rounding of ClosestPointOnTriangle (a few ulps of the coordinates), far below
 // any face.
@@ -20,20 +23,6 @@ constexpr double kBoxMarginRelative = 1e-12;
 // A box is skipped by a closest-point search only if its squared distance, shrunk by this
 // relative margin, exceeds the best so far: far above the few ulps of rounding in either.
 constexpr double kPruneRelativeMargin = 1e-12;
-// IntersectLineTriangle rejects |det| <= kParallelTolerance |e1| |e2|.
-constexpr double kParallelTolerance = 1e-14;
-constexpr double kUnitRoundoff = 0.5 * std::numeric_limits<double>::epsilon();
-// Absolute slack on stored sines and normal components, above their rounding.
-constexpr double kUnitSlack = 16.0 * kUnitRoundoff;
-// IntersectLineTriangle's computed det is within this many unit roundoffs times
-// |e1| |direction| |e2| of the exact one (the rounding of the edges, the cross and the dot
-// product add up to about 10).
-constexpr double kDetRoundingFactor = 16.0;
-// Bound factor on how far rounding in IntersectLineTriangle moves an accepted crossing,
-// per (|origin - a| + |edge|) |direction| / (|det| / (|e1| |e2|)). The first-order rounding
-// analysis of the Möller–Trumbore test gives about 30 unit roundoffs (7e-15); this is 15
-// times that.
-constexpr double kCrossingRoundingFactor = 1e-13;
 
 double BoxSquaredDistance(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                           const Eigen::Vector3d& p) {
@@ -141,30 +130,28 @@ TriangleBvh::TriangleBvh(const std::vector<Eigen::Vector3d>& vertices,
     faces.longest_edges[f] = std::max({e1.norm(), e2.norm(), (corners[f].c - corners[f].b).norm()});
   }
 
-  BuildTree(faces, faces.centroids, &spatial_);
-  BuildTree(faces, faces.unit_normals, &normal_);
+  BuildTree(faces, faces.centroids, kSpatialLeafSize, &spatial_);
+  BuildTree(faces, faces.unit_normals, kNormalLeafSize, &normal_);
 }
 
 void TriangleBvh::BuildTree(const FaceData& faces, const std::vector<Eigen::Vector3d>& keys,
-                            Tree* tree) {
+                            int leaf_size, Tree* tree) {
   const int n = static_cast<int>(keys.size());
   tree->order.resize(n);
   std::iota(tree->order.begin(), tree->order.end(), 0);
-  tree->nodes.reserve(2 * static_cast<std::size_t>(n) / kLeafSize + 1);
-  Build(0, n, faces, keys, tree);
+  tree->nodes.reserve(2 * static_cast<std::size_t>(n) / leaf_size + 1);
+  Build(0, n, faces, keys, leaf_size, tree);
   tree->triangles.resize(n);
-  tree->normals.resize(n);
-  tree->sines.resize(n);
+  tree->scaled_normals.resize(n);
   for (int s = 0; s < n; ++s) {
     const int f = tree->order[s];
     tree->triangles[s] = faces.corners[f];
-    tree->normals[s] = faces.unit_normals[f];
-    tree->sines[s] = faces.sines[f];
+    tree->scaled_normals[s] = faces.sines[f] * faces.unit_normals[f];
   }
 }
 
 int TriangleBvh::Build(int begin, int end, const FaceData& faces,
-                       const std::vector<Eigen::Vector3d>& keys, Tree* tree) {
+                       const std::vector<Eigen::Vector3d>& keys, int leaf_size, Tree* tree) {
   const std::vector<Corners>& corners = faces.corners;
   std::vector<int>& order = tree->order;
   const int index = static_cast<int>(tree->nodes.size());
@@ -204,7 +191,7 @@ int TriangleBvh::Build(int begin, int end, const FaceData& faces,
   node.center = 0.5 * (node.lo + node.hi);
   node.half = 0.5 * (node.hi - node.lo);
 
-  if (end - begin <= kLeafSize) {
+  if (end - begin <= leaf_size) {
     node.first = begin;
     node.count = end - begin;
     tree->nodes[index] = node;
@@ -219,8 +206,8 @@ int TriangleBvh::Build(int begin, int end, const FaceData& faces,
                      const double ky = keys[y][axis];
                      return kx < ky || (kx == ky && x < y);
                    });
-  Build(begin, middle, faces, keys, tree);
-  node.first = Build(middle, end, faces, keys, tree);
+  Build(begin, middle, faces, keys, leaf_size, tree);
+  node.first = Build(middle, end, faces, keys, leaf_size, tree);
   node.count = 0;
   tree->nodes[index] = node;
   return index;
@@ -262,55 +249,6 @@ void TriangleBvh::FindClosest(const Eigen::Vector3d& p, ClosestTriangleSearch* s
       stack[top++] = {right, right_distance};
     }
   }
-}
-
-void TriangleBvh::CosineRange(const Eigen::Vector3d& normal_lo,
-                              const Eigen::Vector3d& normal_hi, const Eigen::Vector3d& d,
-                              double d_norm, double* lower, double* upper) {
-  double lo = 0.0;
-  double hi = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const double x = normal_lo[i] * d[i];
-    const double y = normal_hi[i] * d[i];
-    lo += std::min(x, y);
-    hi += std::max(x, y);
-  }
-  const double slack = kUnitSlack * d_norm;
-  *lower = std::max(0.0, (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - slack);
-  *upper = std::max(std::abs(lo), std::abs(hi)) + slack;
-}
-
-double TriangleBvh::LinePad(const Node& node, const Eigen::Vector3d& d, double d_norm,
-                            double reach, double barycentric_tolerance) {
-  double lower = 0.0;
-  double upper = 0.0;
-  CosineRange(node.normal_lo, node.normal_hi, d, d_norm, &lower, &upper);
-  // δ of the faces this tree must find: at least kGrazing (the normal tree has the others).
-  const double delta = std::max(std::max(0.0, node.min_sine - kUnitSlack) * lower, kGrazing);
-  return 4.0 * barycentric_tolerance * node.max_edge +
-         kCrossingRoundingFactor * d_norm * (reach + 2.0 * node.max_edge) / delta;
-}
-
-bool TriangleBvh::MayBeGrazing(double lower, double upper, double min_sine, double max_sine,
-                               double d_norm) {
-  // All faces have δ >= kGrazing: the spatial tree finds them.
-  if (std::max(0.0, min_sine - kUnitSlack) * lower * (1.0 - 1e-12) >= kGrazing) return false;
-  // All faces have δ so small that the computed |det| is surely at most the threshold.
-  const double sure_rejection =
-      kParallelTolerance * (1.0 - 1e-12) - kDetRoundingFactor * kUnitRoundoff * d_norm;
-  return !((max_sine + kUnitSlack) * upper * (1.0 + 1e-12) < sure_rejection);
-}
-
-bool TriangleBvh::LineMeetsBox(const Eigen::Vector3d& m, const Eigen::Vector3d& d,
-                               const Eigen::Vector3d& half, double pad) {
-  if (!std::isfinite(pad)) return true;
-  // Separating axes of a line and a box: the three d × e_i.
-  const Eigen::Vector3d h = half.array() + pad;
-  const Eigen::Vector3d ad = d.cwiseAbs();
-  const Eigen::Vector3d c = m.cross(d);
-  return std::abs(c.x()) <= h.y() * ad.z() + h.z() * ad.y() &&
-         std::abs(c.y()) <= h.z() * ad.x() + h.x() * ad.z() &&
-         std::abs(c.z()) <= h.x() * ad.y() + h.y() * ad.x();
 }
 
 }  // namespace dexplan::internal

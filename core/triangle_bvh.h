@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -89,13 +90,13 @@ struct RadialExitSearch {
   }
 };
 
-/// An axis-aligned bounding-box tree over a triangle mesh's faces, for exact closest-point
-/// and line-crossing queries in time logarithmic in the face count on typical meshes.
+/// Axis-aligned bounding-box trees over a triangle mesh's faces, for exact closest-point
+/// and line-crossing queries in far less than linear time in the face count.
 ///
 /// Hand-written rather than taken from FCL: FCL's BVH has no ray or line queries, and its
 /// distance code does different arithmetic and breaks ties in a different order, while the
 /// object's queries must return bit-identical results to the brute-force loops over all
-/// faces. The tree only decides which faces to evaluate; each face is evaluated by the very
+/// faces. The trees only decide which faces to evaluate; each face is evaluated by the very
 /// same per-triangle function and the results are combined by the order-independent
 /// searches above (ObjectModel keeps the loops, in namespace internal). docs/BENCHMARKS.md
 /// ("Mesh queries (BVH)") has the measured speedups.
@@ -108,13 +109,15 @@ struct RadialExitSearch {
 /// test can accept a face the line passes at a distance of up to about 30 unit roundoffs
 /// times (|origin − a| + |edge|) / δ, where δ = |det| / (|e1| |e2|) = sine of the face's
 /// corner angle × |n·d| (it rejects δ ≤ 1e-14, so near the parallel limit that distance
-/// is a sizeable fraction of the object). So faces are split by δ, using a second tree over
-/// the faces' unit normals: faces with δ ≥ kGrazing are found in the spatial tree, visiting
-/// every box the line meets once padded by 4 × tolerance × its longest edge (a crossing
-/// accepted within the barycentric tolerance) plus that rounding bound with δ ≥ kGrazing;
-/// the few faces with δ < kGrazing are found in the normal tree (a band about the plane
-/// n·d = 0), skipping those whose δ is so small that the test surely rejects them (faces
-/// exactly parallel to the line, common on boxes).
+/// is a sizeable fraction of the object). So faces are split by δ. Those with δ ≥ kGrazing
+/// are found in the spatial tree, which visits every box the line meets once padded by
+/// 4 × tolerance × its longest edge (a crossing accepted within the barycentric tolerance)
+/// plus that rounding bound at δ = kGrazing (a tiny pad). Those with δ < kGrazing, few, are
+/// found in a second tree over the faces' unit normals, a band about the plane n·d = 0,
+/// skipping faces whose δ is so small that the test surely rejects them (faces exactly
+/// parallel to the line, common on boxes). The band's nodes grow as the square root of the
+/// face count, so line queries do too, with a small constant; closest-point queries are
+/// logarithmic.
 class TriangleBvh {
  public:
   TriangleBvh() = default;
@@ -145,6 +148,18 @@ class TriangleBvh {
   static constexpr int kMaxStack = 64;
   // Faces with δ below this are left to the normal tree.
   static constexpr double kGrazing = 1e-6;
+  static constexpr double kUnitRoundoff = 0.5 * std::numeric_limits<double>::epsilon();
+  // Absolute slack on stored sines and normal components, above their rounding.
+  static constexpr double kUnitSlack = 16.0 * kUnitRoundoff;
+  // IntersectLineTriangle rejects |det| <= kParallelTolerance |e1| |e2|.
+  static constexpr double kParallelTolerance = 1e-14;
+  // Its computed det is within this many unit roundoffs times |e1| |direction| |e2| of the
+  // exact one (the rounding of the edges, the cross and the dot product add up to about 10).
+  static constexpr double kDetRoundingFactor = 16.0;
+  // Bound factor on how far rounding in IntersectLineTriangle moves an accepted crossing,
+  // per (|origin - a| + |edge|) |direction| / δ. The first-order rounding analysis of the
+  // Möller–Trumbore test gives about 30 unit roundoffs (7e-15); this is 15 times that.
+  static constexpr double kCrossingRoundingFactor = 1e-13;
 
   struct Node {
     Eigen::Vector3d lo;          // box, padded by margin_
@@ -164,33 +179,65 @@ class TriangleBvh {
     Eigen::Vector3d a, b, c;
   };
 
-  // A tree: its nodes, the face of each slot, the face's corners (copied), unit normal
-  // (zero if degenerate) and sine.
+  // A tree: its nodes, the face of each slot, the face's corners (copied) and its sine
+  // times unit normal, (e1 x e2) / (|e1| |e2|): δ = |that · d|.
   struct Tree {
     std::vector<Node> nodes;
     std::vector<int> order;
     std::vector<Corners> triangles;
-    std::vector<Eigen::Vector3d> normals;
-    std::vector<double> sines;
+    std::vector<Eigen::Vector3d> scaled_normals;
   };
 
   struct FaceData;  // per-face inputs of the build
 
-  void BuildTree(const FaceData& faces, const std::vector<Eigen::Vector3d>& keys, Tree* tree);
+  void BuildTree(const FaceData& faces, const std::vector<Eigen::Vector3d>& keys, int leaf_size,
+                 Tree* tree);
   int Build(int begin, int end, const FaceData& faces, const std::vector<Eigen::Vector3d>& keys,
-            Tree* tree);
-  // Bounds of |n·d| over the node's normals, by interval arithmetic, widened by the rounding
-  // of the stored normals.
+            int leaf_size, Tree* tree);
+  // Bounds of |n·d| over normals in the box [normal_lo, normal_hi], by interval
+  // arithmetic, widened by the rounding of the stored normals.
   static void CosineRange(const Eigen::Vector3d& normal_lo, const Eigen::Vector3d& normal_hi,
-                          const Eigen::Vector3d& d, double d_norm, double* lower, double* upper);
-  static double LinePad(const Node& node, const Eigen::Vector3d& d, double d_norm,
-                        double reach, double barycentric_tolerance);
+                          const Eigen::Vector3d& d, double d_norm, double* lower,
+                          double* upper) {
+    double lo = 0.0;
+    double hi = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double x = normal_lo[i] * d[i];
+      const double y = normal_hi[i] * d[i];
+      lo += std::min(x, y);
+      hi += std::max(x, y);
+    }
+    const double slack = kUnitSlack * d_norm;
+    *lower = std::max(0.0, (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - slack);
+    *upper = std::max(std::abs(lo), std::abs(hi)) + slack;
+  }
+  // Below this δ IntersectLineTriangle surely rejects a face: its computed |det| is at most
+  // the threshold.
+  static double SureRejection(double d_norm) {
+    return kParallelTolerance * (1.0 - 1e-12) - kDetRoundingFactor * kUnitRoundoff * d_norm;
+  }
+  // Whether a node's faces may have δ < kGrazing without being surely rejected.
+  static bool MayHoldGrazingFaces(const Node& node, const Eigen::Vector3d& d, double d_norm,
+                                  double sure_rejection) {
+    double lower = 0.0;
+    double upper = 0.0;
+    CosineRange(node.normal_lo, node.normal_hi, d, d_norm, &lower, &upper);
+    if (std::max(0.0, node.min_sine - kUnitSlack) * lower * (1.0 - 1e-12) >= kGrazing) {
+      return false;  // all have δ >= kGrazing: the spatial tree finds them
+    }
+    return !((node.max_sine + kUnitSlack) * upper * (1.0 + 1e-12) < sure_rejection);
+  }
+  // Whether the line origin + t d meets the box center ± (half + pad), m = center - origin:
+  // the separating axes of a line and a box are the three d × e_i.
   static bool LineMeetsBox(const Eigen::Vector3d& m, const Eigen::Vector3d& d,
-                           const Eigen::Vector3d& half, double pad);
-  // Whether faces with cosine range [lower, upper] and sine range [min_sine, max_sine] may
-  // have δ < kGrazing without being surely rejected.
-  static bool MayBeGrazing(double lower, double upper, double min_sine, double max_sine,
-                           double d_norm);
+                           const Eigen::Vector3d& half, double pad) {
+    const Eigen::Vector3d h = half.array() + pad;
+    const Eigen::Vector3d ad = d.cwiseAbs();
+    const Eigen::Vector3d c = m.cross(d);
+    return std::abs(c.x()) <= h.y() * ad.z() + h.z() * ad.y() &&
+           std::abs(c.y()) <= h.z() * ad.x() + h.x() * ad.z() &&
+           std::abs(c.z()) <= h.x() * ad.y() + h.y() * ad.x();
+  }
 
   Tree spatial_;  // split on the face centroids
   Tree normal_;   // split on the face normals
@@ -213,48 +260,43 @@ void TriangleBvh::ForEachLineCandidate(const Eigen::Vector3d& origin,
     }
     return;
   }
-  const auto visit_leaf = [&](const Tree& tree, const Node& node) {
-    for (int s = node.first; s < node.first + node.count; ++s) {
-      const Corners& k = tree.triangles[s];
-      visit(tree.order[s], k.a, k.b, k.c);
-    }
-  };
   std::array<int, kMaxStack> stack;
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const int index = stack[--top];
     const Node& node = spatial_.nodes[index];
-    const double pad = LinePad(node, direction, d_norm, reach, barycentric_tolerance);
-    if (!LineMeetsBox(node.center - origin, direction, node.half, pad)) continue;
-    if (node.count > 0) {
-      visit_leaf(spatial_, node);
-      continue;
+    // The faces this tree must find have δ >= kGrazing (the normal tree has the others).
+    const double pad = 4.0 * barycentric_tolerance * node.max_edge +
+                       kCrossingRoundingFactor * d_norm * (reach + 2.0 * node.max_edge) /
+                           kGrazing;
+    if (!(pad < std::numeric_limits<double>::infinity()) ||
+        LineMeetsBox(node.center - origin, direction, node.half, pad)) {
+      if (node.count > 0) {
+        for (int s = node.first; s < node.first + node.count; ++s) {
+          const Corners& k = spatial_.triangles[s];
+          visit(spatial_.order[s], k.a, k.b, k.c);
+        }
+      } else {
+        DEXPLAN_DEMAND(top + 2 <= kMaxStack);
+        stack[top++] = node.first;
+        stack[top++] = index + 1;
+      }
     }
-    DEXPLAN_DEMAND(top + 2 <= kMaxStack);
-    stack[top++] = node.first;
-    stack[top++] = index + 1;
   }
+  const double slack = kUnitSlack * d_norm;
+  const double sure_rejection = SureRejection(d_norm);
   top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const int index = stack[--top];
     const Node& node = normal_.nodes[index];
-    double lower = 0.0;
-    double upper = 0.0;
-    CosineRange(node.normal_lo, node.normal_hi, direction, d_norm, &lower, &upper);
-    if (!MayBeGrazing(lower, upper, node.min_sine, node.max_sine, d_norm)) continue;
+    if (!MayHoldGrazingFaces(node, direction, d_norm, sure_rejection)) continue;
     if (node.count > 0) {
       for (int s = node.first; s < node.first + node.count; ++s) {
-        const Eigen::Vector3d& n = normal_.normals[s];
-        const double sine = normal_.sines[s];
-        if (sine > 0.0) {
-          CosineRange(n, n, direction, d_norm, &lower, &upper);
-        } else {
-          lower = 0.0;
-          upper = d_norm;
-        }
-        if (!MayBeGrazing(lower, upper, sine, sine, d_norm)) continue;
+        // δ of the face, up to the rounding of the stored vector and of the product.
+        const double delta = std::abs(normal_.scaled_normals[s].dot(direction));
+        if (delta - slack >= kGrazing || delta + slack < sure_rejection) continue;
         const Corners& k = normal_.triangles[s];
         visit(normal_.order[s], k.a, k.b, k.c);
       }
