@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
-#include "core/ray_triangle.h"
 #include "solvers/ipopt_nlp_internal.h"
 
 namespace dexplan {
