@@ -133,7 +133,7 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
     s.problem = runs.front()->problem;
     s.planner = runs.front()->planner;
     s.params = runs.front()->params;
-    std::vector<double> times, nodes, regrasps;
+    std::vector<double> times, nodes, regrasps, rotation, start_goal, short_transfers, bound;
     double time_all = 0.0;
     for (const RunRecord* r : runs) {
       ++s.runs;
@@ -147,6 +147,10 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
         if (r->stats) {
           nodes.push_back(r->stats->nodes);
           regrasps.push_back(r->stats->regrasps);
+          rotation.push_back(r->stats->rotation_travelled * 180.0 / M_PI);
+          start_goal.push_back(r->stats->start_goal_angle * 180.0 / M_PI);
+          short_transfers.push_back(r->stats->short_transfers);
+          bound.push_back(r->stats->regrasps_lower_bound);
         }
       } else if (r->status == "timeout") {
         ++s.timeouts;
@@ -168,6 +172,13 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
     s.regrasps_min = g.min;
     s.regrasps_mean = g.mean;
     s.regrasps_max = g.max;
+    const MinMeanMax a = Stats(rotation);
+    s.rotation_min = a.min;
+    s.rotation_mean = a.mean;
+    s.rotation_max = a.max;
+    s.start_goal_angle_mean = Stats(start_goal).mean;
+    s.short_transfers_mean = Stats(short_transfers).mean;
+    s.regrasps_lower_bound_mean = Stats(bound).mean;
     out.push_back(s);
   }
   return out;
@@ -203,7 +214,9 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
     }
     md += head + "\n" + rule + "\n" + sub + "\n";
     std::string time = "| resolution time (s) |", nodes = "| generated nodes |",
-                regrasps = "| regrasps |", success = "| solved |";
+                regrasps = "| regrasps |", bound = "| regrasps, lower bound |",
+                rotation = "| object rotation (deg) |", angle = "| start-goal angle (deg) |",
+                short_transfers = "| transfers under 1 mm and 1 deg |", success = "| solved |";
     for (const ExperimentSummary* s : cols) {
       time += fmt::format(" {} | {} | {} |", Time(s->time_min), Time(s->time_mean),
                           Time(s->time_max));
@@ -211,10 +224,16 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
                            Count(s->nodes_max));
       regrasps += fmt::format(" {} | {} | {} |", Count(s->regrasps_min),
                               Count(s->regrasps_mean, 1), Count(s->regrasps_max));
+      bound += fmt::format(" | {} | |", Count(s->regrasps_lower_bound_mean, 1));
+      rotation += fmt::format(" {} | {} | {} |", Count(s->rotation_min),
+                              Count(s->rotation_mean), Count(s->rotation_max));
+      angle += fmt::format(" | {} | |", Count(s->start_goal_angle_mean));
+      short_transfers += fmt::format(" | {} | |", Count(s->short_transfers_mean, 1));
       success += fmt::format(" {}/{} | {:.0f} % | |", s->solved, s->runs,
                              100.0 * s->solved / std::max(1, s->runs));
     }
-    md += time + "\n" + nodes + "\n" + regrasps + "\n" + success + "\n\n";
+    md += time + "\n" + nodes + "\n" + regrasps + "\n" + bound + "\n" + rotation + "\n" +
+          angle + "\n" + short_transfers + "\n" + success + "\n\n";
     md += "| experiment | runs | solved | valid plans | timeout | crash | other failures | "
           "median time (s) | mean time, all runs (s) | time limit (s) |\n";
     md += "| :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
@@ -244,7 +263,9 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
     const bool any_solved = std::any_of(cols.begin(), cols.end(),
                                         [](const ExperimentSummary* s) { return s->solved > 0; });
     if (any_solved) {
-      md += fmt::format("\n![{} resolution times](plots/{}_times.svg)\n", problem, problem);
+      md += fmt::format("\n![{0} resolution times](plots/{0}_times.svg)\n"
+                        "![{0} regrasps per run](plots/{0}_regrasps.svg)\n",
+                        problem);
     }
   }
   return md;
@@ -326,53 +347,78 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
   const bool have_gnuplot = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
   if (!have_gnuplot) warnings.push_back("gnuplot not found: plots/*.svg not drawn (data and "
                                         "scripts written)");
+  // Writes plots/PROBLEM_KIND.{dat,gp} and draws the SVG.
+  auto write_plot = [&](const std::string& problem, const std::string& kind,
+                        const std::string& data, const std::string& script) {
+    WriteText(dir / "plots" / (problem + "_" + kind + ".dat"), data);
+    WriteText(dir / "plots" / (problem + "_" + kind + ".gp"), script);
+    if (!have_gnuplot) return;
+    const std::string gp = problem + "_" + kind + ".gp";
+    const std::string command = fmt::format("cd {} && gnuplot {} > /dev/null 2>&1",
+                                            ShellQuote((dir / "plots").string()), ShellQuote(gp));
+    if (std::system(command.c_str()) != 0) {
+      warnings.push_back(fmt::format("gnuplot failed on plots/{}", gp));
+    }
+  };
   for (const std::string& problem : Problems(records)) {
-    std::string data, plot;
+    std::string times_data, times_plot, regrasps_data, regrasps_plot;
     int block = 0;
     for (const auto& [name, runs] : by_experiment) {
       if (runs.front().problem != problem) continue;
       std::vector<double> times;
+      std::string regrasps;
       for (const RunRecord& r : runs) {
-        if (r.solved()) times.push_back(std::max(r.time_s, 1e-3));
+        if (!r.solved()) continue;
+        times.push_back(std::max(r.time_s, 1e-3));
+        if (r.stats) regrasps += fmt::format("{} {}\n", r.run, r.stats->regrasps);
       }
       if (times.empty()) continue;
       std::sort(times.begin(), times.end());
-      data += fmt::format("# {}: time (s), fraction of {} runs solved by then\n", name,
-                          runs.size());
+      times_data += fmt::format("# {}: time (s), fraction of {} runs solved by then\n", name,
+                                runs.size());
       for (std::size_t k = 0; k < times.size(); ++k) {
-        data += fmt::format("{} {}\n", times[k], (k + 1.0) / static_cast<double>(runs.size()));
+        times_data +=
+            fmt::format("{} {}\n", times[k], (k + 1.0) / static_cast<double>(runs.size()));
       }
-      data += "\n\n";
+      times_data += "\n\n";
+      regrasps_data += fmt::format("# {}: run, regrasps of its plan (solved runs)\n{}\n\n", name,
+                                   regrasps);
       const std::string label = runs.front().params == "default"
                                     ? runs.front().planner
                                     : runs.front().planner + " (" + runs.front().params + ")";
-      plot += fmt::format("{}'{}_times.dat' index {} using 1:2 with steps lw 2 title '{} ({}/{} "
-                          "solved)'",
-                          block == 0 ? "plot " : ", \\\n     ", problem, block, label,
-                          times.size(), runs.size());
+      const char* separator = block == 0 ? "plot " : ", \\\n     ";
+      times_plot += fmt::format("{}'{}_times.dat' index {} using 1:2 with steps lw 2 title '{} "
+                                "({}/{} solved)'",
+                                separator, problem, block, label, times.size(), runs.size());
+      regrasps_plot += fmt::format("{}'{}_regrasps.dat' index {} using 1:2 with points pt 7 "
+                                   "ps 0.6 title '{}'",
+                                   separator, problem, block, label);
       ++block;
     }
     if (block == 0) continue;  // nothing solved: nothing to draw
-    WriteText(dir / "plots" / (problem + "_times.dat"), data);
-    const std::string script = fmt::format(
-        "# Cumulative distribution of the resolution time (dexplan bench)\n"
-        "set terminal svg size 720,460 dynamic font 'Helvetica,12' background rgb 'white'\n"
-        "set output '{0}_times.svg'\n"
-        "set title '{0}: fraction of the runs solved within a time' noenhanced\n"
-        "set xlabel 'resolution time (s, log scale)'\n"
-        "set ylabel 'fraction of runs solved'\n"
-        "set logscale x\nset yrange [0:1.02]\nset grid\nset key bottom right noenhanced\n"
-        "{1}\n",
-        problem, plot);
-    WriteText(dir / "plots" / (problem + "_times.gp"), script);
-    if (have_gnuplot) {
-      const std::string command =
-          fmt::format("cd {} && gnuplot {} > /dev/null 2>&1",
-                      ShellQuote((dir / "plots").string()), ShellQuote(problem + "_times.gp"));
-      if (std::system(command.c_str()) != 0) {
-        warnings.push_back(fmt::format("gnuplot failed on plots/{}_times.gp", problem));
-      }
-    }
+    write_plot(problem, "times", times_data,
+               fmt::format("# Cumulative distribution of the resolution time (dexplan bench)\n"
+                           "set terminal svg size 720,460 dynamic font 'Helvetica,12' "
+                           "background rgb 'white'\n"
+                           "set output '{0}_times.svg'\n"
+                           "set title '{0}: fraction of the runs solved within a time' "
+                           "noenhanced\n"
+                           "set xlabel 'resolution time (s, log scale)'\n"
+                           "set ylabel 'fraction of runs solved'\n"
+                           "set logscale x\nset yrange [0:1.02]\nset grid\n"
+                           "set key bottom right noenhanced\n"
+                           "{1}\n",
+                           problem, times_plot));
+    write_plot(problem, "regrasps", regrasps_data,
+               fmt::format("# Regrasps of every solved run's plan (dexplan bench)\n"
+                           "set terminal svg size 720,460 dynamic font 'Helvetica,12' "
+                           "background rgb 'white'\n"
+                           "set output '{0}_regrasps.svg'\n"
+                           "set title '{0}: regrasps per run' noenhanced\n"
+                           "set xlabel 'run'\nset ylabel 'regrasps of the plan'\n"
+                           "set yrange [0:*]\nset grid\nset key top right noenhanced\n"
+                           "{1}\n",
+                           problem, regrasps_plot));
   }
   return warnings;
 }

@@ -30,6 +30,13 @@ struct ExperimentSummary {
   /// Generated nodes and regrasps over the solved runs; NaN when none solved.
   double nodes_min = 0.0, nodes_mean = 0.0, nodes_max = 0.0;
   double regrasps_min = 0.0, regrasps_mean = 0.0, regrasps_max = 0.0;
+  /// Over the solved runs (NaN when none solved): the object's rotation over the plan and
+  /// the start-goal angle (degrees), the transfers under 1 mm and 1 degree, and the lower
+  /// bound of the regrasps (PlanStatistics).
+  double rotation_min = 0.0, rotation_mean = 0.0, rotation_max = 0.0;
+  double start_goal_angle_mean = 0.0;
+  double short_transfers_mean = 0.0;
+  double regrasps_lower_bound_mean = 0.0;
   double time_limit = 0.0;  ///< the largest time limit among the runs (s)
 };
 

@@ -73,7 +73,8 @@ const std::vector<std::string>& RunCsvColumns() {
       "experiment", "problem", "planner", "run", "seed", "status", "time_s", "nodes", "edges",
       "components", "regrasps", "regrasps_before_min", "ik_solves", "fc_tests",
       "collision_checks", "path_length", "valid", "params", "samples", "time_graph_s",
-      "time_search_s", "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
+      "time_search_s", "rotation_rad", "start_goal_angle_rad", "short_transfers",
+      "regrasps_lower_bound", "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
       "message"};
   return kColumns;
 }
@@ -95,6 +96,8 @@ std::string ToCsvRow(const RunRecord& r) {
       stat(s.regrasps_before_minimisation), stat(s.counters.ik_solves),
       stat(s.counters.fc_tests), stat(s.counters.collision_checks), stat(s.path_length),
       r.valid, Quote(r.params), stat(s.samples), stat(s.time_graph), stat(s.time_search),
+      stat(s.rotation_travelled), stat(s.start_goal_angle), stat(s.short_transfers),
+      stat(s.regrasps_lower_bound),
       fmt::format("{}", r.time_limit_s), fmt::format("{}", r.memory_limit_mb),
       fmt::format("{}", r.max_rss_mb), Quote(r.host), Quote(r.start_time),
       Quote(OneLine(r.message))};
@@ -106,14 +109,22 @@ std::string ToCsvRow(const RunRecord& r) {
 std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot read the file", file.string()));
-  // The current header, or the header of a dexplan from before the `valid` column.
+  // The current header, or the header of an older dexplan: the same columns in the same
+  // order, without some of those added later (`valid`, then the plan-shape columns).
   const std::vector<std::string>& current = RunCsvColumns();
-  std::vector<std::string> legacy = current;
-  legacy.erase(std::find(legacy.begin(), legacy.end(), "valid"));
   std::string line;
   std::vector<std::string> header;
   if (std::getline(in, line)) header = SplitCsv(line);
-  if (header != current && header != legacy) {
+  std::vector<std::string> expected;
+  for (const std::string& column : current) {
+    const bool added_later = column == "valid" || column == "rotation_rad" ||
+                             column == "start_goal_angle_rad" || column == "short_transfers" ||
+                             column == "regrasps_lower_bound";
+    if (!added_later || std::find(header.begin(), header.end(), column) != header.end()) {
+      expected.push_back(column);
+    }
+  }
+  if (header != expected) {
     throw InputError(fmt::format("{}:1: expected the runs.csv header '{}'", file.string(),
                                  RunCsvHeader().substr(0, RunCsvHeader().size() - 1)));
   }
@@ -127,7 +138,7 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
       throw InputError(fmt::format("{}:{}: expected {} columns, got {}", file.string(),
                                    line_number, header.size(), f.size()));
     }
-    // The field of a column by name ("" for `valid` in a legacy file).
+    // The field of a column by name ("" for a column an older file lacks).
     auto field = [&](const std::string& name) -> const std::string& {
       static const std::string kEmpty;
       const auto it = std::find(header.begin(), header.end(), name);
@@ -193,6 +204,12 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
       stats.samples = static_cast<int>(integer("samples"));
       stats.time_graph = number("time_graph_s");
       stats.time_search = number("time_search_s");
+      if (!field("rotation_rad").empty()) {
+        stats.rotation_travelled = number("rotation_rad");
+        stats.start_goal_angle = number("start_goal_angle_rad");
+        stats.short_transfers = static_cast<int>(integer("short_transfers"));
+        stats.regrasps_lower_bound = static_cast<int>(integer("regrasps_lower_bound"));
+      }
     }
     r.params = field("params");
     r.time_limit_s = number("time_limit_s");

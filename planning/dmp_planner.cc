@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "core/se3.h"
 #include "planning/edge_decomposer.h"
 #include "planning/local_paths.h"
 #include "planning/motion_sequences.h"
@@ -56,7 +57,8 @@ struct Query {
         sampler(p, o.sampler_options(), &projector, &checker),
         roadmap(o.metric, o.regrasp_cost),
         sequencer(&local, seed, [this] { return TimeUp(); }),
-        decomposer(&roadmap, &sequencer, o.decomposition, o.min_decomposition_fraction) {
+        decomposer(&roadmap, &sequencer, o.decomposition, o.min_decomposition_fraction,
+                   o.lookahead_relocation) {
     local.SetStop([this] { return TimeUp(); });
     projector.SetStop([this] { return TimeUp(); });
   }
@@ -81,6 +83,8 @@ struct Query {
   ManipulationGraph& graph = roadmap.graph();
   // connect_components() attempts made, as ConnectionKey(from, towards).
   std::unordered_set<std::uint64_t> tried_connections;
+  // ShortcutPath() attempts made, as ConnectionKey(smaller node, larger node).
+  std::unordered_set<std::uint64_t> tried_shortcuts;
   int samples = 0;
   double time_sampling = 0.0;
 
@@ -150,6 +154,45 @@ struct Query {
       if (!path.valid) continue;
       roadmap.AddGsPathEdge(other, id, std::move(path.configurations));
     }
+  }
+
+  // Shortcuts of an A* path (edge ids from the start): from each node of the path, a GS_n
+  // linear path is tried to the furthest later node of the path it is not yet joined to
+  // directly, then to the next furthest, and so on; the first that is valid becomes an edge
+  // and the search goes on from its far end. Each pair of nodes is tried once per query.
+  // A path through the roadmap's random nodes turns the object back and forth (a 180
+  // degree turn of the sphere travelled about 290 degrees), and every extra degree is
+  // more fingers at the ends of their reach, so more regrasps. Returns true if an edge was
+  // added (A* then finds a shorter path: a direct edge costs the metric distance of its
+  // ends, at most the sum over the stretch it skips).
+  bool ShortcutPath(const std::vector<int>& path) {
+    std::vector<int> nodes = {0};
+    for (int e : path) {
+      const GraphEdge& edge = graph.edge(e);
+      nodes.push_back(edge.a == nodes.back() ? edge.b : edge.a);
+    }
+    bool added = false;
+    const int m = static_cast<int>(nodes.size()) - 1;
+    for (int i = 0; i + 2 <= m;) {
+      int next = i + 1;
+      for (int j = m; j >= i + 2; --j) {
+        if (TimeUp()) return added;
+        const int u = nodes[i];
+        const int v = nodes[j];
+        if (roadmap.Blocked(u, v) ||
+            !tried_shortcuts.insert(ConnectionKey(std::min(u, v), std::max(u, v))).second) {
+          continue;
+        }
+        LocalPathResult linear = local.CheckLinearPath(graph.node(u), graph.node(v));
+        if (!linear.valid) continue;
+        roadmap.AddGsPathEdge(u, v, std::move(linear.configurations));
+        added = true;
+        next = j;
+        break;
+      }
+      i = next;
+    }
+    return added;
   }
 
   // connect_components(): picks a component (the start's or the goal's a quarter of the
@@ -271,6 +314,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
       return finish(PlannerStatus::kInvalidGoal, "invalid goal: " + r.Describe(problem_.hand));
     }
   }
+  stats.start_goal_angle = RotationAngle(start.X_WO.linear().transpose() * goal.X_WO.linear());
+  stats.regrasps_lower_bound = RegraspLowerBound(start, goal);
   graph.AddNode(start);
   graph.AddNode(goal);
   double next_progress = termination.progress_interval;
@@ -303,9 +348,15 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     stats.time_graph += m.now() - graph_start;
 
     const double search_start = m.now();
-    const std::optional<std::vector<int>> path = graph.ShortestPath(0, 1);
+    std::optional<std::vector<int>> path = graph.ShortestPath(0, 1);
     stats.time_search += m.now() - search_start;
     DEXPLAN_DEMAND(path.has_value());
+    if (options_.shortcut_paths && m.strategy == ConnectionStrategy::kGsPaths) {
+      const double shortcut_start = m.now();
+      if (m.ShortcutPath(*path)) path = graph.ShortestPath(0, 1);
+      DEXPLAN_DEMAND(path.has_value());
+      stats.time_search += m.now() - shortcut_start;
+    }
 
     const double decompose_start = m.now();
     std::optional<std::vector<PlanStep>> decomposed = m.decomposer.StepsOf(*path);
@@ -327,6 +378,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.time_smooth = m.now() - smooth_start;
   stats.path_length = ObjectPathLength(steps, length_scale);
   stats.regrasps = CountRegrasps(steps);
+  stats.rotation_travelled = ObjectRotationTravelled(steps);
+  stats.short_transfers = CountShortTransfers(steps);
 
   Plan plan;
   plan.problem = problem_.name;

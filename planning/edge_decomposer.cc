@@ -7,8 +7,13 @@
 namespace dexplan {
 
 EdgeDecomposer::EdgeDecomposer(Roadmap* roadmap, MotionSequencer* sequencer,
-                               DecompositionMethod method, double min_fraction)
-    : roadmap_(roadmap), sequencer_(sequencer), method_(method), min_fraction_(min_fraction) {}
+                               DecompositionMethod method, double min_fraction,
+                               bool lookahead)
+    : roadmap_(roadmap),
+      sequencer_(sequencer),
+      method_(method),
+      min_fraction_(min_fraction),
+      lookahead_(lookahead) {}
 
 std::optional<std::vector<PlanStep>> EdgeDecomposer::StepsOf(const std::vector<int>& path) {
   return method_ == DecompositionMethod::kLazy ? StepsOfLazily(path) : StepsOfDichotomic(path);
@@ -35,6 +40,26 @@ bool EdgeDecomposer::Decompose(const std::vector<ManipulationConfiguration>& con
 // path's contacts a little further on), and repeat. If no finger can be relocated there, the
 // transfer stops earlier (halving back towards its start) and the relocation is tried at
 // that pose instead. Leaves *current at the path's last pose.
+std::vector<int> EdgeDecomposer::RelocationTargets(int stop, int n) const {
+  std::vector<int> targets;
+  if (lookahead_) {
+    // The path's contacts furthest on first (the end of the edge, then halfway back, ...,
+    // the next piece), then its contacts at this pose: a finger put where the path's
+    // contact will be further on holds it for the transfers up to there, where one put on
+    // the path's contact at this pose is blocked again a piece or two later.
+    for (int t = n; t > stop; t = stop + (t - stop) / 2) targets.push_back(t);
+    targets.push_back(stop);
+  } else {
+    // The path's contacts at this pose, then where they are a little further on (at this
+    // pose the current contacts may already be the path's own).
+    const int d = std::max(1, (n - stop) / 8);
+    for (int t : {stop, stop + d, stop + 2 * d, stop + 4 * d}) {
+      if (t <= n) targets.push_back(t);
+    }
+  }
+  return targets;
+}
+
 bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
                                      ManipulationConfiguration* current,
                                      std::vector<PlanStep>* steps) {
@@ -75,11 +100,8 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         motions.push_back(TransferStep(transfer));
         at = transfer.configurations.back();
       }
-      // Relocation targets: the path's contacts at this pose, then where they are further on
-      // (at this pose the current contacts may already be the path's own).
-      const int d = std::max(1, (n - stop) / 8);
-      for (int target : {stop, stop + d, stop + 2 * d, stop + 4 * d}) {
-        if (target > n || progressed) break;
+      for (int target : RelocationTargets(stop, n)) {
+        if (progressed) break;
         int moves = 0;
         std::vector<PlanStep> relocation;
         ManipulationConfiguration relocated = at;

@@ -24,9 +24,10 @@ namespace dexplan {
 class EdgeDecomposer {
  public:
   /// `roadmap` and `sequencer` must outlive the decomposer. `min_fraction` is
-  /// DmpPlannerOptions::min_decomposition_fraction (dichotomic method only).
+  /// DmpPlannerOptions::min_decomposition_fraction (dichotomic method only), `lookahead`
+  /// DmpPlannerOptions::lookahead_relocation (lazy method only).
   EdgeDecomposer(Roadmap* roadmap, MotionSequencer* sequencer, DecompositionMethod method,
-                 double min_fraction);
+                 double min_fraction, bool lookahead);
 
   /// The steps of `path` (edge ids, start to goal), ending in the goal's contacts; nullopt
   /// if an edge could not be decomposed (that edge is then blocked) or the time ran out.
@@ -39,6 +40,9 @@ class EdgeDecomposer {
   // The lazy decomposition of one GS_n path from *current (docs/planning.md).
   bool DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
                        ManipulationConfiguration* current, std::vector<PlanStep>* steps);
+  // The indices of the path configurations whose contacts a finger blocked at `stop` (of
+  // configurations 0..n) is relocated to, in the order they are tried.
+  std::vector<int> RelocationTargets(int stop, int n) const;
   std::optional<std::vector<PlanStep>> StepsOfDichotomic(const std::vector<int>& path);
   std::optional<std::vector<PlanStep>> StepsOfLazily(const std::vector<int>& path);
 
@@ -46,6 +50,7 @@ class EdgeDecomposer {
   MotionSequencer* sequencer_;
   DecompositionMethod method_;
   double min_fraction_;
+  bool lookahead_;
   // The lazy decomposition of the last path, edge by edge from the start, as far as it got:
   // after path edge k the plan had prefix_[k].steps_end steps of prefix_steps_ and reached
   // node prefix_[k].node in configuration prefix_[k].end.

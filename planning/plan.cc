@@ -85,6 +85,46 @@ double ObjectPathLength(const std::vector<PlanStep>& steps, double length_scale)
   return length;
 }
 
+double ObjectRotationTravelled(const std::vector<PlanStep>& steps) {
+  double angle = 0.0;
+  for (const PlanStep& step : steps) {
+    if (step.type != PlanStep::Type::kTransfer) continue;
+    for (std::size_t k = 1; k < step.waypoints.size(); ++k) {
+      angle += RotationAngle(step.waypoints[k - 1].X_WO.linear().transpose() *
+                             step.waypoints[k].X_WO.linear());
+    }
+  }
+  return angle;
+}
+
+int CountShortTransfers(const std::vector<PlanStep>& steps, double max_translation,
+                        double max_rotation) {
+  int count = 0;
+  for (const PlanStep& step : steps) {
+    if (step.type != PlanStep::Type::kTransfer) continue;
+    const Eigen::Isometry3d& first = step.waypoints.front().X_WO;
+    const bool short_motion =
+        std::all_of(step.waypoints.begin(), step.waypoints.end(), [&](const PlanWaypoint& w) {
+          return (w.X_WO.translation() - first.translation()).norm() <= max_translation &&
+                 RotationAngle(first.linear().transpose() * w.X_WO.linear()) <= max_rotation;
+        });
+    count += short_motion ? 1 : 0;
+  }
+  return count;
+}
+
+int RegraspLowerBound(const ManipulationConfiguration& start,
+                      const ManipulationConfiguration& goal) {
+  int count = 0;
+  for (int f = 0; f < start.num_fingers(); ++f) {
+    if (start.contacts[f] && goal.contacts[f] &&
+        !SameContact(*start.contacts[f], *goal.contacts[f])) {
+      ++count;
+    }
+  }
+  return count;
+}
+
 bool SameContact(const SurfacePoint& a, const SurfacePoint& b) {
   return (a.p_OS - b.p_OS).norm() < 1e-12;
 }
@@ -189,6 +229,10 @@ Json StatisticsJson(const PlanStatistics& stats, bool timings) {
   json["regrasps_before_minimisation"] = stats.regrasps_before_minimisation;
   json["path_length"] = stats.path_length;
   json["path_length_before_smoothing"] = stats.path_length_before_smoothing;
+  json["rotation_travelled"] = stats.rotation_travelled;
+  json["start_goal_angle"] = stats.start_goal_angle;
+  json["short_transfers"] = stats.short_transfers;
+  json["regrasps_lower_bound"] = stats.regrasps_lower_bound;
   return json;
 }
 
@@ -387,7 +431,8 @@ PlanStatistics ParseStatistics(const Node& node) {
                   "components", "samples",
                   "ik_solves", "fc_tests", "collision_checks", "regrasps",
                   "regrasps_before_minimisation", "path_length",
-                  "path_length_before_smoothing"});
+                  "path_length_before_smoothing", "rotation_travelled", "start_goal_angle",
+                  "short_transfers", "regrasps_lower_bound"});
   PlanStatistics stats;
   // The times are all there or all left out (a plan written without timings).
   int times_given = 0;
@@ -424,6 +469,16 @@ PlanStatistics ParseStatistics(const Node& node) {
       static_cast<int>(node.Key("regrasps_before_minimisation").Integer(0, kIntMax));
   stats.path_length = node.Key("path_length").Number();
   stats.path_length_before_smoothing = node.Key("path_length_before_smoothing").Number();
+  // The plan's shape came later (plans of older versions lack it): all four keys or none.
+  constexpr std::array<const char*, 4> kShapeKeys = {"rotation_travelled", "start_goal_angle",
+                                                     "short_transfers", "regrasps_lower_bound"};
+  if (std::any_of(kShapeKeys.begin(), kShapeKeys.end(), [&](const char* k) { return node.Has(k); })) {
+    stats.rotation_travelled = node.Key("rotation_travelled").Number();
+    stats.start_goal_angle = node.Key("start_goal_angle").Number();
+    stats.short_transfers = static_cast<int>(node.Key("short_transfers").Integer(0, kIntMax));
+    stats.regrasps_lower_bound =
+        static_cast<int>(node.Key("regrasps_lower_bound").Integer(0, kIntMax));
+  }
   return stats;
 }
 

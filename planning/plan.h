@@ -68,6 +68,16 @@ struct PlanStatistics {
   /// Object path length over the transfers (m + NodeMetric::length_scale per rad).
   double path_length = 0.0;
   double path_length_before_smoothing = 0.0;
+  /// The object's rotation over the transfers (rad): the sum of the rotation angles between
+  /// consecutive waypoints (ObjectRotationTravelled) ...
+  double rotation_travelled = 0.0;
+  /// ... beside the angle of the rotation from the start pose to the goal pose (rad), its
+  /// lower bound.
+  double start_goal_angle = 0.0;
+  /// Transfers that move the object less than 1 mm and 1 degree (CountShortTransfers).
+  int short_transfers = 0;
+  /// A lower bound of the regrasps of any plan for the problem (RegraspLowerBound).
+  int regrasps_lower_bound = 0;
 };
 
 /// @name Step helpers
@@ -104,6 +114,23 @@ int CountRegrasps(const std::vector<PlanStep>& steps);
 /// The object's path length over the transfers: the sum of PoseDistance() between
 /// consecutive waypoints (m of translation + `length_scale` m per rad of rotation).
 double ObjectPathLength(const std::vector<PlanStep>& steps, double length_scale);
+
+/// The object's rotation over the transfers: the sum of the rotation angles between
+/// consecutive waypoints (rad).
+double ObjectRotationTravelled(const std::vector<PlanStep>& steps);
+
+/// The transfers whose object motion is under both bounds: at most `max_translation` (m)
+/// from their first pose and at most `max_rotation` (rad) of turn from it, at every
+/// waypoint. Defaults: 1 mm and 1 degree.
+int CountShortTransfers(const std::vector<PlanStep>& steps, double max_translation = 1e-3,
+                        double max_rotation = 0.017453292519943295);
+
+/// A lower bound of the regrasps of any plan from `start` to `goal`: the fingers that grasp
+/// in both with different contacts (SameContact). A regrasp relocates one finger and a
+/// transfer keeps every contact, so each of them needs at least one regrasp. (Not tighter:
+/// a rotation that one grasp can carry all the way needs no more.)
+int RegraspLowerBound(const ManipulationConfiguration& start,
+                      const ManipulationConfiguration& goal);
 
 /// True if the two contacts are the same point (within 1e-12 m in the object frame).
 bool SameContact(const SurfacePoint& a, const SurfacePoint& b);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/planner.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/errors.h"
@@ -27,6 +29,11 @@ std::string PlanResult::BriefReport() const {
         "({:.3f} before smoothing)\n",
         plan->steps.size(), s.regrasps, s.regrasps_before_minimisation, s.path_length,
         s.path_length_before_smoothing);
+    out += fmt::format(
+        "shape       regrasps >= {} (fingers whose goal contact differs), object turned "
+        "{:.1f} deg for a {:.1f} deg start-goal rotation, {} transfers under 1 mm and 1 deg\n",
+        s.regrasps_lower_bound, s.rotation_travelled * 180.0 / M_PI,
+        s.start_goal_angle * 180.0 / M_PI, s.short_transfers);
   }
   return out;
 }

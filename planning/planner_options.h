@@ -68,6 +68,16 @@ struct DmpPlannerOptions {
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its
   /// edge that still cannot be done by transfer + regrasps makes the edge fail.
   double min_decomposition_fraction = 1.0 / 64.0;
+  /// kLazy decomposition: a finger that blocks a transfer is relocated to where the edge's
+  /// contact is furthest on that it can reach (the edge's end first, then halfway back, and
+  /// so on), so that it keeps that contact for as much of the edge as it can; false
+  /// relocates it to the edge's contact where the transfer stopped, or a little further on.
+  bool lookahead_relocation = true;
+  /// Before a path found by A* is decomposed, try GS_n linear paths between nodes of it that
+  /// are not neighbours along it (from each node to the furthest one first) and add the
+  /// valid ones as edges, so that the path decomposed skips the detours through the
+  /// roadmap's random nodes. dmp only (the classic planner has no GS_n edges).
+  bool shortcut_paths = true;
   /// Smooth()'s SmoothingOptions::attempts, ::window and ::time (s) (shortcutting,
   /// docs/planning.md); its length scale is metric.length_scale.
   int smoothing_attempts = SmoothingOptions{}.attempts;

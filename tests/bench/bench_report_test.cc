@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +34,12 @@ RunRecord Run(const std::string& planner, int run, const std::string& status, do
     r.stats.emplace();
     r.stats->nodes = nodes;
     r.stats->regrasps = regrasps;
+    // The shape: 90 degrees plus 10 per regrasp turned, for a 90 degree goal; a lower bound
+    // of 4; a short transfer every 4 regrasps.
+    r.stats->rotation_travelled = (90.0 + 10.0 * regrasps) * M_PI / 180.0;
+    r.stats->start_goal_angle = M_PI / 2.0;
+    r.stats->short_transfers = regrasps / 4;
+    r.stats->regrasps_lower_bound = 4;
   }
   r.time_limit_s = 60;
   r.memory_limit_mb = 4096;
@@ -70,6 +77,12 @@ TEST(BenchReportTest, StatisticsAreOverSolvedRunsAndFailuresAreCounted) {
   EXPECT_DOUBLE_EQ(dmp.nodes_mean, 20.0);
   EXPECT_DOUBLE_EQ(dmp.nodes_max, 30.0);
   EXPECT_DOUBLE_EQ(dmp.regrasps_mean, 10.0);
+  EXPECT_DOUBLE_EQ(dmp.rotation_min, 170.0);
+  EXPECT_DOUBLE_EQ(dmp.rotation_mean, 190.0);
+  EXPECT_DOUBLE_EQ(dmp.rotation_max, 210.0);
+  EXPECT_DOUBLE_EQ(dmp.start_goal_angle_mean, 90.0);
+  EXPECT_DOUBLE_EQ(dmp.short_transfers_mean, 2.5);
+  EXPECT_DOUBLE_EQ(dmp.regrasps_lower_bound_mean, 4.0);
   EXPECT_DOUBLE_EQ(dmp.time_limit, 60.0);
 }
 
@@ -80,6 +93,12 @@ TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
   EXPECT_THAT(md, HasSubstr("| resolution time (s) | 20.0 | 20.0 | 20.0 | 1.00 | 2.00 | 3.00 |"));
   EXPECT_THAT(md, HasSubstr("| generated nodes | 300 | 300 | 300 | 10 | 20 | 30 |"));
   EXPECT_THAT(md, HasSubstr("| solved | 1/2 | 50 % | | 2/4 | 50 % | |"));
+  EXPECT_THAT(md, HasSubstr("| regrasps | 5 | 5.0 | 5 | 8 | 10.0 | 12 |"));
+  EXPECT_THAT(md, HasSubstr("| regrasps, lower bound | | 4.0 | | | 4.0 | |"));
+  EXPECT_THAT(md, HasSubstr("| object rotation (deg) | 140 | 140 | 140 | 170 | 190 | 210 |"));
+  EXPECT_THAT(md, HasSubstr("| start-goal angle (deg) | | 90 | | | 90 | |"));
+  EXPECT_THAT(md, HasSubstr("| transfers under 1 mm and 1 deg | | 1.0 | | | 2.5 | |"));
+  EXPECT_THAT(md, HasSubstr("plots/sphere_regrasps.svg"));
   EXPECT_THAT(md, HasSubstr("classic / dmp mean time (default): 10.0x over solved runs"));
   EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | – | 0 | 1 | 1 |"));
 }
@@ -166,9 +185,18 @@ TEST(BenchReportTest, WritesTheReportFiles) {
   EXPECT_TRUE(fs::exists(dir / "ompl" / "sphere.classic.log"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.dat"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.gp"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_regrasps.gp"));
+  // Regrasps per run: one block per planner, a line per solved run.
+  std::ifstream in(dir / "plots" / "sphere_regrasps.dat");
+  std::stringstream data;
+  data << in.rdbuf();
+  EXPECT_EQ(data.str(),
+            "# sphere.classic: run, regrasps of its plan (solved runs)\n0 5\n\n\n"
+            "# sphere.dmp: run, regrasps of its plan (solved runs)\n0 8\n1 12\n\n\n");
   // The plot is drawn, or a warning says why not (gnuplot missing or failing).
   if (warnings.empty()) {
     EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.svg"));
+    EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_regrasps.svg"));
   } else {
     EXPECT_THAT(warnings.front(), HasSubstr("gnuplot"));
   }

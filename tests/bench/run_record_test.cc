@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "bench/run_record.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -39,6 +40,10 @@ PlanStatistics SampleStatistics() {
   s.regrasps_before_minimisation = 17;
   s.path_length = 1.0 / 3.0;
   s.path_length_before_smoothing = 2.0 / 3.0;
+  s.rotation_travelled = 3.5;
+  s.start_goal_angle = M_PI;
+  s.short_transfers = 2;
+  s.regrasps_lower_bound = 4;
   return s;
 }
 
@@ -95,6 +100,10 @@ void ExpectSameCsvStatistics(const PlanStatistics& a, const PlanStatistics& b) {
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(a.time_graph, b.time_graph);
   EXPECT_EQ(a.time_search, b.time_search);
+  EXPECT_EQ(a.rotation_travelled, b.rotation_travelled);
+  EXPECT_EQ(a.start_goal_angle, b.start_goal_angle);
+  EXPECT_EQ(a.short_transfers, b.short_transfers);
+  EXPECT_EQ(a.regrasps_lower_bound, b.regrasps_lower_bound);
 }
 
 // Every field of the statistics.
@@ -154,14 +163,15 @@ TEST_F(RunRecordTest, CsvRoundTripIsExactAndMessagesStayOnOneLine) {
   // The statistics columns of a run without statistics are empty.
   const std::string row = ToCsvRow(crashed);
   EXPECT_NE(row.find(",crash,0.30000000000000004,,,,,,,,,,"), std::string::npos) << row;
-  EXPECT_NE(row.find(",default,,,,60,4096,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",default,,,,,,,,60,4096,"), std::string::npos) << row;
 }
 
 TEST_F(RunRecordTest, CsvRowHasTheStatisticsInTheirColumns) {
   EXPECT_EQ(ToCsvRow(Sample()),
             "sphere.dmp,sphere,dmp,3,18446744073709551557,solved,0.30000000000000004,41,60,2,"
             "9,17,123456789012,55,66,0.3333333333333333,true,default,80,1.2100000000000002,"
-            "0.020833333333333332,60,4096,123.5,node-1,2026-12-13T21:00:00Z,"
+            "0.020833333333333332,3.5,3.141592653589793,2,4,60,4096,123.5,node-1,"
+            "2026-12-13T21:00:00Z,"
             "\"a, \"\"quoted\"\" message\"\n");
 }
 
@@ -212,6 +222,33 @@ TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeTheValidColumn) {
   EXPECT_EQ(back[0].max_rss_mb, 30.5);
   EXPECT_EQ(back[0].valid, "");
   EXPECT_FALSE(back[0].invalid());
+  EXPECT_EQ(back[0].stats->rotation_travelled, 0.0);
+}
+
+TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeThePlanShapeColumns) {
+  // The header and a row as dexplan wrote them from `valid` up to the plan-shape columns.
+  std::ofstream(dir_ / "old.csv")
+      << "experiment,problem,planner,run,seed,status,time_s,nodes,edges,components,regrasps,"
+         "regrasps_before_min,ik_solves,fc_tests,collision_checks,path_length,valid,params,"
+         "samples,time_graph_s,time_search_s,time_limit_s,memory_limit_mb,max_rss_mb,host,"
+         "start_time,message\n"
+         "box.dmp,box,dmp,7,42,solved,0.5,46,80,1,12,20,1000,200,3000,0.75,true,default,90,"
+         "0.25,0.125,60,4096,30.5,h,2026-12-13T21:00:00Z,\n";
+  const auto back = ReadRunsCsv(dir_ / "old.csv");
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_TRUE(back[0].stats.has_value());
+  EXPECT_EQ(back[0].stats->regrasps, 12);
+  EXPECT_EQ(back[0].valid, "true");
+  EXPECT_EQ(back[0].max_rss_mb, 30.5);
+  EXPECT_EQ(back[0].stats->rotation_travelled, 0.0);
+  EXPECT_EQ(back[0].stats->regrasps_lower_bound, 0);
+  // Columns in another order are not an older header.
+  std::ofstream(dir_ / "swapped.csv")
+      << "problem,experiment,planner,run,seed,status,time_s,nodes,edges,components,regrasps,"
+         "regrasps_before_min,ik_solves,fc_tests,collision_checks,path_length,valid,params,"
+         "samples,time_graph_s,time_search_s,time_limit_s,memory_limit_mb,max_rss_mb,host,"
+         "start_time,message\n";
+  EXPECT_THROW(ReadRunsCsv(dir_ / "swapped.csv"), InputError);
 }
 
 TEST_F(RunRecordTest, AValidFieldOtherThanTrueFalseOrEmptyIsAnError) {

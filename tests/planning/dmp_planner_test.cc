@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/dmp_planner.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
@@ -74,6 +76,22 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_EQ(result.stats.regrasps, result.plan->num_regrasps());
   EXPECT_LE(result.stats.regrasps, result.stats.regrasps_before_minimisation);
   EXPECT_GT(result.stats.counters.ik_solves, 0);
+  // The plan's shape: the goal is the start turned by pi; no plan turns the object less;
+  // every finger's goal contact differs from its start contact (counted here from the
+  // problem's grasps), so each needs a regrasp.
+  const PlanStatistics& s = result.stats;
+  EXPECT_NEAR(s.start_goal_angle, M_PI, 1e-9);
+  EXPECT_GE(s.rotation_travelled, s.start_goal_angle - 1e-9);
+  EXPECT_EQ(s.rotation_travelled, ObjectRotationTravelled(result.plan->steps));
+  EXPECT_EQ(s.short_transfers, CountShortTransfers(result.plan->steps));
+  int differing = 0;
+  for (const Contact& c : problem.start_grasp.contacts) {
+    const Contact* g = problem.goal_grasp.Find(c.finger);
+    differing += g != nullptr && (g->point.p_OS - c.point.p_OS).norm() > 1e-12 ? 1 : 0;
+  }
+  EXPECT_EQ(s.regrasps_lower_bound, differing);
+  EXPECT_GE(s.regrasps, s.regrasps_lower_bound);
+  EXPECT_EQ(result.plan->stats.rotation_travelled, s.rotation_travelled);
   // Every plan the planner returns passes the independent validator.
   const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();

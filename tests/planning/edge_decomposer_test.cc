@@ -32,13 +32,20 @@ ManipulationConfiguration SlidGoal(QueryFixture* q) {
   return goal;
 }
 
-TEST(EdgeDecomposerTest, BothMethodsTurnAGsPathIntoAValidPlan) {
-  for (DecompositionMethod method : {DecompositionMethod::kLazy, DecompositionMethod::kDichotomic}) {
-    SCOPED_TRACE(method == DecompositionMethod::kLazy ? "lazy" : "dichotomic");
+TEST(EdgeDecomposerTest, EveryMethodTurnsAGsPathIntoAValidPlan) {
+  struct Variant {
+    DecompositionMethod method;
+    bool lookahead;
+    const char* name;
+  };
+  for (const Variant& v : {Variant{DecompositionMethod::kLazy, true, "lazy, look-ahead"},
+                           Variant{DecompositionMethod::kLazy, false, "lazy, nearest"},
+                           Variant{DecompositionMethod::kDichotomic, false, "dichotomic"}}) {
+    SCOPED_TRACE(v.name);
     QueryFixture q("sphere_reorientation");
     const ManipulationConfiguration goal = SlidGoal(&q);
     Roadmap roadmap = TwoNodeRoadmap(&q, goal);
-    EdgeDecomposer decomposer(&roadmap, &q.sequencer, method, 1.0 / 64.0);
+    EdgeDecomposer decomposer(&roadmap, &q.sequencer, v.method, 1.0 / 64.0, v.lookahead);
     const std::optional<std::vector<PlanStep>> steps = decomposer.StepsOf({0});
     ASSERT_TRUE(steps.has_value());
     EXPECT_GE(CountRegrasps(*steps), 1);  // finger 1's contact changes
@@ -56,7 +63,8 @@ TEST(EdgeDecomposerTest, AnEdgeThatFailsIsBlockedAndRemoved) {
   QueryFixture q("sphere_reorientation");
   const ManipulationConfiguration goal = SlidGoal(&q);
   Roadmap roadmap = TwoNodeRoadmap(&q, goal);
-  EdgeDecomposer decomposer(&roadmap, &q.sequencer, DecompositionMethod::kLazy, 1.0 / 64.0);
+  EdgeDecomposer decomposer(&roadmap, &q.sequencer, DecompositionMethod::kLazy, 1.0 / 64.0,
+                            true);
   q.time_up = true;  // no motion is planned: the edge cannot be decomposed
   EXPECT_FALSE(decomposer.StepsOf({0}).has_value());
   EXPECT_TRUE(roadmap.Blocked(0, 1));
@@ -77,7 +85,8 @@ TEST(EdgeDecomposerTest, AStoredSequenceRunsForwardsAndBackwards) {
   roadmap.graph().AddNode(s.end);
   MotionSequence back{true, Reversed(s.steps), q.start};
   roadmap.AddSequenceEdge(1, 0, back);
-  EdgeDecomposer decomposer(&roadmap, &q.sequencer, DecompositionMethod::kLazy, 1.0 / 64.0);
+  EdgeDecomposer decomposer(&roadmap, &q.sequencer, DecompositionMethod::kLazy, 1.0 / 64.0,
+                            true);
   const std::optional<std::vector<PlanStep>> steps = decomposer.StepsOf({0});
   ASSERT_TRUE(steps.has_value());
   ASSERT_EQ(steps->size(), s.steps.size());

@@ -86,6 +86,10 @@ Plan MakePlan() {
   plan.stats.path_length = 0.125;
   plan.stats.path_length_before_smoothing = 0.5;
   plan.stats.time_sampling = 0.25;
+  plan.stats.rotation_travelled = 2.0 / 3.0;
+  plan.stats.start_goal_angle = std::acos(-1.0);
+  plan.stats.short_transfers = 7;
+  plan.stats.regrasps_lower_bound = 3;
   return plan;
 }
 
@@ -101,6 +105,46 @@ TEST(PlanTest, NamesAndRegraspCount) {
   const Plan plan = MakePlan();
   EXPECT_EQ(plan.num_regrasps(), 1);
   EXPECT_EQ(Plan().num_regrasps(), 0);
+}
+
+// The plan's shape, against a second computation of each quantity.
+TEST(PlanTest, RotationShortTransfersAndRegraspLowerBound) {
+  const Plan plan = MakePlan();
+  // The transfer's rotation, summed over its waypoints with Eigen's angle-axis conversion.
+  double expected = 0.0;
+  const std::vector<PlanWaypoint>& w = plan.steps[0].waypoints;
+  for (std::size_t k = 1; k < w.size(); ++k) {
+    expected += Eigen::AngleAxisd(w[k - 1].X_WO.linear().transpose() * w[k].X_WO.linear()).angle();
+  }
+  EXPECT_GT(expected, 1.0);
+  EXPECT_NEAR(ObjectRotationTravelled(plan.steps), expected, 1e-12);
+  // A regrasp's waypoints never count (the object is still; these ones are not).
+  EXPECT_EQ(ObjectRotationTravelled({plan.steps[1]}), 0.0);
+
+  // Transfers under 1 mm and 1 degree, at every waypoint.
+  PlanStep small = plan.steps[0];
+  small.waypoints = {Waypoint(0.0), Waypoint(0.0), Waypoint(0.0)};
+  small.waypoints[1].X_WO.translate(Eigen::Vector3d(0.0009, 0.0, 0.0));
+  small.waypoints[2].X_WO.rotate(Eigen::AngleAxisd(0.017, Eigen::Vector3d::UnitZ()));
+  EXPECT_EQ(CountShortTransfers({small, plan.steps[1], small}), 2);
+  PlanStep moved = small;
+  moved.waypoints[1].X_WO.translate(Eigen::Vector3d(0.0002, 0.0, 0.0));  // 1.1 mm away
+  EXPECT_EQ(CountShortTransfers({moved}), 0);
+  PlanStep turned = small;
+  turned.waypoints[2].X_WO.rotate(Eigen::AngleAxisd(0.001, Eigen::Vector3d::UnitZ()));
+  EXPECT_EQ(CountShortTransfers({turned}), 0);  // 1.03 degrees
+  EXPECT_EQ(CountShortTransfers({plan.steps[0]}), 0);
+  EXPECT_EQ(CountShortTransfers({turned}, 0.002, 0.02), 1);
+
+  // Fingers grasping in both with other contacts; a free finger in either does not count.
+  ManipulationConfiguration a = StartOf(plan.steps[0]);
+  ManipulationConfiguration b = a;
+  EXPECT_EQ(RegraspLowerBound(a, b), 0);
+  b.contacts[1] = Point(0.0, 0.0, 0.03, 5);
+  b.contacts[3] = Point(0.03, 0.0, 0.0, 6);
+  EXPECT_EQ(RegraspLowerBound(a, b), 2);
+  b.contacts[3].reset();
+  EXPECT_EQ(RegraspLowerBound(a, b), 1);
 }
 
 TEST(PlanTest, JsonRoundTripIsBitExact) {
@@ -150,6 +194,10 @@ TEST(PlanTest, JsonRoundTripIsBitExact) {
   EXPECT_EQ(back.stats.path_length, 0.125);
   EXPECT_EQ(back.stats.path_length_before_smoothing, 0.5);
   EXPECT_EQ(back.stats.time_sampling, 0.25);
+  EXPECT_EQ(back.stats.rotation_travelled, 2.0 / 3.0);
+  EXPECT_EQ(back.stats.start_goal_angle, std::acos(-1.0));
+  EXPECT_EQ(back.stats.short_transfers, 7);
+  EXPECT_EQ(back.stats.regrasps_lower_bound, 3);
   // And writing it again gives the same bytes.
   EXPECT_EQ(PlanToJson(back, Hand()), json);
 }
@@ -248,9 +296,26 @@ TEST(PlanTest, BadInputNamesTheJsonPath) {
             "expected an integer in [0,");
   ExpectBad([](Json& j) { j["statistics"].erase("time_total"); }, "statistics.time_total",
             "missing key");
+  // The plan-shape statistics: all four or none (plans from before them have none).
+  ExpectBad([](Json& j) { j["statistics"].erase("start_goal_angle"); },
+            "statistics.start_goal_angle", "missing key");
+  ExpectBad([](Json& j) { j["statistics"]["short_transfers"] = -1; },
+            "statistics.short_transfers", "expected an integer in [0,");
   ExpectBad([](Json& j) { j["steps"] = Json::object(); }, "steps", "expected a list");
   ExpectBad([](Json& j) { j["steps"][0] = 3; }, "steps[0]", "expected an object");
   ExpectBad([](Json& j) { j = Json::array(); }, "(root)", "expected an object");
+}
+
+TEST(PlanTest, APlanFromBeforeTheShapeStatisticsReads) {
+  Json j = Json::parse(PlanToJson(MakePlan(), Hand()));
+  for (const char* key :
+       {"rotation_travelled", "start_goal_angle", "short_transfers", "regrasps_lower_bound"}) {
+    j["statistics"].erase(key);
+  }
+  const Plan back = PlanFromJson(j.dump(), Hand(), "old.json");
+  EXPECT_EQ(back.stats.regrasps, 1);
+  EXPECT_EQ(back.stats.rotation_travelled, 0.0);
+  EXPECT_EQ(back.stats.regrasps_lower_bound, 0);
 }
 
 TEST(PlanTest, NotJsonAtAll) {
