@@ -7,6 +7,34 @@
 
 namespace dexplan {
 
+Eigen::Matrix3d InformedRotation(const Eigen::Matrix3d& R_start, const Eigen::Matrix3d& R_goal,
+                                 double slack, RandomGenerator* rng) {
+  const double budget = RotationAngle(R_start.transpose() * R_goal) + slack;
+  // Every rotation of the set lies within `budget` of R_start, so uniform draws from that
+  // ball, kept when inside the set, are uniform on the set. A uniform rotation at angle a
+  // from R_start has density proportional to 1 - cos(a): drawn here by rejection from a
+  // uniform angle, about a random axis. (Uniform draws from all of SO(3) would hit the set
+  // of a quarter turn with 0.5 rad of slack 2.6 % of the time; these hit it 7 % of the
+  // time, and 13 % for no turn at all, where the whole group gives 0.1 %.)
+  Eigen::Matrix3d R;
+  for (int attempt = 0; attempt < kInformedRotationTries; ++attempt) {
+    if (budget >= M_PI) {
+      R = RandomRotation(rng);
+    } else {
+      double a = 0.0;
+      do {
+        a = rng->Uniform(0.0, budget);
+      } while (rng->Uniform01() * (1.0 - std::cos(budget)) > 1.0 - std::cos(a));
+      R = R_start * Eigen::AngleAxisd(a, rng->UnitVector()).matrix();
+    }
+    if (RotationAngle(R_start.transpose() * R) + RotationAngle(R.transpose() * R_goal) <=
+        budget) {
+      break;
+    }
+  }
+  return R;
+}
+
 GsNodeSampler::GsNodeSampler(const Problem& problem, const NodeSamplerOptions& options,
                              GsProjector* projector, ValidityChecker* checker)
     : problem_(problem), options_(options), projector_(projector), checker_(checker) {}
@@ -20,7 +48,11 @@ std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* 
       problem_.X_WO_start.translation().cwiseMin(problem_.X_WO_goal.translation()) - margin;
   const Eigen::Vector3d hi =
       problem_.X_WO_start.translation().cwiseMax(problem_.X_WO_goal.translation()) + margin;
-  sample.X_WO.linear() = RandomRotation(rng);
+  sample.X_WO.linear() = rng->Uniform01() < options_.informed_fraction
+                             ? InformedRotation(problem_.X_WO_start.linear(),
+                                                problem_.X_WO_goal.linear(),
+                                                options_.informed_slack, rng)
+                             : RandomRotation(rng);
   for (int k = 0; k < 3; ++k) sample.X_WO.translation()[k] = rng->Uniform(lo[k], hi[k]);
   const double min_cos = std::cos(options_.contact_cone_angle);
   const Eigen::Vector3d c_W = sample.X_WO * object.reference_point();

@@ -19,6 +19,8 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Flag("keep_partial_connections", &O::keep_partial_connections)
           .Number("position_margin", &O::position_margin, NonNegative("a distance >= 0 (m)"))
           .Number("contact_cone_angle", &O::contact_cone_angle, Positive("a positive number"))
+          .Number("informed_fraction", &O::informed_fraction, Interval(0.0, true, 1.0, true, "a number in [0, 1]"))
+          .Number("informed_slack", &O::informed_slack, Positive("a positive number (rad)"))
           .Integer("max_nodes", &O::max_nodes, AtLeast(2, ">= 2"))
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
           .Choice("decomposition", &O::decomposition,

@@ -55,8 +55,11 @@ struct DmpPlannerOptions {
   bool keep_partial_connections = true;
   /// GsNodeSampler's NodeSamplerOptions::position_margin (m) ...
   double position_margin = NodeSamplerOptions{}.position_margin;
-  /// ... and NodeSamplerOptions::contact_cone_angle (rad).
+  /// ... NodeSamplerOptions::contact_cone_angle (rad) ...
   double contact_cone_angle = NodeSamplerOptions{}.contact_cone_angle;
+  /// ... NodeSamplerOptions::informed_fraction and ::informed_slack (rad).
+  double informed_fraction = NodeSamplerOptions{}.informed_fraction;
+  double informed_slack = NodeSamplerOptions{}.informed_slack;
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
   /// default is high enough that the time limit, not the cap, ends long queries on the seed
   /// tasks (docs/BENCHMARKS.md); the planner's choices do not depend on the cap until it is
@@ -98,8 +101,10 @@ struct DmpPlannerOptions {
   LocalPlannerOptions local;
   GsProjectionOptions projection;
 
-  /// The sampler's options (position_margin, contact_cone_angle).
-  NodeSamplerOptions sampler_options() const { return {position_margin, contact_cone_angle}; }
+  /// The sampler's options (position_margin, contact_cone_angle, informed_*).
+  NodeSamplerOptions sampler_options() const {
+    return {position_margin, contact_cone_angle, informed_fraction, informed_slack};
+  }
   /// Smooth()'s options (smoothing_*, metric.length_scale).
   SmoothingOptions smoothing_options() const {
     return {smoothing_attempts, smoothing_window, smoothing_time, metric.length_scale};

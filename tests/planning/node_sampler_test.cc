@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/node_sampler.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
+#include "core/se3.h"
 #include "tests/test_utils.h"
 
 namespace dexplan {
@@ -26,6 +29,35 @@ Sampled SampleMany(const Problem& problem, std::uint64_t seed, int count) {
     }
   }
   return out;
+}
+
+// Informed rotations lie in the set (start to goal through R turns at most `slack` more):
+// for a quarter turn (the box task's goal), a half turn, no turn at all; with a slack that
+// makes the set the whole group, the draw is RandomRotation()'s; an (almost) empty set still
+// gives a rotation of the ball around the start that holds the set.
+TEST(InformedRotationTest, DrawsInsideTheSet) {
+  const Eigen::Matrix3d R_start = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).matrix();
+  RandomGenerator rng(7);
+  for (double turn : {0.0, M_PI / 2.0, M_PI}) {
+    const Eigen::Matrix3d R_goal =
+        R_start * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitX()).matrix();
+    double spread = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      const Eigen::Matrix3d R = InformedRotation(R_start, R_goal, 0.5, &rng);
+      EXPECT_TRUE(R.isUnitary(1e-12));
+      EXPECT_LE(RotationAngle(R_start.transpose() * R) + RotationAngle(R.transpose() * R_goal),
+                turn + 0.5 + 1e-12)
+          << "turn " << turn << " draw " << k;
+      spread = std::max(spread, RotationAngle(R_start.transpose() * R));
+    }
+    EXPECT_GT(spread, 0.2 + turn / 2.0);  // not stuck at one point of the set
+  }
+  RandomGenerator a(11), b(11);
+  EXPECT_EQ(InformedRotation(R_start, R_start, 7.0, &a), RandomRotation(&b));
+  const Eigen::Matrix3d R_goal =
+      R_start * Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitY()).matrix();
+  const Eigen::Matrix3d R = InformedRotation(R_start, R_goal, 1e-9, &rng);
+  EXPECT_LE(RotationAngle(R_start.transpose() * R), M_PI / 2.0 + 1e-9);
 }
 
 TEST(GsNodeSamplerTest, SamplesAreValidGraspsOnTheSurface) {
