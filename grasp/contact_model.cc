@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "grasp/contact_model.h"
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,7 +45,10 @@ const OptionTable<ContactModelOptions>& ContactModelOptionsTable() {
     t.Choice("type", &ContactModelOptions::type, std::move(types))
         .Number("mu", &ContactModelOptions::mu, NonNegative())
         .Integer("cone_edges", &ContactModelOptions::cone_edges, AtLeast(3))
-        .Number("torsional_friction", &ContactModelOptions::torsional_friction, NonNegative());
+        .Number("torsional_friction", &ContactModelOptions::torsional_friction, NonNegative())
+        .Number("cone_phase", &ContactModelOptions::cone_phase,
+                Interval(-std::numeric_limits<double>::infinity(), false,
+                         std::numeric_limits<double>::infinity(), false, "a finite angle (rad)"));
     return t;
   }();
   return table;

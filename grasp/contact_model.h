@@ -30,6 +30,10 @@ struct ContactModelOptions {
   int cone_edges = 8;
   /// Torsional friction coefficient gamma (m) of the soft-finger model, >= 0.
   double torsional_friction = 0.0;
+  /// Angle (rad, finite) of the first cone edge about the normal, from the contact frame's
+  /// t1 (MakeContactFrame): edges at cone_phase + 2 pi j / cone_edges. Turning the cone by
+  /// half an edge spacing shows whether a verdict depends on where the edges happen to lie.
+  double cone_phase = 0.0;
 
   /// Throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;

@@ -80,6 +80,9 @@ int ComputePrimitiveWrenches(std::span<const PointContact> contacts,
   const double step = 2.0 * std::numbers::pi / m;
   const double cos_step = std::cos(step);
   const double sin_step = std::sin(step);
+  // The first edge's angle (exactly 1 and 0 for the default phase 0).
+  const double cos_phase = model.cone_phase == 0.0 ? 1.0 : std::cos(model.cone_phase);
+  const double sin_phase = model.cone_phase == 0.0 ? 0.0 : std::sin(model.cone_phase);
   int col = 0;
   for (const PointContact& contact : contacts) {
     const Eigen::Vector3d r = (contact.p_OC - scale.p_OR) * inv_rho;
@@ -93,8 +96,8 @@ int ComputePrimitiveWrenches(std::span<const PointContact> contacts,
     const Eigen::Vector3d mu_t1 = model.mu * frame.t1;
     const Eigen::Vector3d mu_t2 = model.mu * frame.t2;
     const Eigen::Vector3d torsion = (model.torsional_friction * inv_rho) * contact.n_O;
-    double cos_theta = 1.0;
-    double sin_theta = 0.0;
+    double cos_theta = cos_phase;
+    double sin_theta = sin_phase;
     for (int j = 0; j < m; ++j) {
       const Eigen::Vector3d f = contact.n_O + cos_theta * mu_t1 + sin_theta * mu_t2;
       const Eigen::Vector3d tau = r.cross(f);

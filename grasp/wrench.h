@@ -63,7 +63,7 @@ void ValidateContacts(std::span<const PointContact> contacts, const std::string&
 /// Writes the primitive wrenches of `contacts` into the first N = k *
 /// PrimitiveWrenchesPerContact(model) columns of *W, contact by contact, and returns N.
 ///
-/// Edges f_j = n + mu (cos θ_j t1 + sin θ_j t2), θ_j = 2πj/m (normal component 1, so the
+/// Edges f_j = n + mu (cos θ_j t1 + sin θ_j t2), θ_j = φ + 2πj/m with φ = model.cone_phase (normal component 1, so the
 /// edges lie on the true cone and a unit of "force" is a unit of normal force), wrench
 /// w = [f ; (p - c) x f / rho]; soft finger: [f ; ((p - c) x f ± gamma n) / rho];
 /// frictionless: [n ; (p - c) x n / rho]. Grows *W only if it has fewer than N columns, so a

@@ -45,7 +45,7 @@ ReleaseReport CheckReleasable(const ObjectModel& object, const ManipulationConfi
       // Inward normals, as ValidityChecker builds them.
       if (g != f) others.push_back({config.contacts[g]->p_OS, -config.contacts[g]->n_O});
     }
-    const ForceClosureResult fc = TestForceClosure(others, options.contact, scale, &workspace);
+    const ForceClosureResult fc = TestForceClosureWithMargin(others, options, scale, &workspace);
     report.d_star[f] = fc.d_star;
     if (fc.force_closure) report.fingers.push_back(f);
   }

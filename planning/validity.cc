@@ -25,8 +25,31 @@ const OptionTable<ValidityOptions>& ValidityOptionsTable() {
                    {"always", O::IkFallback::kAlways}})
           .Number("max_approach_angle", &O::max_approach_angle,
                   Interval(0.0, false, std::numbers::pi + 1e-12, true,
-                           "an angle in (0, pi] (rad)"));
+                           "an angle in (0, pi] (rad)"))
+          .Number("force_closure_margin", &O::force_closure_margin,
+                  Interval(0.0, true, 1.0, false, "a fraction in [0, 1)"));
   return table;
+}
+
+ForceClosureResult TestForceClosureWithMargin(std::span<const PointContact> contacts,
+                                              const ValidityOptions& options,
+                                              const WrenchScale& scale,
+                                              ForceClosureWorkspace* workspace) {
+  ForceClosureResult result = TestForceClosure(contacts, options.contact, scale, workspace);
+  if (!result.force_closure || options.force_closure_margin == 0.0 ||
+      options.contact.type == ContactType::kFrictionless) {
+    return result;
+  }
+  ContactModelOptions reduced = options.contact;
+  reduced.mu *= 1.0 - options.force_closure_margin;
+  for (double turn : {0.0, std::numbers::pi / options.contact.cone_edges}) {
+    reduced.cone_phase = options.contact.cone_phase + turn;
+    if (!TestForceClosure(contacts, reduced, scale, workspace).force_closure) {
+      result.force_closure = false;
+      break;
+    }
+  }
+  return result;
 }
 
 void ValidityOptions::Validate(const std::string& where) const {
@@ -68,6 +91,14 @@ std::string ValidityReport::Describe(const HandModel& hand) const {
       return fmt::format("approach: {} reaches its contact from inside the object",
                          finger_name());
     case ValidityFailure::kForceClosure:
+      if (d_star > 0.0) {
+        // The LP margin is positive: the wrench rank, or a test with the friction reduced by
+        // force_closure_margin, failed.
+        return fmt::format(
+            "force_closure: the grasp is not force closure (d* = {:.3g}, but rank < 6 or not "
+            "with mu reduced by force_closure_margin)",
+            d_star);
+      }
       return fmt::format("force_closure: the grasp is not force closure (d* = {:.3g})", d_star);
     case ValidityFailure::kCollision:
       return fmt::format("collision: {} / {}", DescribeBody(hand, a), DescribeBody(hand, b));
@@ -141,7 +172,7 @@ ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, i
 ValidityReport ValidityChecker::TestContactBuffer() {
   ++counters_.fc_tests;
   const ForceClosureResult fc =
-      TestForceClosure(contact_buffer_, options_.contact, wrench_scale_, &fc_workspace_);
+      TestForceClosureWithMargin(contact_buffer_, options_, wrench_scale_, &fc_workspace_);
   ValidityReport report;
   report.d_star = fc.d_star;
   if (!fc.force_closure) report.failure = ValidityFailure::kForceClosure;

@@ -41,10 +41,30 @@ struct ValidityOptions {
   /// without this a thin object could be touched from its far side through itself. pi
   /// disables the check.
   double max_approach_angle = 1.5707963267948966;
+  /// A grasp is force closure only if it stays so with the friction coefficient reduced by
+  /// this fraction (in [0, 1)), both with the cone's edges where `contact` puts them and
+  /// turned by half an edge spacing (TestForceClosureWithMargin). 0 tests `contact` alone.
+  /// Without a margin, grasps that are force closure only for a friction coefficient a few
+  /// percent under the model's, whose verdict flips when the linearised cone turns, pass:
+  /// they hold on paper and slip on a real hand.
+  double force_closure_margin = 0.1;
 
   /// @throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where) const;
 };
+
+/// The force-closure test of `contacts` under `options.contact`, and, if that passes and
+/// options.force_closure_margin > 0 (for a model with friction), under the same model with
+/// mu * (1 - margin), at the model's cone phase and at that phase + pi / cone_edges: all
+/// three must pass. The result is the first test's (its d_star), with force_closure false
+/// when a reduced test fails. With a margin of at least 1 - cos(pi / cone_edges) (7.6 % for
+/// 8 edges) both reduced cones lie inside the model's linearised cone, and inside the true
+/// cone of mu * (1 - margin) up to the linearisation. Allocation-free within the workspace's
+/// size.
+ForceClosureResult TestForceClosureWithMargin(std::span<const PointContact> contacts,
+                                              const ValidityOptions& options,
+                                              const WrenchScale& scale,
+                                              ForceClosureWorkspace* workspace);
 
 /// The fields of ValidityOptions: YAML keys and accepted values (core/option_table.h).
 const OptionTable<ValidityOptions>& ValidityOptionsTable();

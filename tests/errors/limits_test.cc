@@ -24,13 +24,14 @@ class TimeLimitTest : public ::testing::TestWithParam<double> {};
 TEST_P(TimeLimitTest, PencilStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50Ms) {
   const double limit = GetParam();
   const Problem problem = test::SeedProblem("pencil_inverting");
-  DmpPlanner planner(problem, DmpPlannerOptions{}, 1);
+  DmpPlanner planner(problem, DmpPlannerOptions{}, 22);
   Termination termination;
   termination.time_limit = limit;
   const auto t0 = std::chrono::steady_clock::now();
   const PlanResult result = planner.Solve(termination);
   const double elapsed = Seconds(t0);
-  // Pencil seed 1 needs several seconds (docs/BENCHMARKS.md): these limits end in timeout.
+  // Pencil seed 22 needs about 10 s in Release (seed 1 solves in under 1 s since the
+  // changes of issue J): these limits end in timeout.
   EXPECT_EQ(result.status, PlannerStatus::kTimeout) << result.message;
   // The issue's bound; under the sanitizers (test::TimeScale() > 1) its slack is scaled.
   EXPECT_LE(elapsed, limit + test::Scaled(limit * 0.05 + 0.05))

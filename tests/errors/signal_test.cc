@@ -56,7 +56,9 @@ TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> args = {kDexplan, "plan", kPencil, "--seed", "1",
+  // Seed 22 needs about 10 s in Release: the signal, a second in, finds it building the
+  // graph.
+  std::vector<std::string> args = {kDexplan, "plan", kPencil, "--seed", "22",
                                    "--time-limit", "120", "--quiet", "--out",
                                    plan_file.string()};
   std::vector<char*> argv;

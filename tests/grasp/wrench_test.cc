@@ -40,20 +40,25 @@ TEST(WrenchTest, PointContactEdgesLieOnTheConeWithUnitNormalComponent) {
   scale.p_OR = Eigen::Vector3d(0.1, -0.2, 0.3);
   scale.rho = 0.5;
   const std::vector<PointContact> contacts = grasp_cases::RandomSphereGrasp(&rng, 3, 0.4);
-  const WrenchMatrix W = GraspWrenchMatrix(contacts, model, scale);
-  ASSERT_EQ(W.cols(), 21);
-  for (int i = 0; i < 3; ++i) {
-    const ContactFrame frame = MakeContactFrame(contacts[i].n_O);
-    for (int j = 0; j < 7; ++j) {
-      const Eigen::Vector3d f = W.col(7 * i + j).head<3>();
-      const Eigen::Vector3d tau = W.col(7 * i + j).tail<3>();
-      EXPECT_NEAR(f.dot(contacts[i].n_O), 1.0, 1e-12);
-      const Eigen::Vector3d tangential = f - contacts[i].n_O;
-      EXPECT_NEAR(tangential.norm(), 0.7, 1e-12);  // on the true cone
-      const double theta = std::atan2(tangential.dot(frame.t2), tangential.dot(frame.t1));
-      const double expected = 2.0 * std::numbers::pi * j / 7.0;
-      EXPECT_NEAR(std::remainder(theta - expected, 2.0 * std::numbers::pi), 0.0, 1e-12);
-      EXPECT_LT((tau - (contacts[i].p_OC - scale.p_OR).cross(f) / 0.5).norm(), 1e-12);
+  // The first edge at cone_phase from t1 (0 by default; -0.3 and 2 turn the cone).
+  for (double phase : {0.0, -0.3, 2.0}) {
+    SCOPED_TRACE(phase);
+    model.cone_phase = phase;
+    const WrenchMatrix W = GraspWrenchMatrix(contacts, model, scale);
+    ASSERT_EQ(W.cols(), 21);
+    for (int i = 0; i < 3; ++i) {
+      const ContactFrame frame = MakeContactFrame(contacts[i].n_O);
+      for (int j = 0; j < 7; ++j) {
+        const Eigen::Vector3d f = W.col(7 * i + j).head<3>();
+        const Eigen::Vector3d tau = W.col(7 * i + j).tail<3>();
+        EXPECT_NEAR(f.dot(contacts[i].n_O), 1.0, 1e-12);
+        const Eigen::Vector3d tangential = f - contacts[i].n_O;
+        EXPECT_NEAR(tangential.norm(), 0.7, 1e-12);  // on the true cone
+        const double theta = std::atan2(tangential.dot(frame.t2), tangential.dot(frame.t1));
+        const double expected = phase + 2.0 * std::numbers::pi * j / 7.0;
+        EXPECT_NEAR(std::remainder(theta - expected, 2.0 * std::numbers::pi), 0.0, 1e-12);
+        EXPECT_LT((tau - (contacts[i].p_OC - scale.p_OR).cross(f) / 0.5).norm(), 1e-12);
+      }
     }
   }
 }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/validity.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -121,6 +124,69 @@ TEST(ValidityApproachTest, ContactOnTheFarSideOfThePencilFailsTheApproachCheck) 
   EXPECT_NE(lenient.Check(&config).failure, ValidityFailure::kApproach);
 }
 
+// Three contacts 120 degrees apart on the unit sphere's equator, their inward normals
+// tilted by `tilt` about the vertical (all the same way): the tilt the friction must
+// cancel grows with it, so the grasp is force closure up to some tilt that grows with mu.
+std::vector<PointContact> TiltedTriangle(double tilt) {
+  std::vector<PointContact> contacts;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 3.0;
+    const Eigen::Vector3d p(std::cos(a), std::sin(a), 0.0);
+    contacts.push_back({p, Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitZ()) * -p});
+  }
+  return contacts;
+}
+
+// The tilt where force closure under `options` is lost (bisection; closure at 0 tilt).
+double LargestTilt(const ValidityOptions& options, bool with_margin) {
+  ForceClosureWorkspace workspace;
+  double lo = 0.0, hi = 1.5;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    const std::vector<PointContact> c = TiltedTriangle(mid);
+    const bool fc = with_margin
+                        ? TestForceClosureWithMargin(c, options, WrenchScale{}, &workspace).force_closure
+                        : TestForceClosure(c, options.contact, WrenchScale{}, &workspace).force_closure;
+    (fc ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TEST(ForceClosureMarginTest, AGraspThatHoldsOnlyAtTheFullFrictionFailsTheMargin) {
+  ValidityOptions options;  // mu 0.8, 8 edges, margin 0.1
+  ForceClosureWorkspace workspace;
+  ASSERT_TRUE(
+      TestForceClosure(TiltedTriangle(0.0), options.contact, WrenchScale{}, &workspace)
+          .force_closure);
+  const double nominal = LargestTilt(options, false);
+  const double margin = LargestTilt(options, true);
+  // The margin is the stricter test, and it is mu * 0.9 under either cone phase: the tilt
+  // it allows is what the plain test allows with mu 0.72, at phase 0 and turned by pi / 8.
+  EXPECT_LT(margin, nominal - 0.01);
+  ValidityOptions reduced = options;
+  reduced.force_closure_margin = 0.0;
+  reduced.contact.mu = 0.72;
+  const double at_phase_0 = LargestTilt(reduced, false);
+  reduced.contact.cone_phase = std::numbers::pi / 8.0;
+  const double turned = LargestTilt(reduced, false);
+  EXPECT_NEAR(margin, std::min({nominal, at_phase_0, turned}), 1e-12);
+  const std::vector<PointContact> between = TiltedTriangle(0.5 * (margin + nominal));
+  EXPECT_TRUE(TestForceClosure(between, options.contact, WrenchScale{}, &workspace).force_closure);
+  const ForceClosureResult r =
+      TestForceClosureWithMargin(between, options, WrenchScale{}, &workspace);
+  EXPECT_FALSE(r.force_closure);
+  EXPECT_GT(r.d_star, 0.0);  // the model's own LP margin, as reported
+  // Margin 0 is the plain test.
+  options.force_closure_margin = 0.0;
+  EXPECT_TRUE(TestForceClosureWithMargin(between, options, WrenchScale{}, &workspace).force_closure);
+  // The checker names the failure.
+  ValidityReport report;
+  report.failure = ValidityFailure::kForceClosure;
+  report.d_star = r.d_star;
+  EXPECT_NE(report.Describe(test::FourFingerHand()).find("force_closure_margin"),
+            std::string::npos);
+}
+
 TEST(ValidityOptionsTest, RejectsNonsense) {
   ValidityOptions options;
   EXPECT_NO_THROW(options.Validate("v"));
@@ -128,6 +194,14 @@ TEST(ValidityOptionsTest, RejectsNonsense) {
   EXPECT_THROW(options.Validate("v"), InputError);
   options = {};
   options.max_approach_angle = 4.0;
+  EXPECT_THROW(options.Validate("v"), InputError);
+  for (double margin : {-0.1, 1.0}) {
+    options = {};
+    options.force_closure_margin = margin;
+    EXPECT_THROW(options.Validate("v"), InputError);
+  }
+  options = {};
+  options.contact.cone_phase = std::numeric_limits<double>::infinity();
   EXPECT_THROW(options.Validate("v"), InputError);
 }
 
