@@ -74,7 +74,7 @@ const std::vector<std::string>& RunCsvColumns() {
       "components", "regrasps", "regrasps_before_min", "ik_solves", "fc_tests",
       "collision_checks", "path_length", "valid", "params", "samples", "time_graph_s",
       "time_search_s", "rotation_rad", "start_goal_angle_rad", "short_transfers",
-      "regrasps_lower_bound", "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
+      "regrasps_lower_bound", "min_eps_l1", "min_friction", "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
       "message"};
   return kColumns;
 }
@@ -97,7 +97,7 @@ std::string ToCsvRow(const RunRecord& r) {
       stat(s.counters.fc_tests), stat(s.counters.collision_checks), stat(s.path_length),
       r.valid, Quote(r.params), stat(s.samples), stat(s.time_graph), stat(s.time_search),
       stat(s.rotation_travelled), stat(s.start_goal_angle), stat(s.short_transfers),
-      stat(s.regrasps_lower_bound),
+      stat(s.regrasps_lower_bound), stat(s.min_eps_l1), stat(s.min_friction),
       fmt::format("{}", r.time_limit_s), fmt::format("{}", r.memory_limit_mb),
       fmt::format("{}", r.max_rss_mb), Quote(r.host), Quote(r.start_time),
       Quote(OneLine(r.message))};
@@ -110,7 +110,8 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot read the file", file.string()));
   // The current header, or the header of an older dexplan: the same columns in the same
-  // order, without some of those added later (`valid`, then the plan-shape columns).
+  // order, without some of those added later (`valid`, then the plan-shape and margin
+  // columns).
   const std::vector<std::string>& current = RunCsvColumns();
   std::string line;
   std::vector<std::string> header;
@@ -119,7 +120,8 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
   for (const std::string& column : current) {
     const bool added_later = column == "valid" || column == "rotation_rad" ||
                              column == "start_goal_angle_rad" || column == "short_transfers" ||
-                             column == "regrasps_lower_bound";
+                             column == "regrasps_lower_bound" || column == "min_eps_l1" ||
+                             column == "min_friction";
     if (!added_later || std::find(header.begin(), header.end(), column) != header.end()) {
       expected.push_back(column);
     }
@@ -209,6 +211,10 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
         stats.start_goal_angle = number("start_goal_angle_rad");
         stats.short_transfers = static_cast<int>(integer("short_transfers"));
         stats.regrasps_lower_bound = static_cast<int>(integer("regrasps_lower_bound"));
+      }
+      if (!field("min_eps_l1").empty()) {
+        stats.min_eps_l1 = number("min_eps_l1");
+        stats.min_friction = number("min_friction");
       }
     }
     r.params = field("params");

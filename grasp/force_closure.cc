@@ -53,6 +53,25 @@ void ForceClosureWorkspace::Reserve(int num_wrenches) {
   lp_ = DenseLpSolver(6, num_wrenches, options_.lp);
 }
 
+double CriticalFriction(std::span<const PointContact> contacts, const ContactModelOptions& model,
+                        const WrenchScale& scale, ForceClosureWorkspace* workspace,
+                        double tolerance) {
+  if (!TestForceClosure(contacts, model, scale, workspace).force_closure) {
+    return std::numeric_limits<double>::infinity();
+  }
+  if (model.type == ContactType::kFrictionless) return 0.0;
+  ContactModelOptions m = model;
+  m.mu = 0.0;
+  if (TestForceClosure(contacts, m, scale, workspace).force_closure) return 0.0;
+  double lo = 0.0;       // not force closure
+  double hi = model.mu;  // force closure
+  while (hi - lo > tolerance) {
+    m.mu = 0.5 * (lo + hi);
+    (TestForceClosure(contacts, m, scale, workspace).force_closure ? hi : lo) = m.mu;
+  }
+  return hi;
+}
+
 int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
   if (W.cols() == 0) return 0;
   Eigen::Matrix<double, 6, 6> gram;

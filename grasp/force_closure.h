@@ -108,6 +108,17 @@ ForceClosureResult TestForceClosure(std::span<const PointContact> contacts,
                                     const ContactModelOptions& model, const WrenchScale& scale,
                                     ForceClosureWorkspace* workspace);
 
+/// The smallest friction coefficient at which `contacts` are force closure under `model`
+/// (its type, cone edges and phase; its mu is the upper end of the search), to within
+/// `tolerance`: bisection on mu with TestForceClosure(), valid because the linearised cones
+/// grow with mu (same edge directions about the normal, wider), so the set of
+/// force-closure mu is an interval up to model.mu. Returns model.mu's verdict's bound: +inf
+/// if the grasp is not force closure at model.mu, 0 if it is at mu = 0 (frictionless
+/// closure). For the frictionless model: 0 or +inf.
+double CriticalFriction(std::span<const PointContact> contacts, const ContactModelOptions& model,
+                        const WrenchScale& scale, ForceClosureWorkspace* workspace,
+                        double tolerance = 1e-4);
+
 /// Numerical rank of W (6 x N) with relative tolerance `rank_tolerance` (see
 /// ForceClosureOptions::rank_tolerance). Allocation-free.
 int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance);

@@ -380,6 +380,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.regrasps = CountRegrasps(steps);
   stats.rotation_travelled = ObjectRotationTravelled(steps);
   stats.short_transfers = CountShortTransfers(steps);
+  stats.min_friction = PlanCriticalFriction(steps, problem_.object, options_.validity.contact);
 
   Plan plan;
   plan.problem = problem_.name;
@@ -395,6 +396,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     validation.stop = [&m] { return m.TimeUp(); };
     const PlanValidationReport report = ValidatePlan(problem_, plan, validation);
     stats.time_validate = m.now() - validate_start;
+    stats.min_eps_l1 = report.min_eps_l1;
     if (report.interrupted) {
       // An unchecked plan is never returned, and the limit bounds the check too.
       return m.Stopped()

@@ -233,6 +233,8 @@ Json StatisticsJson(const PlanStatistics& stats, bool timings) {
   json["start_goal_angle"] = stats.start_goal_angle;
   json["short_transfers"] = stats.short_transfers;
   json["regrasps_lower_bound"] = stats.regrasps_lower_bound;
+  json["min_eps_l1"] = stats.min_eps_l1;
+  json["min_friction"] = stats.min_friction;
   return json;
 }
 
@@ -432,7 +434,7 @@ PlanStatistics ParseStatistics(const Node& node) {
                   "ik_solves", "fc_tests", "collision_checks", "regrasps",
                   "regrasps_before_minimisation", "path_length",
                   "path_length_before_smoothing", "rotation_travelled", "start_goal_angle",
-                  "short_transfers", "regrasps_lower_bound"});
+                  "short_transfers", "regrasps_lower_bound", "min_eps_l1", "min_friction"});
   PlanStatistics stats;
   // The times are all there or all left out (a plan written without timings).
   int times_given = 0;
@@ -469,15 +471,23 @@ PlanStatistics ParseStatistics(const Node& node) {
       static_cast<int>(node.Key("regrasps_before_minimisation").Integer(0, kIntMax));
   stats.path_length = node.Key("path_length").Number();
   stats.path_length_before_smoothing = node.Key("path_length_before_smoothing").Number();
-  // The plan's shape came later (plans of older versions lack it): all four keys or none.
-  constexpr std::array<const char*, 4> kShapeKeys = {"rotation_travelled", "start_goal_angle",
-                                                     "short_transfers", "regrasps_lower_bound"};
+  // The plan's shape and margins came later (plans of older versions lack them): all six
+  // keys or none.
+  constexpr std::array<const char*, 6> kShapeKeys = {
+      "rotation_travelled", "start_goal_angle", "short_transfers", "regrasps_lower_bound",
+      "min_eps_l1",         "min_friction"};
   if (std::any_of(kShapeKeys.begin(), kShapeKeys.end(), [&](const char* k) { return node.Has(k); })) {
     stats.rotation_travelled = node.Key("rotation_travelled").Number();
     stats.start_goal_angle = node.Key("start_goal_angle").Number();
     stats.short_transfers = static_cast<int>(node.Key("short_transfers").Integer(0, kIntMax));
     stats.regrasps_lower_bound =
         static_cast<int>(node.Key("regrasps_lower_bound").Integer(0, kIntMax));
+    stats.min_eps_l1 = node.Key("min_eps_l1").Number();
+    // A grasp that is not force closure at all has no such coefficient: infinity, which
+    // JSON writes as null.
+    const Node min_friction = node.Key("min_friction");
+    stats.min_friction = min_friction.is_null() ? std::numeric_limits<double>::infinity()
+                                                : min_friction.Number();
   }
   return stats;
 }

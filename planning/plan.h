@@ -78,6 +78,12 @@ struct PlanStatistics {
   int short_transfers = 0;
   /// A lower bound of the regrasps of any plan for the problem (RegraspLowerBound).
   int regrasps_lower_bound = 0;
+  /// The plan's force-closure margins: the smallest eps_L1 of the steps' holding grasps
+  /// (from the final ValidatePlan check; 0 when it did not run) ...
+  double min_eps_l1 = 0.0;
+  /// ... and the smallest friction coefficient at which every one of them is still force
+  /// closure (CriticalFriction of each, the largest; 0 for a plan without steps).
+  double min_friction = 0.0;
 };
 
 /// @name Step helpers

@@ -354,6 +354,11 @@ class Validator {
     ++report_.fc_tests;
     const WrenchMatrix W = GraspWrenchMatrix(points, options_.contact, scale_, "plan contacts");
     const HullSummary hull = ComputeHull(W, /*compute_volume=*/false);
+    if (hull.status == SolverStatus::kSuccess) {
+      report_.min_eps_l1 = std::min(report_.min_eps_l1, hull.min_facet_distance);
+    } else {
+      report_.min_eps_l1 = std::min(report_.min_eps_l1, 0.0);
+    }
     if (hull.status != SolverStatus::kSuccess) {
       Fail(step_, "force_closure", "",
            fmt::format("the holding contacts ({}) are not force closure: their wrenches do not "

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,9 @@ struct PlanValidationReport {
   std::int64_t fc_tests = 0;         ///< force-closure (qhull) evaluations
   std::int64_t collision_tests = 0;  ///< body-pair tests that were not culled
   std::int64_t contact_checks = 0;   ///< fingertip-on-contact checks
+  /// The smallest eps_L1 of the steps' holding grasps (the plan's force-closure margin, in
+  /// units of the summed normal force); infinity when no grasp was evaluated.
+  double min_eps_l1 = std::numeric_limits<double>::infinity();
 
   /// True if some failure has this check name.
   bool Has(const std::string& check) const;

@@ -34,6 +34,9 @@ std::string PlanResult::BriefReport() const {
         "{:.1f} deg for a {:.1f} deg start-goal rotation, {} transfers under 1 mm and 1 deg\n",
         s.regrasps_lower_bound, s.rotation_travelled * 180.0 / M_PI,
         s.start_goal_angle * 180.0 / M_PI, s.short_transfers);
+    out += fmt::format(
+        "margins     smallest eps_L1 {:.3g}; every grasp holds down to mu = {:.3g}\n",
+        s.min_eps_l1, s.min_friction);
   }
   return out;
 }

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/validity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -29,6 +31,22 @@ const OptionTable<ValidityOptions>& ValidityOptionsTable() {
           .Number("force_closure_margin", &O::force_closure_margin,
                   Interval(0.0, true, 1.0, false, "a fraction in [0, 1)"));
   return table;
+}
+
+double PlanCriticalFriction(const std::vector<PlanStep>& steps, const ObjectModel& object,
+                            const ContactModelOptions& model) {
+  const WrenchScale scale = WrenchScale::FromObject(object);
+  ForceClosureWorkspace workspace;
+  std::vector<PointContact> contacts;
+  double worst = 0.0;
+  for (const PlanStep& step : steps) {
+    contacts.clear();
+    for (const std::optional<SurfacePoint>& c : step.contacts) {
+      if (c) contacts.push_back({c->p_OS, -c->n_O});
+    }
+    worst = std::max(worst, CriticalFriction(contacts, model, scale, &workspace));
+  }
+  return worst;
 }
 
 ForceClosureResult TestForceClosureWithMargin(std::span<const PointContact> contacts,

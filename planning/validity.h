@@ -12,6 +12,7 @@
 #include "grasp/force_closure.h"
 #include "planning/collision.h"
 #include "planning/configuration.h"
+#include "planning/plan.h"
 #include "solvers/finger_ik.h"
 
 namespace dexplan {
@@ -65,6 +66,13 @@ ForceClosureResult TestForceClosureWithMargin(std::span<const PointContact> cont
                                               const ValidityOptions& options,
                                               const WrenchScale& scale,
                                               ForceClosureWorkspace* workspace);
+
+/// The smallest friction coefficient at which the holding grasp of every step of a plan is
+/// force closure under `model` (CriticalFriction() of each step's contacts, the largest of
+/// them; +inf if one is not force closure at model.mu; 0 without steps). Contacts as the
+/// steps give them (object frame, outward normals).
+double PlanCriticalFriction(const std::vector<PlanStep>& steps, const ObjectModel& object,
+                            const ContactModelOptions& model);
 
 /// The fields of ValidityOptions: YAML keys and accepted values (core/option_table.h).
 const OptionTable<ValidityOptions>& ValidityOptionsTable();

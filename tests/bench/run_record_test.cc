@@ -44,6 +44,8 @@ PlanStatistics SampleStatistics() {
   s.start_goal_angle = M_PI;
   s.short_transfers = 2;
   s.regrasps_lower_bound = 4;
+  s.min_eps_l1 = 0.00025;
+  s.min_friction = 0.5;
   return s;
 }
 
@@ -104,6 +106,8 @@ void ExpectSameCsvStatistics(const PlanStatistics& a, const PlanStatistics& b) {
   EXPECT_EQ(a.start_goal_angle, b.start_goal_angle);
   EXPECT_EQ(a.short_transfers, b.short_transfers);
   EXPECT_EQ(a.regrasps_lower_bound, b.regrasps_lower_bound);
+  EXPECT_EQ(a.min_eps_l1, b.min_eps_l1);
+  EXPECT_EQ(a.min_friction, b.min_friction);
 }
 
 // Every field of the statistics.
@@ -163,14 +167,14 @@ TEST_F(RunRecordTest, CsvRoundTripIsExactAndMessagesStayOnOneLine) {
   // The statistics columns of a run without statistics are empty.
   const std::string row = ToCsvRow(crashed);
   EXPECT_NE(row.find(",crash,0.30000000000000004,,,,,,,,,,"), std::string::npos) << row;
-  EXPECT_NE(row.find(",default,,,,,,,,60,4096,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",default,,,,,,,,,,60,4096,"), std::string::npos) << row;
 }
 
 TEST_F(RunRecordTest, CsvRowHasTheStatisticsInTheirColumns) {
   EXPECT_EQ(ToCsvRow(Sample()),
             "sphere.dmp,sphere,dmp,3,18446744073709551557,solved,0.30000000000000004,41,60,2,"
             "9,17,123456789012,55,66,0.3333333333333333,true,default,80,1.2100000000000002,"
-            "0.020833333333333332,3.5,3.141592653589793,2,4,60,4096,123.5,node-1,"
+            "0.020833333333333332,3.5,3.141592653589793,2,4,0.00025,0.5,60,4096,123.5,node-1,"
             "2026-12-13T21:00:00Z,"
             "\"a, \"\"quoted\"\" message\"\n");
 }

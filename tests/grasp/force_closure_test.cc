@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/SVD>
@@ -69,6 +70,37 @@ TEST(ForceClosureTest, ThreeContactsOnTheEquatorAreForceClosure) {
   EXPECT_EQ(r.num_wrenches, 24);
   EXPECT_GT(r.d_star, 1e-3);
   EXPECT_LE(r.d_star, 1.0 / 24.0 + 1e-12);
+}
+
+// CriticalFriction's bisection against a plain scan of mu in steps of 0.001, and its bounds.
+TEST(CriticalFrictionTest, MatchesAScanOfMuAndIsTheBoundaryOfForceClosure) {
+  ForceClosureWorkspace workspace;
+  for (const auto& [name, contacts] : {std::pair{"equator", ThreeOnEquator()},
+                                       std::pair{"tetrahedron", Tetrahedron()}}) {
+    SCOPED_TRACE(name);
+    const ContactModelOptions model = PointModel(0.8);
+    const double critical = CriticalFriction(contacts, model, UnitScale(), &workspace, 1e-6);
+    double scanned = std::numeric_limits<double>::infinity();
+    for (int k = 1; k <= 800; ++k) {
+      if (RunTest(contacts, PointModel(k * 0.001)).force_closure) {
+        scanned = k * 0.001;
+        break;
+      }
+    }
+    ASSERT_TRUE(std::isfinite(scanned));
+    EXPECT_GT(critical, 0.0);
+    EXPECT_LE(critical, scanned);
+    EXPECT_GT(critical, scanned - 0.001 - 1e-6);
+    EXPECT_TRUE(RunTest(contacts, PointModel(critical)).force_closure);
+    EXPECT_FALSE(RunTest(contacts, PointModel(critical - 2e-6)).force_closure);
+  }
+  // Not force closure at the model's mu: infinite; frictionless closure needs none.
+  EXPECT_EQ(CriticalFriction(Antipodal(), PointModel(0.8), UnitScale(), &workspace),
+            std::numeric_limits<double>::infinity());
+  ContactModelOptions frictionless;
+  frictionless.type = ContactType::kFrictionless;
+  EXPECT_EQ(CriticalFriction(Tetrahedron(), frictionless, UnitScale(), &workspace),
+            std::numeric_limits<double>::infinity());
 }
 
 TEST(ForceClosureTest, TwoAntipodalPointContactsHaveRankFiveDespitePositiveMargin) {

@@ -92,6 +92,14 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_EQ(s.regrasps_lower_bound, differing);
   EXPECT_GE(s.regrasps, s.regrasps_lower_bound);
   EXPECT_EQ(result.plan->stats.rotation_travelled, s.rotation_travelled);
+  // The margins: every grasp held with the model's mu 0.8 and with 10 % less (the planner's
+  // force_closure_margin), so the least mu that holds them all is at most 0.72; the final
+  // check found every grasp's eps_L1 above its 1e-6 threshold.
+  EXPECT_GT(s.min_friction, 0.0);
+  EXPECT_LE(s.min_friction, 0.72 + 1e-4);
+  EXPECT_EQ(s.min_friction, PlanCriticalFriction(result.plan->steps, problem.object, {}));
+  EXPECT_GT(s.min_eps_l1, 1e-6);
+  EXPECT_LT(s.min_eps_l1, 1.0);
   // Every plan the planner returns passes the independent validator.
   const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();

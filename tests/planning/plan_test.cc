@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -90,6 +91,8 @@ Plan MakePlan() {
   plan.stats.start_goal_angle = std::acos(-1.0);
   plan.stats.short_transfers = 7;
   plan.stats.regrasps_lower_bound = 3;
+  plan.stats.min_eps_l1 = 1.0 / 3000.0;
+  plan.stats.min_friction = 0.1 + 0.2;
   return plan;
 }
 
@@ -198,6 +201,8 @@ TEST(PlanTest, JsonRoundTripIsBitExact) {
   EXPECT_EQ(back.stats.start_goal_angle, std::acos(-1.0));
   EXPECT_EQ(back.stats.short_transfers, 7);
   EXPECT_EQ(back.stats.regrasps_lower_bound, 3);
+  EXPECT_EQ(back.stats.min_eps_l1, 1.0 / 3000.0);
+  EXPECT_EQ(back.stats.min_friction, 0.1 + 0.2);
   // And writing it again gives the same bytes.
   EXPECT_EQ(PlanToJson(back, Hand()), json);
 }
@@ -308,14 +313,22 @@ TEST(PlanTest, BadInputNamesTheJsonPath) {
 
 TEST(PlanTest, APlanFromBeforeTheShapeStatisticsReads) {
   Json j = Json::parse(PlanToJson(MakePlan(), Hand()));
-  for (const char* key :
-       {"rotation_travelled", "start_goal_angle", "short_transfers", "regrasps_lower_bound"}) {
+  for (const char* key : {"rotation_travelled", "start_goal_angle", "short_transfers",
+                          "regrasps_lower_bound", "min_eps_l1", "min_friction"}) {
     j["statistics"].erase(key);
   }
   const Plan back = PlanFromJson(j.dump(), Hand(), "old.json");
   EXPECT_EQ(back.stats.regrasps, 1);
   EXPECT_EQ(back.stats.rotation_travelled, 0.0);
   EXPECT_EQ(back.stats.regrasps_lower_bound, 0);
+  // A plan with a grasp that is not force closure at all: min_friction is infinite, null in
+  // the file, and reads back as infinite.
+  Plan open = MakePlan();
+  open.stats.min_friction = std::numeric_limits<double>::infinity();
+  const std::string text = PlanToJson(open, Hand());
+  EXPECT_THAT(text, HasSubstr("\"min_friction\": null"));
+  EXPECT_EQ(PlanFromJson(text, Hand(), "open.json").stats.min_friction,
+            std::numeric_limits<double>::infinity());
 }
 
 TEST(PlanTest, NotJsonAtAll) {
