@@ -74,7 +74,8 @@ const std::vector<std::string>& RunCsvColumns() {
       "components", "regrasps", "regrasps_before_min", "ik_solves", "fc_tests",
       "collision_checks", "path_length", "valid", "params", "samples", "time_graph_s",
       "time_search_s", "rotation_rad", "start_goal_angle_rad", "short_transfers",
-      "regrasps_lower_bound", "min_eps_l1", "min_friction", "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
+      "regrasps_lower_bound", "min_eps_l1", "min_friction", "max_approach_angle_rad",
+      "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
       "message"};
   return kColumns;
 }
@@ -98,6 +99,7 @@ std::string ToCsvRow(const RunRecord& r) {
       r.valid, Quote(r.params), stat(s.samples), stat(s.time_graph), stat(s.time_search),
       stat(s.rotation_travelled), stat(s.start_goal_angle), stat(s.short_transfers),
       stat(s.regrasps_lower_bound), stat(s.min_eps_l1), stat(s.min_friction),
+      stat(s.max_approach_angle),
       fmt::format("{}", r.time_limit_s), fmt::format("{}", r.memory_limit_mb),
       fmt::format("{}", r.max_rss_mb), Quote(r.host), Quote(r.start_time),
       Quote(OneLine(r.message))};
@@ -121,7 +123,7 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
     const bool added_later = column == "valid" || column == "rotation_rad" ||
                              column == "start_goal_angle_rad" || column == "short_transfers" ||
                              column == "regrasps_lower_bound" || column == "min_eps_l1" ||
-                             column == "min_friction";
+                             column == "min_friction" || column == "max_approach_angle_rad";
     if (!added_later || std::find(header.begin(), header.end(), column) != header.end()) {
       expected.push_back(column);
     }
@@ -215,6 +217,9 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
       if (!field("min_eps_l1").empty()) {
         stats.min_eps_l1 = number("min_eps_l1");
         stats.min_friction = number("min_friction");
+      }
+      if (!field("max_approach_angle_rad").empty()) {
+        stats.max_approach_angle = number("max_approach_angle_rad");
       }
     }
     r.params = field("params");

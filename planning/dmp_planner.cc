@@ -381,6 +381,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.rotation_travelled = ObjectRotationTravelled(steps);
   stats.short_transfers = CountShortTransfers(steps);
   stats.min_friction = PlanCriticalFriction(steps, problem_.object, options_.validity.contact);
+  stats.max_approach_angle = PlanMaxApproachAngle(steps, problem_.hand);
 
   Plan plan;
   plan.problem = problem_.name;

@@ -235,6 +235,7 @@ Json StatisticsJson(const PlanStatistics& stats, bool timings) {
   json["regrasps_lower_bound"] = stats.regrasps_lower_bound;
   json["min_eps_l1"] = stats.min_eps_l1;
   json["min_friction"] = stats.min_friction;
+  json["max_approach_angle"] = stats.max_approach_angle;
   return json;
 }
 
@@ -434,7 +435,8 @@ PlanStatistics ParseStatistics(const Node& node) {
                   "ik_solves", "fc_tests", "collision_checks", "regrasps",
                   "regrasps_before_minimisation", "path_length",
                   "path_length_before_smoothing", "rotation_travelled", "start_goal_angle",
-                  "short_transfers", "regrasps_lower_bound", "min_eps_l1", "min_friction"});
+                  "short_transfers", "regrasps_lower_bound", "min_eps_l1", "min_friction",
+                  "max_approach_angle"});
   PlanStatistics stats;
   // The times are all there or all left out (a plan written without timings).
   int times_given = 0;
@@ -471,11 +473,11 @@ PlanStatistics ParseStatistics(const Node& node) {
       static_cast<int>(node.Key("regrasps_before_minimisation").Integer(0, kIntMax));
   stats.path_length = node.Key("path_length").Number();
   stats.path_length_before_smoothing = node.Key("path_length_before_smoothing").Number();
-  // The plan's shape and margins came later (plans of older versions lack them): all six
+  // The plan's shape and margins came later (plans of older versions lack them): all seven
   // keys or none.
-  constexpr std::array<const char*, 6> kShapeKeys = {
-      "rotation_travelled", "start_goal_angle", "short_transfers", "regrasps_lower_bound",
-      "min_eps_l1",         "min_friction"};
+  constexpr std::array<const char*, 7> kShapeKeys = {
+      "rotation_travelled", "start_goal_angle", "short_transfers",   "regrasps_lower_bound",
+      "min_eps_l1",         "min_friction",     "max_approach_angle"};
   if (std::any_of(kShapeKeys.begin(), kShapeKeys.end(), [&](const char* k) { return node.Has(k); })) {
     stats.rotation_travelled = node.Key("rotation_travelled").Number();
     stats.start_goal_angle = node.Key("start_goal_angle").Number();
@@ -488,6 +490,7 @@ PlanStatistics ParseStatistics(const Node& node) {
     const Node min_friction = node.Key("min_friction");
     stats.min_friction = min_friction.is_null() ? std::numeric_limits<double>::infinity()
                                                 : min_friction.Number();
+    stats.max_approach_angle = node.Key("max_approach_angle").Number();
   }
   return stats;
 }

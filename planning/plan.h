@@ -84,6 +84,9 @@ struct PlanStatistics {
   /// ... and the smallest friction coefficient at which every one of them is still force
   /// closure (CriticalFriction of each, the largest; 0 for a plan without steps).
   double min_friction = 0.0;
+  /// The steepest fingertip approach along the plan (rad): the largest angle between a
+  /// grasping finger's distal link and the inward surface normal (PlanMaxApproachAngle).
+  double max_approach_angle = 0.0;
 };
 
 /// @name Step helpers

@@ -35,8 +35,9 @@ std::string PlanResult::BriefReport() const {
         s.regrasps_lower_bound, s.rotation_travelled * 180.0 / M_PI,
         s.start_goal_angle * 180.0 / M_PI, s.short_transfers);
     out += fmt::format(
-        "margins     smallest eps_L1 {:.3g}; every grasp holds down to mu = {:.3g}\n",
-        s.min_eps_l1, s.min_friction);
+        "margins     smallest eps_L1 {:.3g}; every grasp holds down to mu = {:.3g}; steepest "
+        "fingertip approach {:.1f} deg from the normal\n",
+        s.min_eps_l1, s.min_friction, s.max_approach_angle * 180.0 / M_PI);
   }
   return out;
 }

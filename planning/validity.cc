@@ -33,6 +33,35 @@ const OptionTable<ValidityOptions>& ValidityOptionsTable() {
   return table;
 }
 
+double ApproachAngle(const HandModel& hand, int finger, const FingerJointVector& q,
+                     const Eigen::Isometry3d& X_WO, const SurfacePoint& contact) {
+  FingerData data;
+  UpdateFingerKinematics(hand, finger, q, &data);
+  const Eigen::Vector3d link = data.p_WT - data.p_WJ[data.num_joints - 1];
+  if (link.norm() <= 1e-12) return 0.0;
+  const Eigen::Vector3d n_W_inward = -(X_WO.linear() * contact.n_O);
+  return std::acos(std::clamp(link.normalized().dot(n_W_inward), -1.0, 1.0));
+}
+
+double PlanMaxApproachAngle(const std::vector<PlanStep>& steps, const HandModel& hand) {
+  double worst = 0.0;
+  for (const PlanStep& step : steps) {
+    for (const PlanWaypoint& w : step.waypoints) {
+      for (int f = 0; f < hand.num_fingers(); ++f) {
+        if (step.contacts[f]) {
+          worst = std::max(worst, ApproachAngle(hand, f, w.q[f], w.X_WO, *step.contacts[f]));
+        }
+      }
+    }
+    if (step.type == PlanStep::Type::kRegrasp) {
+      const PlanWaypoint& end = step.waypoints.back();
+      worst = std::max(worst, ApproachAngle(hand, step.finger, end.q[step.finger], end.X_WO,
+                                            step.to));
+    }
+  }
+  return worst;
+}
+
 double PlanCriticalFriction(const std::vector<PlanStep>& steps, const ObjectModel& object,
                             const ContactModelOptions& model) {
   const WrenchScale scale = WrenchScale::FromObject(object);

@@ -74,6 +74,18 @@ ForceClosureResult TestForceClosureWithMargin(std::span<const PointContact> cont
 double PlanCriticalFriction(const std::vector<PlanStep>& steps, const ObjectModel& object,
                             const ContactModelOptions& model);
 
+/// The angle (rad, in [0, pi]) between finger `finger`'s distal link (from its last joint to
+/// the fingertip) at joints `q` and the inward normal of `contact` on the object at X_WO: 0
+/// when the fingertip meets the surface head on, pi / 2 when it grazes it. 0 for a
+/// zero-length distal stretch (no direction).
+double ApproachAngle(const HandModel& hand, int finger, const FingerJointVector& q,
+                     const Eigen::Isometry3d& X_WO, const SurfacePoint& contact);
+
+/// The largest ApproachAngle() over a plan: every grasping finger at every waypoint of every
+/// step, and the regrasping finger on its new contact at the end of each regrasp. 0 without
+/// steps.
+double PlanMaxApproachAngle(const std::vector<PlanStep>& steps, const HandModel& hand);
+
 /// The fields of ValidityOptions: YAML keys and accepted values (core/option_table.h).
 const OptionTable<ValidityOptions>& ValidityOptionsTable();
 

@@ -46,6 +46,7 @@ PlanStatistics SampleStatistics() {
   s.regrasps_lower_bound = 4;
   s.min_eps_l1 = 0.00025;
   s.min_friction = 0.5;
+  s.max_approach_angle = 1.25;
   return s;
 }
 
@@ -108,6 +109,7 @@ void ExpectSameCsvStatistics(const PlanStatistics& a, const PlanStatistics& b) {
   EXPECT_EQ(a.regrasps_lower_bound, b.regrasps_lower_bound);
   EXPECT_EQ(a.min_eps_l1, b.min_eps_l1);
   EXPECT_EQ(a.min_friction, b.min_friction);
+  EXPECT_EQ(a.max_approach_angle, b.max_approach_angle);
 }
 
 // Every field of the statistics.
@@ -167,14 +169,15 @@ TEST_F(RunRecordTest, CsvRoundTripIsExactAndMessagesStayOnOneLine) {
   // The statistics columns of a run without statistics are empty.
   const std::string row = ToCsvRow(crashed);
   EXPECT_NE(row.find(",crash,0.30000000000000004,,,,,,,,,,"), std::string::npos) << row;
-  EXPECT_NE(row.find(",default,,,,,,,,,,60,4096,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",default,,,,,,,,,,,60,4096,"), std::string::npos) << row;
 }
 
 TEST_F(RunRecordTest, CsvRowHasTheStatisticsInTheirColumns) {
   EXPECT_EQ(ToCsvRow(Sample()),
             "sphere.dmp,sphere,dmp,3,18446744073709551557,solved,0.30000000000000004,41,60,2,"
             "9,17,123456789012,55,66,0.3333333333333333,true,default,80,1.2100000000000002,"
-            "0.020833333333333332,3.5,3.141592653589793,2,4,0.00025,0.5,60,4096,123.5,node-1,"
+            "0.020833333333333332,3.5,3.141592653589793,2,4,0.00025,0.5,1.25,60,4096,123.5,"
+            "node-1,"
             "2026-12-13T21:00:00Z,"
             "\"a, \"\"quoted\"\" message\"\n");
 }

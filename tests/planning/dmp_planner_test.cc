@@ -100,6 +100,10 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_EQ(s.min_friction, PlanCriticalFriction(result.plan->steps, problem.object, {}));
   EXPECT_GT(s.min_eps_l1, 1e-6);
   EXPECT_LT(s.min_eps_l1, 1.0);
+  // Every grasping fingertip meets the surface within the approach check's 90 degrees.
+  EXPECT_GT(s.max_approach_angle, 0.0);
+  EXPECT_LE(s.max_approach_angle, M_PI / 2.0 + 1e-9);
+  EXPECT_EQ(s.max_approach_angle, PlanMaxApproachAngle(result.plan->steps, problem.hand));
   // Every plan the planner returns passes the independent validator.
   const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();

@@ -93,6 +93,7 @@ Plan MakePlan() {
   plan.stats.regrasps_lower_bound = 3;
   plan.stats.min_eps_l1 = 1.0 / 3000.0;
   plan.stats.min_friction = 0.1 + 0.2;
+  plan.stats.max_approach_angle = 1.0 / 7.0;
   return plan;
 }
 
@@ -203,6 +204,7 @@ TEST(PlanTest, JsonRoundTripIsBitExact) {
   EXPECT_EQ(back.stats.regrasps_lower_bound, 3);
   EXPECT_EQ(back.stats.min_eps_l1, 1.0 / 3000.0);
   EXPECT_EQ(back.stats.min_friction, 0.1 + 0.2);
+  EXPECT_EQ(back.stats.max_approach_angle, 1.0 / 7.0);
   // And writing it again gives the same bytes.
   EXPECT_EQ(PlanToJson(back, Hand()), json);
 }
@@ -314,7 +316,8 @@ TEST(PlanTest, BadInputNamesTheJsonPath) {
 TEST(PlanTest, APlanFromBeforeTheShapeStatisticsReads) {
   Json j = Json::parse(PlanToJson(MakePlan(), Hand()));
   for (const char* key : {"rotation_travelled", "start_goal_angle", "short_transfers",
-                          "regrasps_lower_bound", "min_eps_l1", "min_friction"}) {
+                          "regrasps_lower_bound", "min_eps_l1", "min_friction",
+                          "max_approach_angle"}) {
     j["statistics"].erase(key);
   }
   const Plan back = PlanFromJson(j.dump(), Hand(), "old.json");

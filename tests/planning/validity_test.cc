@@ -187,6 +187,29 @@ TEST(ForceClosureMarginTest, AGraspThatHoldsOnlyAtTheFullFrictionFailsTheMargin)
             std::string::npos);
 }
 
+// The approach angle against the model's own fingertip and joint positions: 0 for a normal
+// along the distal link, pi / 2 across it, pi against it.
+TEST(ApproachAngleTest, IsTheAngleBetweenTheDistalLinkAndTheInwardNormal) {
+  const HandModel hand = test::FourFingerHand();
+  FingerJointVector q = FingerJointVector::Zero(hand.num_joints(0));
+  q[1] = 0.4;
+  q[2] = 0.9;
+  FingerData data;
+  UpdateFingerKinematics(hand, 0, q, &data);
+  const Eigen::Vector3d link = (data.p_WT - data.p_WJ[data.num_joints - 1]).normalized();
+  const Eigen::Vector3d across = link.unitOrthogonal();
+  const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  SurfacePoint c;
+  c.n_O = -link;  // outward normal against the link: head on
+  EXPECT_NEAR(ApproachAngle(hand, 0, q, X_WO, c), 0.0, 1e-7);
+  c.n_O = across;
+  EXPECT_NEAR(ApproachAngle(hand, 0, q, X_WO, c), std::numbers::pi / 2.0, 1e-12);
+  c.n_O = link;
+  EXPECT_NEAR(ApproachAngle(hand, 0, q, X_WO, c), std::numbers::pi, 1e-7);
+  c.n_O = (-link + across).normalized();
+  EXPECT_NEAR(ApproachAngle(hand, 0, q, X_WO, c), std::numbers::pi / 4.0, 1e-12);
+}
+
 TEST(ValidityOptionsTest, RejectsNonsense) {
   ValidityOptions options;
   EXPECT_NO_THROW(options.Validate("v"));
