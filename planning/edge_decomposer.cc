@@ -33,13 +33,6 @@ bool EdgeDecomposer::Decompose(const std::vector<ManipulationConfiguration>& con
   return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
 }
 
-// From *current (at the path's first pose, with whatever contacts the plan has reached)
-// transfer as far along the path as the current contacts allow (the furthest reachable
-// checked pose, found by halving the remaining part), then relocate one finger (the one that
-// blocked the transfer first) to the path's contact at that pose (or, failing that, to the
-// path's contacts a little further on), and repeat. If no finger can be relocated there, the
-// transfer stops earlier (halving back towards its start) and the relocation is tried at
-// that pose instead. Leaves *current at the path's last pose.
 std::vector<int> EdgeDecomposer::RelocationTargets(int stop, int n) const {
   std::vector<int> targets;
   if (lookahead_) {
@@ -60,6 +53,13 @@ std::vector<int> EdgeDecomposer::RelocationTargets(int stop, int n) const {
   return targets;
 }
 
+// From *current (at the path's first pose, with whatever contacts the plan has reached)
+// transfer as far along the path as the current contacts allow (the furthest reachable
+// checked pose, found by halving the remaining part), then relocate one finger (the one that
+// blocked the transfer first) to the path's contact at one of RelocationTargets(), the
+// first that works, and repeat. If no finger can be relocated there, the transfer stops
+// earlier (halving back towards its start) and the relocation is tried at that pose instead.
+// Leaves *current at the path's last pose.
 bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration>& configs,
                                      ManipulationConfiguration* current,
                                      std::vector<PlanStep>* steps) {
