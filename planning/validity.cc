@@ -33,14 +33,32 @@ const OptionTable<ValidityOptions>& ValidityOptionsTable() {
   return table;
 }
 
+namespace {
+
+// A grasping finger's distal link (from its last joint to the fingertip, world frame) and
+// its dot product with the inward normal of its contact: the approach check's and
+// ApproachAngle()'s one computation.
+struct Approach {
+  double link_length = 0.0;
+  double dot = 0.0;  // link . inward normal
+};
+
+Approach DistalApproach(const FingerData& data, const Eigen::Isometry3d& X_WO,
+                        const SurfacePoint& contact) {
+  const Eigen::Vector3d link = data.p_WT - data.p_WJ[data.num_joints - 1];
+  const Eigen::Vector3d n_W_inward = -(X_WO.linear() * contact.n_O);
+  return {link.norm(), link.dot(n_W_inward)};
+}
+
+}  // namespace
+
 double ApproachAngle(const HandModel& hand, int finger, const FingerJointVector& q,
                      const Eigen::Isometry3d& X_WO, const SurfacePoint& contact) {
   FingerData data;
   UpdateFingerKinematics(hand, finger, q, &data);
-  const Eigen::Vector3d link = data.p_WT - data.p_WJ[data.num_joints - 1];
-  if (link.norm() <= 1e-12) return 0.0;
-  const Eigen::Vector3d n_W_inward = -(X_WO.linear() * contact.n_O);
-  return std::acos(std::clamp(link.normalized().dot(n_W_inward), -1.0, 1.0));
+  const Approach a = DistalApproach(data, X_WO, contact);
+  if (a.link_length <= 1e-12) return 0.0;
+  return std::acos(std::clamp(a.dot / a.link_length, -1.0, 1.0));
 }
 
 double PlanMaxApproachAngle(const std::vector<PlanStep>& steps, const HandModel& hand) {
@@ -202,13 +220,9 @@ ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, i
   if (options_.max_approach_angle < std::numbers::pi) {
     FingerData& data = data_.fingers[finger];
     UpdateFingerKinematics(*hand_, finger, config->q[finger], &data);
-    const int last = data.num_joints - 1;
-    const Eigen::Vector3d link = data.p_WT - data.p_WJ[last];
-    const Eigen::Vector3d n_W_inward = -(config->X_WO.linear() * contact.n_O);
-    const double norm = link.norm();
+    const Approach a = DistalApproach(data, config->X_WO, contact);
     // A zero-length distal stretch gives no direction: nothing to check.
-    if (norm > 1e-12 &&
-        link.dot(n_W_inward) < norm * std::cos(options_.max_approach_angle)) {
+    if (a.link_length > 1e-12 && a.dot < a.link_length * std::cos(options_.max_approach_angle)) {
       report.failure = ValidityFailure::kApproach;
       report.finger = finger;
     }
