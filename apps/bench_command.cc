@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <set>
 #include <string>
@@ -36,6 +38,7 @@ struct BenchArgs {
   int runs = 0;
   std::vector<std::string> only;
   int jobs = 1;
+  std::optional<double> optimise_time;  ///< overrides every experiment's optimise_time
   std::string shard;
   bool resume = false;
   std::vector<std::string> merge_dirs;
@@ -96,9 +99,15 @@ void RunBench(const BenchArgs& args, std::ostream& out, std::ostream& err) {
   if (args.out.empty()) throw InputError("bench: --out DIR is required");
   if (args.jobs < 1) throw InputError(fmt::format("--jobs: expected >= 1, got {}", args.jobs));
   if (args.runs < 0) throw InputError(fmt::format("--runs: expected >= 1, got {}", args.runs));
+  if (args.optimise_time && !(*args.optimise_time >= 0.0 && std::isfinite(*args.optimise_time))) {
+    throw InputError(fmt::format(
+        "--optimise-time: expected a finite number of seconds >= 0, got {}", *args.optimise_time));
+  }
   const BenchConfig config = LoadBenchConfig(args.config);
-  const std::vector<BenchExperiment> experiments =
-      SelectExperiments(config.experiments, args.only);
+  std::vector<BenchExperiment> experiments = SelectExperiments(config.experiments, args.only);
+  if (args.optimise_time) {
+    for (BenchExperiment& e : experiments) e.optimise_time = *args.optimise_time;
+  }
   std::vector<RunSpec> runs = MakeBenchRuns(experiments, args.runs);
   if (!args.shard.empty()) {
     std::smatch m;
@@ -219,6 +228,9 @@ void AddBenchCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                   "Only the experiments whose name matches (shell glob, repeatable), e.g. "
                   "'sphere.*'");
   cmd->add_option("--jobs", args->jobs, "Runs at once")->capture_default_str();
+  cmd->add_option("--optimise-time", args->optimise_time,
+                  "Seconds (>= 0) every run goes on improving its first plan, instead of each "
+                  "experiment's optimise_time (0: return the first plan)");
   cmd->add_option("--shard", args->shard, "Only the K-th of N slices of the run list: K/N");
   cmd->add_flag("--resume", args->resume, "Skip the runs already in DIR/runs.csv");
   CLI::App* merge = cmd->add_subcommand(

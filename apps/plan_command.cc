@@ -3,6 +3,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,8 @@ struct PlanArgs {
   std::string problem;
   std::uint64_t seed = 1;
   double time_limit = 60.0;
+  double optimise_time = 0.0;
+  int optimise_rounds = std::numeric_limits<int>::max();
   std::string out;
   std::string html;
   std::string planner = "dmp";
@@ -57,6 +60,12 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
       ->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit, "Wall-clock limit in seconds")
       ->capture_default_str();
+  cmd->add_option("--optimise-time", args->optimise_time,
+                  "Seconds to go on improving the plan after the first (anytime; 0: off)")
+      ->capture_default_str();
+  cmd->add_option("--optimise-rounds", args->optimise_rounds,
+                  "At most this many rounds of improvement (a count that does not depend on "
+                  "the clock: with a long --optimise-time the plan is reproducible)");
   cmd->add_option("--out", args->out, "Write the plan as JSON here (docs/plan-format.md)");
   cmd->add_option("--planner", args->planner,
                   "dmp (the seed paper's method) or classic (its PRM baseline, transfer + "
@@ -81,6 +90,14 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
       throw InputError(fmt::format("--time-limit: expected a positive number of seconds, got {}",
                                    args->time_limit));
     }
+    if (!(args->optimise_time >= 0.0) || !std::isfinite(args->optimise_time)) {
+      throw InputError(fmt::format(
+          "--optimise-time: expected a number of seconds >= 0, got {}", args->optimise_time));
+    }
+    if (args->optimise_rounds < 0) {
+      throw InputError(fmt::format("--optimise-rounds: expected a count >= 0, got {}",
+                                   args->optimise_rounds));
+    }
     const DmpPlannerOptions options =
         args->options.empty() ? DmpPlannerOptions{} : LoadDmpPlannerOptions(args->options);
     if (args->print_options) {
@@ -90,6 +107,8 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     const Problem problem = LoadProblem(args->problem);
     Termination termination;
     termination.time_limit = args->time_limit;
+    termination.optimise_time = args->optimise_time;
+    termination.max_optimise_rounds = args->optimise_rounds;
     // SIGINT/SIGTERM stop the query: status interrupted, exit code 1, nothing written to
     // --out (docs/errors.md, "Limits and signals"). A second signal kills the process.
     InstallStopHandlers();

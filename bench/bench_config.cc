@@ -23,6 +23,7 @@ struct RunSettings {
   int runs = 200;
   std::uint64_t base_seed = 1;
   double time_limit = 60.0;
+  double optimise_time = 0.0;
   double memory_limit = 4096.0;
   double kill_grace = 10.0;
   bool validate = true;
@@ -41,6 +42,10 @@ void ReadRunSettings(const ConfigNode& node, RunSettings* s) {
   if (const auto n = node.Find("time_limit")) {
     s->time_limit = n->AsDouble();
     if (!(s->time_limit > 0.0)) n->Fail("a time limit > 0 (s)");
+  }
+  if (const auto n = node.Find("optimise_time")) {
+    s->optimise_time = n->AsDouble();
+    if (!(s->optimise_time >= 0.0)) n->Fail("an optimisation time >= 0 (s; 0: off)");
   }
   if (const auto n = node.Find("memory_limit")) {
     s->memory_limit = n->AsDouble();
@@ -65,8 +70,8 @@ std::vector<ConfigNode> NameList(const ConfigNode& node) {
 BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
   const ConfigNode root = ConfigNode::LoadFile(file);
   if (!root.IsMap()) root.Fail("a benchmark mapping (docs/bench-format.md)");
-  root.ExpectKeys({"name", "runs", "base_seed", "time_limit", "memory_limit", "kill_grace",
-                   "validate", "problems", "parameter_sets", "experiments"});
+  root.ExpectKeys({"name", "runs", "base_seed", "time_limit", "optimise_time", "memory_limit",
+                   "kill_grace", "validate", "problems", "parameter_sets", "experiments"});
   BenchConfig config;
   config.source = file;
   config.name = root.GetString("name", file.stem().string());
@@ -100,7 +105,7 @@ BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
   for (const ConfigNode& entry : experiments.Elements()) {
     if (!entry.IsMap()) entry.Fail("an experiment mapping");
     entry.ExpectKeys({"problems", "planners", "parameters", "runs", "base_seed", "time_limit",
-                      "memory_limit", "kill_grace", "validate"});
+                      "optimise_time", "memory_limit", "kill_grace", "validate"});
     RunSettings settings = defaults;
     ReadRunSettings(entry, &settings);
     std::vector<ConfigNode> param_names;
@@ -132,6 +137,7 @@ BenchConfig LoadBenchConfig(const std::filesystem::path& file) {
           e.runs = settings.runs;
           e.base_seed = settings.base_seed;
           e.time_limit = settings.time_limit;
+          e.optimise_time = settings.optimise_time;
           e.memory_limit = settings.memory_limit;
           e.kill_grace = settings.kill_grace;
           e.validate = settings.validate;

@@ -24,6 +24,9 @@ struct BenchExperiment {
   int runs = 1;
   std::uint64_t base_seed = 1;
   double time_limit = 60.0;    ///< s per run (the planner's Termination::time_limit), > 0
+  /// s, >= 0 and finite, that a run goes on improving its first plan (the planner's
+  /// Termination::optimise_time, within time_limit); 0: off.
+  double optimise_time = 0.0;
   double memory_limit = 4096;  ///< MiB of address space per run (RLIMIT_AS); 0: no limit
   /// s after time_limit before a run that has not returned is killed (status `timeout`).
   double kill_grace = 10.0;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -50,11 +51,51 @@ MinMeanMax Stats(const std::vector<double>& v) {
   return s;
 }
 
+// The p-quantile of sorted values, interpolated linearly between order statistics (at
+// p (n - 1)): the middle value or the mean of the middle two for p = 0.5. NaN when empty.
+double Quantile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return kNaN;
+  const double at = p * static_cast<double>(sorted.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(at));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (at - static_cast<double>(below)) * (sorted[above] - sorted[below]);
+}
+
+// The min, mean and max of `v` into the three fields of a summary (NaN when empty).
+void SetMinMeanMax(const std::vector<double>& v, double* min, double* mean, double* max) {
+  const MinMeanMax s = Stats(v);
+  *min = s.min;
+  *mean = s.mean;
+  *max = s.max;
+}
+
 double Median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
   std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return Quantile(v, 0.5);
+}
+
+// The solved runs whose plans' costs are known: a cost history, the first plan included
+// (rows of an older dexplan have none).
+bool HasCostHistory(const RunRecord& r) {
+  return r.solved() && r.stats && !r.stats->cost_history.empty();
+}
+
+// The cost of the best plan the run had found by time t (s); none before its first plan.
+std::optional<double> BestCostBy(const std::vector<CostPoint>& history, double t) {
+  std::optional<double> best;
+  for (const CostPoint& p : history) {
+    if (p.time <= t) best = best ? std::min(*best, p.cost) : p.cost;
+  }
+  return best;
+}
+
+// True if some solved run of `problem` improved on its first plan, or had time to try: the
+// problem gets a plot of the cost against time.
+bool ShowsOptimisation(const std::vector<RunRecord>& records, const std::string& problem) {
+  return std::any_of(records.begin(), records.end(), [&](const RunRecord& r) {
+    return r.problem == problem && HasCostHistory(r) &&
+           (r.optimise_time_s > 0.0 || r.stats->cost_history.size() > 1);
+  });
 }
 
 // Times: 3 significant digits, at most 2 decimals.
@@ -79,9 +120,9 @@ std::string ValidPlans(const ExperimentSummary& s) {
   return text;
 }
 
-// The column label of an experiment within its problem's table.
-std::string MethodLabel(const ExperimentSummary& s) {
-  return s.params == "default" ? s.planner : s.planner + " (" + s.params + ")";
+// The label of an experiment within its problem's table or plot.
+std::string MethodLabel(const std::string& planner, const std::string& params) {
+  return params == "default" ? planner : planner + " (" + params + ")";
 }
 
 void WriteText(const std::filesystem::path& file, const std::string& text) {
@@ -134,11 +175,18 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
     s.planner = runs.front()->planner;
     s.params = runs.front()->params;
     std::vector<double> times, nodes, regrasps, rotation, start_goal, short_transfers, bound;
+    std::vector<double> first_costs, final_costs, first_times;
     double time_all = 0.0;
     for (const RunRecord* r : runs) {
       ++s.runs;
       time_all += r->time_s;
       s.time_limit = std::max(s.time_limit, r->time_limit_s);
+      s.optimise_time = std::max(s.optimise_time, r->optimise_time_s);
+      if (HasCostHistory(*r)) {
+        first_costs.push_back(r->stats->first_cost);
+        final_costs.push_back(r->stats->final_cost);
+        first_times.push_back(r->stats->first_cost_time);
+      }
       if (r->solved()) {
         ++s.solved;
         if (!r->valid.empty()) ++s.validated;
@@ -160,25 +208,18 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
         ++s.other_failures;
       }
     }
-    const MinMeanMax t = Stats(times), n = Stats(nodes), g = Stats(regrasps);
-    s.time_min = t.min;
-    s.time_mean = t.mean;
-    s.time_max = t.max;
+    SetMinMeanMax(times, &s.time_min, &s.time_mean, &s.time_max);
     s.time_median = Median(times);
     s.time_mean_all = time_all / static_cast<double>(s.runs);
-    s.nodes_min = n.min;
-    s.nodes_mean = n.mean;
-    s.nodes_max = n.max;
-    s.regrasps_min = g.min;
-    s.regrasps_mean = g.mean;
-    s.regrasps_max = g.max;
-    const MinMeanMax a = Stats(rotation);
-    s.rotation_min = a.min;
-    s.rotation_mean = a.mean;
-    s.rotation_max = a.max;
+    SetMinMeanMax(nodes, &s.nodes_min, &s.nodes_mean, &s.nodes_max);
+    SetMinMeanMax(regrasps, &s.regrasps_min, &s.regrasps_mean, &s.regrasps_max);
+    SetMinMeanMax(rotation, &s.rotation_min, &s.rotation_mean, &s.rotation_max);
     s.start_goal_angle_mean = Stats(start_goal).mean;
     s.short_transfers_mean = Stats(short_transfers).mean;
     s.regrasps_lower_bound_mean = Stats(bound).mean;
+    SetMinMeanMax(first_costs, &s.first_cost_min, &s.first_cost_mean, &s.first_cost_max);
+    SetMinMeanMax(final_costs, &s.final_cost_min, &s.final_cost_mean, &s.final_cost_max);
+    SetMinMeanMax(first_times, &s.first_time_min, &s.first_time_mean, &s.first_time_max);
     out.push_back(s);
   }
   return out;
@@ -199,7 +240,10 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
       "\"mean, all runs\" counts every failed run with the time it ran (about its time "
       "limit), which is a lower bound of the mean time to solve. \"Valid plans\" counts the "
       "solved runs whose plan passed `ValidatePlan` (the checks of `dexplan validate`), out "
-      "of those re-checked.\n";
+      "of those re-checked. Plan cost is the cost the anytime improvement lowers (regrasps x "
+      "`regrasp_weight` + object path length): of the first plan found and of the plan "
+      "returned after `optimise_time` s more (the same plan without it), over the solved runs "
+      "that recorded it; the time of the first plan is when the query found it.\n";
   for (const std::string& problem : Problems(records)) {
     std::vector<const ExperimentSummary*> cols;
     for (const ExperimentSummary& s : summaries) {
@@ -208,18 +252,26 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
     md += fmt::format("\n## Problem: {}\n\n", problem);
     std::string head = "| method |", rule = "| :--- |", sub = "| |";
     for (const ExperimentSummary* s : cols) {
-      head += fmt::format(" {} | | |", MethodLabel(*s));
+      head += fmt::format(" {} | | |", MethodLabel(s->planner, s->params));
       rule += " ---: | ---: | ---: |";
       sub += " min | mean | max |";
     }
     md += head + "\n" + rule + "\n" + sub + "\n";
-    std::string time = "| resolution time (s) |", nodes = "| generated nodes |",
+    std::string time = "| resolution time (s) |", first_time = "| time of the first plan (s) |",
+                first_cost = "| first plan cost |", final_cost = "| final plan cost |",
+                nodes = "| generated nodes |",
                 regrasps = "| regrasps |", bound = "| regrasps, lower bound |",
                 rotation = "| object rotation (deg) |", angle = "| start-goal angle (deg) |",
                 short_transfers = "| transfers under 1 mm and 1 deg |", success = "| solved |";
     for (const ExperimentSummary* s : cols) {
       time += fmt::format(" {} | {} | {} |", Time(s->time_min), Time(s->time_mean),
                           Time(s->time_max));
+      first_time += fmt::format(" {} | {} | {} |", Time(s->first_time_min),
+                                Time(s->first_time_mean), Time(s->first_time_max));
+      first_cost += fmt::format(" {} | {} | {} |", Count(s->first_cost_min, 2),
+                                Count(s->first_cost_mean, 2), Count(s->first_cost_max, 2));
+      final_cost += fmt::format(" {} | {} | {} |", Count(s->final_cost_min, 2),
+                                Count(s->final_cost_mean, 2), Count(s->final_cost_max, 2));
       nodes += fmt::format(" {} | {} | {} |", Count(s->nodes_min), Count(s->nodes_mean),
                            Count(s->nodes_max));
       regrasps += fmt::format(" {} | {} | {} |", Count(s->regrasps_min),
@@ -232,16 +284,17 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
       success += fmt::format(" {}/{} | {:.0f} % | |", s->solved, s->runs,
                              100.0 * s->solved / std::max(1, s->runs));
     }
-    md += time + "\n" + nodes + "\n" + regrasps + "\n" + bound + "\n" + rotation + "\n" +
-          angle + "\n" + short_transfers + "\n" + success + "\n\n";
+    md += time + "\n" + first_time + "\n" + nodes + "\n" + regrasps + "\n" + bound + "\n" +
+          first_cost + "\n" + final_cost + "\n" + rotation + "\n" + angle + "\n" +
+          short_transfers + "\n" + success + "\n\n";
     md += "| experiment | runs | solved | valid plans | timeout | crash | other failures | "
-          "median time (s) | mean time, all runs (s) | time limit (s) |\n";
-    md += "| :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+          "median time (s) | mean time, all runs (s) | time limit (s) | optimise time (s) |\n";
+    md += "| :--- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const ExperimentSummary* s : cols) {
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s->experiment,
-                        s->runs, s->solved, ValidPlans(*s), s->timeouts, s->crashes,
-                        s->other_failures, Time(s->time_median), Time(s->time_mean_all),
-                        Time(s->time_limit));
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                        s->experiment, s->runs, s->solved, ValidPlans(*s), s->timeouts,
+                        s->crashes, s->other_failures, Time(s->time_median),
+                        Time(s->time_mean_all), Time(s->time_limit), Time(s->optimise_time));
     }
     // classic / dmp ratios of mean times, per parameter set.
     for (const ExperimentSummary* c : cols) {
@@ -266,6 +319,9 @@ std::string SummaryMarkdown(const std::vector<RunRecord>& records) {
       md += fmt::format("\n![{0} resolution times](plots/{0}_times.svg)\n"
                         "![{0} regrasps per run](plots/{0}_regrasps.svg)\n",
                         problem);
+    }
+    if (ShowsOptimisation(records, problem)) {
+      md += fmt::format("![{0} cost of the best plan so far](plots/{0}_cost.svg)\n", problem);
     }
   }
   return md;
@@ -360,9 +416,19 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
       warnings.push_back(fmt::format("gnuplot failed on plots/{}", gp));
     }
   };
+  // The cost plot's grid: kCostGridPoints times from end / kCostGridPoints to `end`, the
+  // last time any of the problem's runs with a cost history was still going.
+  constexpr int kCostGridPoints = 100;
   for (const std::string& problem : Problems(records)) {
-    std::string times_data, times_plot, regrasps_data, regrasps_plot;
+    std::string times_data, times_plot, regrasps_data, regrasps_plot, cost_data, cost_plot;
     int block = 0;
+    int cost_block = 0;
+    const bool optimised = ShowsOptimisation(records, problem);
+    double cost_end = 0.0;
+    for (const RunRecord& r : records) {
+      if (r.problem != problem || !HasCostHistory(r)) continue;
+      cost_end = std::max({cost_end, r.time_s, r.stats->cost_history.back().time});
+    }
     for (const auto& [name, runs] : by_experiment) {
       if (runs.front().problem != problem) continue;
       std::vector<double> times;
@@ -383,9 +449,7 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
       times_data += "\n\n";
       regrasps_data += fmt::format("# {}: run, regrasps of its plan (solved runs)\n{}\n\n", name,
                                    regrasps);
-      const std::string label = runs.front().params == "default"
-                                    ? runs.front().planner
-                                    : runs.front().planner + " (" + runs.front().params + ")";
+      const std::string label = MethodLabel(runs.front().planner, runs.front().params);
       const char* separator = block == 0 ? "plot " : ", \\\n     ";
       times_plot += fmt::format("{}'{}_times.dat' index {} using 1:2 with steps lw 2 title '{} "
                                 "({}/{} solved)'",
@@ -394,6 +458,35 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
                                    "ps 0.6 title '{}'",
                                    separator, problem, block, label);
       ++block;
+      // The cost of the best plan found by each time of the grid, over the solved runs with
+      // a cost history that had found one by then (the others are left out at that time).
+      std::vector<const RunRecord*> costed;
+      for (const RunRecord& r : runs) {
+        if (HasCostHistory(r)) costed.push_back(&r);
+      }
+      if (!optimised || costed.empty()) continue;
+      cost_data += fmt::format("# {}: time (s); median, 25 % and 75 % quantiles of the cost of "
+                               "the best plan found by then; runs with a plan by then (of {} "
+                               "solved)\n",
+                               name, costed.size());
+      for (int k = 1; k <= kCostGridPoints; ++k) {
+        const double t = cost_end * k / kCostGridPoints;
+        std::vector<double> costs;
+        for (const RunRecord* r : costed) {
+          if (const auto cost = BestCostBy(r->stats->cost_history, t)) costs.push_back(*cost);
+        }
+        if (costs.empty()) continue;
+        std::sort(costs.begin(), costs.end());
+        cost_data += fmt::format("{} {} {} {} {}\n", t, Quantile(costs, 0.5),
+                                 Quantile(costs, 0.25), Quantile(costs, 0.75), costs.size());
+      }
+      cost_data += "\n\n";
+      cost_plot += fmt::format("{0}'{1}_cost.dat' index {2} using 1:3:4 with filledcurves "
+                               "lc {3} notitle, \\\n     '{1}_cost.dat' index {2} using 1:2 "
+                               "with lines lw 2 lc {3} title '{4} ({5} solved)'",
+                               cost_block == 0 ? "plot " : ", \\\n     ", problem, cost_block,
+                               cost_block + 1, label, costed.size());
+      ++cost_block;
     }
     if (block == 0) continue;  // nothing solved: nothing to draw
     write_plot(problem, "times", times_data,
@@ -419,6 +512,21 @@ std::vector<std::string> WriteReports(const std::filesystem::path& dir,
                            "set yrange [0:*]\nset grid\nset key top right noenhanced\n"
                            "{1}\n",
                            problem, regrasps_plot));
+    if (cost_block == 0) continue;
+    write_plot(problem, "cost", cost_data,
+               fmt::format("# Cost of the best plan found so far against time: median and "
+                           "25-75 % band over each experiment's solved runs (dexplan bench)\n"
+                           "set terminal svg size 720,460 dynamic font 'Helvetica,12' "
+                           "background rgb 'white'\n"
+                           "set output '{0}_cost.svg'\n"
+                           "set title '{0}: cost of the best plan found so far' noenhanced\n"
+                           "set xlabel 'time since the query started (s)'\n"
+                           "set ylabel 'plan cost (regrasps x regrasp weight + path length)'\n"
+                           "set xrange [0:*]\nset yrange [0:*]\nset offsets 0, 0, graph 0.05, 0\n"
+                           "set grid\nset key bottom left noenhanced\n"
+                           "set style fill transparent solid 0.2 noborder\n"
+                           "{1}\n",
+                           problem, cost_plot));
   }
   return warnings;
 }

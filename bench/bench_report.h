@@ -37,7 +37,14 @@ struct ExperimentSummary {
   double start_goal_angle_mean = 0.0;
   double short_transfers_mean = 0.0;
   double regrasps_lower_bound_mean = 0.0;
-  double time_limit = 0.0;  ///< the largest time limit among the runs (s)
+  /// Over the solved runs with a cost history (NaN when none has one, e.g. rows of an older
+  /// dexplan): the cost (PlanCost) of the first plan found and of the plan returned, and the
+  /// query's clock when the first was found (s).
+  double first_cost_min = 0.0, first_cost_mean = 0.0, first_cost_max = 0.0;
+  double final_cost_min = 0.0, final_cost_mean = 0.0, final_cost_max = 0.0;
+  double first_time_min = 0.0, first_time_mean = 0.0, first_time_max = 0.0;
+  double time_limit = 0.0;     ///< the largest time limit among the runs (s)
+  double optimise_time = 0.0;  ///< the largest optimise_time among the runs (s)
 };
 
 /// One summary per experiment, in experiment-name order.
@@ -45,9 +52,10 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records);
 
 /// The text of summary.md (docs/bench-format.md): per problem, a table laid out like the
 /// seed paper's Tables I-III (min / mean / max resolution time and generated nodes per
-/// planner) plus success rates and regrasps, a detail table, and the classic / dmp ratio of
-/// mean times where both ran on a problem with the same parameters. Depends only on the
-/// records, so a merged batch gives the same text as a single one.
+/// planner) plus success rates, regrasps, the time of the first plan and the first and final
+/// plan costs, a detail table, and the classic / dmp ratio of mean times where both ran on a
+/// problem with the same parameters. Depends only on the records, so a merged batch gives
+/// the same text as a single one.
 std::string SummaryMarkdown(const std::vector<RunRecord>& records);
 
 /// The OMPL benchmark log (the format of ompl::tools::Benchmark::saveResultsToStream, read by
@@ -56,7 +64,10 @@ std::string OmplBenchmarkLog(const std::vector<RunRecord>& experiment_records);
 
 /// Writes the report files of a batch into `dir`: summary.md, ompl/EXPERIMENT.log and
 /// plots/ (PROBLEM_times.dat, .gp, .svg: cumulative distribution of the resolution time per
-/// planner; the SVG through gnuplot). `records` must be sorted (SortRecords). Returns
+/// planner; PROBLEM_regrasps: the regrasps of every solved run; PROBLEM_cost, for a problem
+/// where a run improved on its first plan or had an optimise_time: the median and quartiles
+/// over each experiment's solved runs of the cost of the best plan found by a time, on a grid
+/// of 100 times; the SVGs through gnuplot). `records` must be sorted (SortRecords). Returns
 /// warnings (e.g. gnuplot missing: the SVGs are skipped, the data and scripts kept).
 /// Throws InputError if a file cannot be written.
 std::vector<std::string> WriteReports(const std::filesystem::path& dir,

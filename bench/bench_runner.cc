@@ -71,6 +71,7 @@ RunRecord BaseRecord(const BenchTask& task) {
   r.run = task.spec.run;
   r.seed = task.spec.seed;
   r.time_limit_s = e.time_limit;
+  r.optimise_time_s = e.optimise_time;
   r.memory_limit_mb = e.memory_limit;
   r.host = HostName();
   r.start_time = UtcNow();
@@ -184,6 +185,7 @@ RunRecord ExecuteRun(const BenchTask& task) {
   RunRecord r = BaseRecord(task);
   Termination termination;
   termination.time_limit = e.time_limit;
+  termination.optimise_time = e.optimise_time;
   // The experiment's `validate` key decides the planner's final ValidatePlan() re-check
   // (DmpPlannerOptions::validate_plan): a plan that fails it ends as invalid_plan.
   DmpPlannerOptions options = e.options;

@@ -58,7 +58,57 @@ std::vector<std::string> SplitCsv(const std::string& line) {
 // The JSON line's fields besides `stats`, which PlanStatisticsToJson() writes.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RunRecord, experiment, problem, planner, run, seed, status,
                                    valid, time_s, params, time_limit_s, memory_limit_mb,
-                                   max_rss_mb, host, start_time, message)
+                                   max_rss_mb, host, start_time, message, optimise_time_s)
+
+// A whole field as a double; InputError naming `where` otherwise.
+double ParseNumber(const std::string& text, const std::string& where) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument("trailing");
+    return v;
+  } catch (const std::exception&) {
+    throw InputError(fmt::format("{}: expected a number, got '{}'", where, text));
+  }
+}
+
+// The cost history as one field: `time:cost` points joined by `;` (no commas, so no quotes).
+std::string CostHistoryField(const std::vector<CostPoint>& history) {
+  std::string out;
+  for (const CostPoint& p : history) {
+    out += fmt::format("{}{}:{}", out.empty() ? "" : ";", p.time, p.cost);
+  }
+  return out;
+}
+
+std::vector<CostPoint> ParseCostHistory(const std::string& text, const std::string& where) {
+  std::vector<CostPoint> history;
+  if (text.empty()) return history;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find(';', start), text.size());
+    const std::string point = text.substr(start, end - start);
+    const std::size_t colon = point.find(':');
+    if (colon == std::string::npos) {
+      throw InputError(fmt::format("{}: expected TIME:COST points joined by ';', got '{}'", where,
+                                   point));
+    }
+    history.push_back({ParseNumber(point.substr(0, colon), where),
+                       ParseNumber(point.substr(colon + 1), where)});
+    if (end == text.size()) return history;
+    start = end + 1;
+  }
+}
+
+// The columns an older runs.csv may lack (added later; its other columns in the same order).
+bool AddedLater(const std::string& column) {
+  static const std::vector<std::string> kAddedLater = {
+      "valid", "rotation_rad", "start_goal_angle_rad", "short_transfers",
+      "regrasps_lower_bound", "min_eps_l1", "min_friction", "max_approach_angle_rad",
+      "first_cost", "first_cost_time_s", "final_cost", "final_cost_time_s", "optimise_rounds",
+      "cost_history", "optimise_time_s"};
+  return std::find(kAddedLater.begin(), kAddedLater.end(), column) != kAddedLater.end();
+}
 
 std::string OneLine(std::string text) {
   std::replace(text.begin(), text.end(), '\n', ' ');
@@ -75,8 +125,9 @@ const std::vector<std::string>& RunCsvColumns() {
       "collision_checks", "path_length", "valid", "params", "samples", "time_graph_s",
       "time_search_s", "rotation_rad", "start_goal_angle_rad", "short_transfers",
       "regrasps_lower_bound", "min_eps_l1", "min_friction", "max_approach_angle_rad",
-      "time_limit_s", "memory_limit_mb", "max_rss_mb", "host", "start_time",
-      "message"};
+      "first_cost", "first_cost_time_s", "final_cost", "final_cost_time_s", "optimise_rounds",
+      "cost_history", "time_limit_s", "optimise_time_s", "memory_limit_mb", "max_rss_mb",
+      "host", "start_time", "message"};
   return kColumns;
 }
 
@@ -99,8 +150,11 @@ std::string ToCsvRow(const RunRecord& r) {
       r.valid, Quote(r.params), stat(s.samples), stat(s.time_graph), stat(s.time_search),
       stat(s.rotation_travelled), stat(s.start_goal_angle), stat(s.short_transfers),
       stat(s.regrasps_lower_bound), stat(s.min_eps_l1), stat(s.min_friction),
-      stat(s.max_approach_angle),
-      fmt::format("{}", r.time_limit_s), fmt::format("{}", r.memory_limit_mb),
+      stat(s.max_approach_angle), stat(s.first_cost), stat(s.first_cost_time),
+      stat(s.final_cost), stat(s.final_cost_time), stat(s.optimise_rounds),
+      r.stats ? CostHistoryField(s.cost_history) : std::string(),
+      fmt::format("{}", r.time_limit_s), fmt::format("{}", r.optimise_time_s),
+      fmt::format("{}", r.memory_limit_mb),
       fmt::format("{}", r.max_rss_mb), Quote(r.host), Quote(r.start_time),
       Quote(OneLine(r.message))};
   std::string out;
@@ -112,19 +166,18 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot read the file", file.string()));
   // The current header, or the header of an older dexplan: the same columns in the same
-  // order, without some of those added later (`valid`, then the plan-shape and margin
-  // columns).
+  // order, without some of those added later (`valid`, the plan-shape and margin columns,
+  // the anytime improvement's columns).
   const std::vector<std::string>& current = RunCsvColumns();
   std::string line;
   std::vector<std::string> header;
   if (std::getline(in, line)) header = SplitCsv(line);
+  const auto has = [&](const std::string& column) {
+    return std::find(header.begin(), header.end(), column) != header.end();
+  };
   std::vector<std::string> expected;
   for (const std::string& column : current) {
-    const bool added_later = column == "valid" || column == "rotation_rad" ||
-                             column == "start_goal_angle_rad" || column == "short_transfers" ||
-                             column == "regrasps_lower_bound" || column == "min_eps_l1" ||
-                             column == "min_friction" || column == "max_approach_angle_rad";
-    if (!added_later || std::find(header.begin(), header.end(), column) != header.end()) {
+    if (!AddedLater(column) || has(column)) {
       expected.push_back(column);
     }
   }
@@ -151,17 +204,7 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
     const auto where = [&](const std::string& name) {
       return fmt::format("{}:{}: column {}", file.string(), line_number, name);
     };
-    auto number = [&](const std::string& name) {
-      const std::string& text = field(name);
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used != text.size()) throw std::invalid_argument("trailing");
-        return v;
-      } catch (const std::exception&) {
-        throw InputError(fmt::format("{}: expected a number, got '{}'", where(name), text));
-      }
-    };
+    auto number = [&](const std::string& name) { return ParseNumber(field(name), where(name)); };
     auto integer = [&](const std::string& name) {
       const std::string& text = field(name);
       try {
@@ -221,9 +264,18 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
       if (!field("max_approach_angle_rad").empty()) {
         stats.max_approach_angle = number("max_approach_angle_rad");
       }
+      if (!field("first_cost").empty()) {
+        stats.first_cost = number("first_cost");
+        stats.first_cost_time = number("first_cost_time_s");
+        stats.final_cost = number("final_cost");
+        stats.final_cost_time = number("final_cost_time_s");
+        stats.optimise_rounds = static_cast<int>(integer("optimise_rounds"));
+        stats.cost_history = ParseCostHistory(field("cost_history"), where("cost_history"));
+      }
     }
     r.params = field("params");
     r.time_limit_s = number("time_limit_s");
+    if (has("optimise_time_s")) r.optimise_time_s = number("optimise_time_s");
     r.memory_limit_mb = number("memory_limit_mb");
     r.max_rss_mb = number("max_rss_mb");
     r.host = field("host");

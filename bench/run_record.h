@@ -32,10 +32,13 @@ struct RunRecord {
   /// nothing (crash, killed), and the statistics columns of runs.csv are then empty. Read
   /// from runs.csv, only the fields of its columns are set (nodes, edges, components,
   /// regrasps, regrasps_before_minimisation, the counters, path_length, samples, time_graph,
-  /// time_search); the others are 0.
+  /// time_search, the plan's shape and margins, and the anytime improvement's costs, times,
+  /// rounds and cost history); the others are 0.
   std::optional<PlanStatistics> stats;
   std::string params;           ///< parameter set
   double time_limit_s = 0.0;
+  /// The experiment's anytime improvement time (s, Termination::optimise_time; 0: off).
+  double optimise_time_s = 0.0;
   double memory_limit_mb = 0.0;  ///< MiB, 0: none
   double max_rss_mb = 0.0;       ///< peak resident memory of the run's process (MiB)
   std::string host;
@@ -55,8 +58,9 @@ std::string RunCsvHeader();
 /// form that reads back exactly.
 std::string ToCsvRow(const RunRecord& record);
 /// Reads a runs.csv file. Its header must be RunCsvHeader()'s, or that of an older dexplan
-/// (the same columns without `valid`; those rows read with an empty `valid`). Throws
-/// InputError naming the file and line for a malformed row.
+/// (the same columns in the same order without some of those added later: `valid`, the
+/// plan-shape and margin columns, the anytime improvement's columns; those read as empty or
+/// 0). Throws InputError naming the file and line for a malformed row.
 std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file);
 /// Writes a complete runs.csv (header + rows) atomically: to a temporary file, fsync, rename.
 void WriteRunsCsv(const std::filesystem::path& file, const std::vector<RunRecord>& records);

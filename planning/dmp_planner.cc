@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <set>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -27,6 +28,11 @@
 namespace dexplan {
 
 namespace {
+
+// Anytime improvement: the fewest iterations of Algorithm 1's loop per round.
+constexpr int kMinOptimiseIterations = 10;
+// Anytime improvement: the largest random factor on an edge's cost beyond 1.
+constexpr double kPathPerturbation = 1.0;
 
 double SteadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
@@ -95,10 +101,16 @@ struct Query {
            (termination.stop_when && termination.stop_when());
   }
 
+  // The end of the anytime improvement (Termination::optimise_time) once the first plan is
+  // found; every check that polls TimeUp() then stops there.
+  double optimise_deadline = std::numeric_limits<double>::infinity();
+
   // The query stops min(50 ms, a quarter of the limit) early (Termination::time_limit).
   bool TimeUp() const {
     const double reserve = std::min(0.05, 0.25 * termination.time_limit);
-    return Elapsed() >= termination.time_limit - reserve || Stopped();
+    const double elapsed = Elapsed();
+    return elapsed >= termination.time_limit - reserve || elapsed >= optimise_deadline ||
+           Stopped();
   }
 
   double Alpha() const {
@@ -107,6 +119,16 @@ struct Query {
   }
 
   // ---- Algorithm 1 ----------------------------------------------------------------
+
+  // One iteration of Algorithm 1's loop: explore() with probability alpha, otherwise
+  // connect_components() (the classic planner only explores).
+  void Iterate() {
+    if (strategy == ConnectionStrategy::kTransferRegrasp || rng.Uniform01() < Alpha()) {
+      Explore();
+    } else {
+      ConnectComponents();
+    }
+  }
 
   void Explore() {
     const double sampling_start = now();
@@ -123,10 +145,16 @@ struct Query {
     }
   }
 
+  // During the anytime improvement a new node is joined to its neighbours in its own
+  // component too: the cycles give A* shorter paths than the first plan's tree.
+  bool join_within_components = false;
+
   // A candidate for a new edge from node `id`: another node, in another component (checked
-  // again after every new edge), within max_connection_distance, not blocked, with time left.
+  // again after every new edge; any component with join_within_components), within
+  // max_connection_distance, not blocked, with time left.
   bool Connectable(int id, int other) {
-    if (other == id || TimeUp() || graph.SameComponent(id, other)) return false;
+    if (other == id || TimeUp()) return false;
+    if (!join_within_components && graph.SameComponent(id, other)) return false;
     if (graph.metric().Distance(graph.node(id), graph.node(other)) >
         options.max_connection_distance) {
       return false;
@@ -319,99 +347,206 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   graph.AddNode(start);
   graph.AddNode(goal);
   double next_progress = termination.progress_interval;
+  auto report_progress = [&] {
+    if (termination.progress && m.Elapsed() >= next_progress) {
+      termination.progress(
+          {m.Elapsed(), graph.num_nodes(), graph.num_edges(), graph.num_components()});
+      next_progress = m.Elapsed() + termination.progress_interval;
+    }
+  };
 
-  std::vector<PlanStep> steps;
-  while (true) {
-    // Every failed decomposition blocks an edge, so this loop ends; the clock bounds it.
-    if (m.TimeUp()) return stopped();
+  // Algorithm 1's loop until start and goal share a component, or the clock or max_nodes
+  // ends it (false).
+  auto grow = [&] {
     const double graph_start = m.now();
+    bool ok = true;
     while (!graph.SameComponent(0, 1)) {
-      if (termination.progress && m.Elapsed() >= next_progress) {
-        termination.progress(
-            {m.Elapsed(), graph.num_nodes(), graph.num_edges(), graph.num_components()});
-        next_progress = m.Elapsed() + termination.progress_interval;
+      report_progress();
+      if (m.TimeUp() || graph.num_nodes() >= options_.max_nodes) {
+        ok = false;
+        break;
       }
-      if (m.TimeUp()) {
-        stats.time_graph += m.now() - graph_start;
-        return stopped();
-      }
-      if (graph.num_nodes() >= options_.max_nodes) {
-        stats.time_graph += m.now() - graph_start;
-        return finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
-      }
-      if (strategy_ == ConnectionStrategy::kTransferRegrasp || m.rng.Uniform01() < m.Alpha()) {
-        m.Explore();
-      } else {
-        m.ConnectComponents();
-      }
+      m.Iterate();
     }
     stats.time_graph += m.now() - graph_start;
+    return ok;
+  };
 
+  // A* from start to goal, the path's shortcuts and its decomposition into steps; nullopt if
+  // an edge of the path could not be decomposed (it is blocked, so the next search avoids
+  // it). `path_out` receives the path decomposed.
+  auto search_and_decompose = [&](std::vector<int>* path_out,
+                                  const std::vector<double>& cost_scale = {}) {
     const double search_start = m.now();
-    std::optional<std::vector<int>> path = graph.ShortestPath(0, 1);
-    stats.time_search += m.now() - search_start;
+    std::optional<std::vector<int>> path = graph.ShortestPath(0, 1, cost_scale);
     DEXPLAN_DEMAND(path.has_value());
     if (options_.shortcut_paths && m.strategy == ConnectionStrategy::kGsPaths) {
-      const double shortcut_start = m.now();
-      if (m.ShortcutPath(*path)) path = graph.ShortestPath(0, 1);
+      if (m.ShortcutPath(*path)) {
+        // The shortcuts are new edges: they cost what they are.
+        std::vector<double> scale = cost_scale;
+        if (!scale.empty()) scale.resize(graph.num_edges(), 1.0);
+        path = graph.ShortestPath(0, 1, scale);
+      }
       DEXPLAN_DEMAND(path.has_value());
-      stats.time_search += m.now() - shortcut_start;
     }
-
+    stats.time_search += m.now() - search_start;
+    *path_out = *path;
     const double decompose_start = m.now();
-    std::optional<std::vector<PlanStep>> decomposed = m.decomposer.StepsOf(*path);
+    std::optional<std::vector<PlanStep>> steps = m.decomposer.StepsOf(*path);
     stats.time_decompose += m.now() - decompose_start;
-    if (!decomposed) continue;  // the failing edge is gone: build the graph further
-    steps = std::move(*decomposed);
-    break;
-  }
+    return steps;
+  };
 
-  stats.regrasps_before_minimisation = CountRegrasps(steps);
-  const double minimise_start = m.now();
-  MinimiseRegrasps(&m.sequencer, &steps);
-  RemoveRedundantRegrasps(&m.sequencer, &steps);
-  stats.time_minimise = m.now() - minimise_start;
+  // A plan from decomposed steps: regrasp minimisation, then smoothing.
+  struct Candidate {
+    std::vector<PlanStep> steps;
+    int regrasps_before_minimisation = 0;
+    double path_length_before_smoothing = 0.0;
+    double cost = 0.0;
+    double min_eps_l1 = 0.0;
+  };
   const double length_scale = options_.metric.length_scale;
-  stats.path_length_before_smoothing = ObjectPathLength(steps, length_scale);
-  const double smooth_start = m.now();
-  Smooth(&m.sequencer, &m.rng, options_.smoothing_options(), m.now, &steps);
-  stats.time_smooth = m.now() - smooth_start;
-  stats.path_length = ObjectPathLength(steps, length_scale);
-  stats.regrasps = CountRegrasps(steps);
-  stats.rotation_travelled = ObjectRotationTravelled(steps);
-  stats.short_transfers = CountShortTransfers(steps);
-  stats.min_friction = PlanCriticalFriction(steps, problem_.object, options_.validity.contact);
-  stats.max_approach_angle = PlanMaxApproachAngle(steps, problem_.hand);
+  auto post_process = [&](std::vector<PlanStep> steps) {
+    Candidate c;
+    c.regrasps_before_minimisation = CountRegrasps(steps);
+    const double minimise_start = m.now();
+    MinimiseRegrasps(&m.sequencer, &steps);
+    RemoveRedundantRegrasps(&m.sequencer, &steps);
+    stats.time_minimise += m.now() - minimise_start;
+    c.path_length_before_smoothing = ObjectPathLength(steps, length_scale);
+    const double smooth_start = m.now();
+    Smooth(&m.sequencer, &m.rng, options_.smoothing_options(), m.now, &steps);
+    stats.time_smooth += m.now() - smooth_start;
+    c.cost = PlanCost(steps, options_.regrasp_weight, length_scale);
+    c.steps = std::move(steps);
+    return c;
+  };
 
-  Plan plan;
-  plan.problem = problem_.name;
-  plan.planner = std::string(name());
-  plan.seed = seed_;
-  plan.steps = std::move(steps);
-  if (options_.validate_plan) {
-    // The net under the planner's own checks: the independent validator re-checks the plan
-    // more densely; a plan that fails it is never returned.
+  // The net under the planner's own checks: the independent validator re-checks a plan
+  // more densely; a plan that fails it is never returned. Fills `c->min_eps_l1` and
+  // `checked_at` (the query's clock when the check ended).
+  enum class Verdict { kPassed, kFailed, kInterrupted };
+  std::string failure;
+  double checked_at = 0.0;
+  auto validate = [&](Candidate* c) {
+    if (!options_.validate_plan) {
+      checked_at = m.Elapsed();
+      return Verdict::kPassed;
+    }
     const double validate_start = m.now();
     PlanValidationOptions validation;
     validation.contact = options_.validity.contact;
     validation.stop = [&m] { return m.TimeUp(); };
+    Plan plan;
+    plan.steps = c->steps;
     const PlanValidationReport report = ValidatePlan(problem_, plan, validation);
-    stats.time_validate = m.now() - validate_start;
-    stats.min_eps_l1 = report.min_eps_l1;
-    if (report.interrupted) {
+    const double validate_end = m.now();
+    stats.time_validate += validate_end - validate_start;
+    checked_at = validate_end - m.t0;
+    c->min_eps_l1 = report.min_eps_l1;
+    if (report.interrupted) return Verdict::kInterrupted;
+    if (!report.passed) {
+      failure = fmt::format("the plan failed validation ({} failures), first: {}",
+                            report.failures.size(), report.failures.front().Describe());
+      return Verdict::kFailed;
+    }
+    return Verdict::kPassed;
+  };
+
+  // The first plan: the graph grows until start and goal share a component, and again
+  // whenever an edge of the path found cannot be decomposed (it is blocked then, so this
+  // loop ends; the clock bounds it).
+  std::vector<int> path;
+  std::optional<std::vector<PlanStep>> steps;
+  while (!steps) {
+    if (m.TimeUp()) return stopped();
+    if (!grow()) {
+      return m.TimeUp() ? stopped()
+                        : finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
+    }
+    steps = search_and_decompose(&path);
+  }
+  Candidate best = post_process(std::move(*steps));
+  switch (validate(&best)) {
+    case Verdict::kPassed:
+      break;
+    case Verdict::kInterrupted:
       // An unchecked plan is never returned, and the limit bounds the check too.
       return m.Stopped()
                  ? finish(PlannerStatus::kInterrupted, "stopped during the final check of a plan")
                  : finish(PlannerStatus::kTimeout,
                           "the time limit ran out during the final check of a plan "
                           "(validate_plan); a longer limit would let it finish");
-    }
-    if (!report.passed) {
-      return finish(PlannerStatus::kInvalidPlan,
-                    fmt::format("the plan failed validation ({} failures), first: {}",
-                                report.failures.size(), report.failures.front().Describe()));
+    case Verdict::kFailed:
+      return finish(PlannerStatus::kInvalidPlan, failure);
+  }
+  stats.first_cost = best.cost;
+  stats.first_cost_time = checked_at;
+  stats.cost_history.push_back({stats.first_cost_time, best.cost});
+
+  // Anytime improvement: each round grows the graph by a fraction of its nodes, then plans
+  // again from it; a plan cheaper than the best that passes its check replaces it. A round
+  // whose path A* found before is not decomposed again. The deadline stops every check
+  // that polls the clock, so the round in progress ends there; what it had not finished is
+  // dropped (a cut check fails, and an unchecked plan is never kept).
+  if (termination.optimise_time > 0.0 && termination.max_optimise_rounds > 0) {
+    m.optimise_deadline = m.Elapsed() + termination.optimise_time;
+    m.join_within_components = true;
+    std::set<std::vector<int>> paths_tried = {path};
+    while (stats.optimise_rounds < termination.max_optimise_rounds && !m.TimeUp() &&
+           graph.num_nodes() < options_.max_nodes) {
+      ++stats.optimise_rounds;
+      const int iterations =
+          std::max(kMinOptimiseIterations,
+                   static_cast<int>(std::ceil(options_.optimise_growth * graph.num_nodes())));
+      // Only explore(): start and goal share a component, and other components do not
+      // matter to the path.
+      const double graph_start = m.now();
+      for (int i = 0; i < iterations && !m.TimeUp() && graph.num_nodes() < options_.max_nodes;
+           ++i) {
+        report_progress();
+        m.Explore();
+      }
+      stats.time_graph += m.now() - graph_start;
+      if (m.TimeUp()) break;
+      // Every other round the search draws a factor in [1, 1 + kPathPerturbation] for each
+      // edge's cost: the regrasps of a path depend on where its fingers run out of reach,
+      // which the metric does not see, so paths a little longer than the cheapest are as
+      // likely to need fewer.
+      std::vector<double> cost_scale;
+      if (stats.optimise_rounds % 2 == 0) {
+        cost_scale.resize(graph.num_edges());
+        for (double& f : cost_scale) f = 1.0 + kPathPerturbation * m.rng.Uniform01();
+      }
+      steps = search_and_decompose(&path, cost_scale);
+      if (!steps || m.TimeUp() || !paths_tried.insert(path).second) continue;
+      Candidate candidate = post_process(std::move(*steps));
+      if (m.TimeUp() || !(candidate.cost < best.cost)) continue;
+      // A plan that fails its check is not kept; the best one so far is still returned.
+      if (validate(&candidate) != Verdict::kPassed) continue;
+      best = std::move(candidate);
+      stats.cost_history.push_back({checked_at, best.cost});
     }
   }
+  stats.final_cost = best.cost;
+  stats.final_cost_time = stats.cost_history.back().time;
+
+  stats.regrasps_before_minimisation = best.regrasps_before_minimisation;
+  stats.path_length_before_smoothing = best.path_length_before_smoothing;
+  stats.path_length = ObjectPathLength(best.steps, length_scale);
+  stats.regrasps = CountRegrasps(best.steps);
+  stats.rotation_travelled = ObjectRotationTravelled(best.steps);
+  stats.short_transfers = CountShortTransfers(best.steps);
+  stats.min_friction =
+      PlanCriticalFriction(best.steps, problem_.object, options_.validity.contact);
+  stats.max_approach_angle = PlanMaxApproachAngle(best.steps, problem_.hand);
+  stats.min_eps_l1 = best.min_eps_l1;
+
+  Plan plan;
+  plan.problem = problem_.name;
+  plan.planner = std::string(name());
+  plan.seed = seed_;
+  plan.steps = std::move(best.steps);
   result.plan = std::move(plan);
   return finish(PlannerStatus::kSolved, "");
 }

@@ -223,8 +223,10 @@ std::vector<int> ManipulationGraph::Members(int component) {
   return out;
 }
 
-std::optional<std::vector<int>> ManipulationGraph::ShortestPath(int start, int goal) const {
+std::optional<std::vector<int>> ManipulationGraph::ShortestPath(
+    int start, int goal, const std::vector<double>& cost_scale) const {
   DEXPLAN_DEMAND(start >= 0 && start < num_nodes() && goal >= 0 && goal < num_nodes());
+  DEXPLAN_DEMAND(cost_scale.empty() || static_cast<int>(cost_scale.size()) == num_edges());
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> g(num_nodes(), kInf);
   std::vector<int> via(num_nodes(), -1);  // edge that reached each node
@@ -247,7 +249,7 @@ std::optional<std::vector<int>> ManipulationGraph::ShortestPath(int start, int g
       // A closed node keeps its parent: with zero-cost edges, a tie could otherwise point
       // parents around a cycle.
       if (closed[v]) continue;
-      const double candidate = g[u] + edge.cost;
+      const double candidate = g[u] + (cost_scale.empty() ? edge.cost : edge.cost * cost_scale[e]);
       // Ties go to the lower edge id, so the result does not depend on heap order.
       if (candidate < g[v] || (candidate == g[v] && via[v] > e)) {
         g[v] = candidate;

@@ -101,8 +101,12 @@ class ManipulationGraph {
   /// A* from `start` to `goal` with edge costs and the metric's pose distance to the goal as
   /// heuristic (admissible: every edge costs at least the pose distance of its ends).
   /// @return the edge ids of a cheapest path in order, nullopt if none exists, an empty
-  /// list when start == goal.
-  std::optional<std::vector<int>> ShortestPath(int start, int goal) const;
+  /// list when start == goal. If `cost_scale` is not empty it holds a factor >= 1 for every
+  /// edge (num_edges() of them), and each edge costs its cost times its factor (the
+  /// heuristic stays admissible): the anytime improvement draws them at random for paths
+  /// other than the cheapest.
+  std::optional<std::vector<int>> ShortestPath(int start, int goal,
+                                               const std::vector<double>& cost_scale = {}) const;
 
  private:
   NodeMetric metric_;

@@ -74,6 +74,10 @@ int CountRegrasps(const std::vector<PlanStep>& steps) {
   return count;
 }
 
+double PlanCost(const std::vector<PlanStep>& steps, double regrasp_weight, double length_scale) {
+  return CountRegrasps(steps) * regrasp_weight + ObjectPathLength(steps, length_scale);
+}
+
 double ObjectPathLength(const std::vector<PlanStep>& steps, double length_scale) {
   double length = 0.0;
   for (const PlanStep& step : steps) {
@@ -236,6 +240,20 @@ Json StatisticsJson(const PlanStatistics& stats, bool timings) {
   json["min_eps_l1"] = stats.min_eps_l1;
   json["min_friction"] = stats.min_friction;
   json["max_approach_angle"] = stats.max_approach_angle;
+  // The anytime improvement; its clock readings only with the other times.
+  json["first_cost"] = stats.first_cost;
+  if (timings) json["first_cost_time"] = stats.first_cost_time;
+  json["final_cost"] = stats.final_cost;
+  if (timings) json["final_cost_time"] = stats.final_cost_time;
+  json["optimise_rounds"] = stats.optimise_rounds;
+  Json history = Json::array();
+  for (const CostPoint& point : stats.cost_history) {
+    Json p = Json::object();
+    if (timings) p["time"] = point.time;
+    p["cost"] = point.cost;
+    history.push_back(std::move(p));
+  }
+  json["cost_history"] = std::move(history);
   return json;
 }
 
@@ -428,6 +446,46 @@ PlanStep ParseStep(const Node& node, const HandModel& hand) {
   return step;
 }
 
+// The anytime improvement's statistics. They came later (plans of older versions lack them):
+// first_cost, final_cost, optimise_rounds and cost_history all or none. Their clock readings
+// (first_cost_time, final_cost_time and each point's time) go with the other times: both or
+// neither, never in a plan without times, and the points have a time exactly when they are
+// there.
+void ParseCosts(const Node& node, bool times_given, PlanStatistics* stats) {
+  constexpr std::array<const char*, 4> kCostKeys = {"first_cost", "final_cost", "optimise_rounds",
+                                                    "cost_history"};
+  const bool costs_given =
+      std::any_of(kCostKeys.begin(), kCostKeys.end(), [&](const char* k) { return node.Has(k); });
+  const bool cost_times = node.Has("first_cost_time") || node.Has("final_cost_time");
+  if (cost_times && !times_given) {
+    node.Key(node.Has("first_cost_time") ? "first_cost_time" : "final_cost_time")
+        .Fail("unexpected: a plan without the other times (time_total, ...) has none");
+  }
+  if (!costs_given && !cost_times) return;
+  stats->first_cost = node.Key("first_cost").Number();
+  stats->final_cost = node.Key("final_cost").Number();
+  stats->optimise_rounds =
+      static_cast<int>(node.Key("optimise_rounds").Integer(0, std::numeric_limits<int>::max()));
+  if (cost_times) {
+    stats->first_cost_time = node.Key("first_cost_time").Number();
+    stats->final_cost_time = node.Key("final_cost_time").Number();
+  }
+  const Node history = node.Key("cost_history");
+  const std::size_t n = history.RequireArray();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node point = history.Element(i);
+    if (cost_times) {
+      point.CheckKeys({"time", "cost"});
+    } else {
+      point.CheckKeys({"cost"});  // no clock readings in a plan without them
+    }
+    CostPoint p;
+    if (cost_times) p.time = point.Key("time").Number();
+    p.cost = point.Key("cost").Number();
+    stats->cost_history.push_back(p);
+  }
+}
+
 PlanStatistics ParseStatistics(const Node& node) {
   node.CheckKeys({"time_total", "time_graph", "time_sampling", "time_search", "time_decompose",
                   "time_minimise", "time_smooth", "time_validate", "nodes", "edges",
@@ -436,7 +494,8 @@ PlanStatistics ParseStatistics(const Node& node) {
                   "regrasps_before_minimisation", "path_length",
                   "path_length_before_smoothing", "rotation_travelled", "start_goal_angle",
                   "short_transfers", "regrasps_lower_bound", "min_eps_l1", "min_friction",
-                  "max_approach_angle"});
+                  "max_approach_angle", "first_cost", "first_cost_time", "final_cost",
+                  "final_cost_time", "optimise_rounds", "cost_history"});
   PlanStatistics stats;
   // The times are all there or all left out (a plan written without timings).
   int times_given = 0;
@@ -492,6 +551,7 @@ PlanStatistics ParseStatistics(const Node& node) {
                                                 : min_friction.Number();
     stats.max_approach_angle = node.Key("max_approach_angle").Number();
   }
+  ParseCosts(node, times_given != 0, &stats);
   return stats;
 }
 

@@ -47,6 +47,12 @@ struct PlanStep {
 /// Stable names `transfer`, `regrasp`.
 std::string_view ToString(PlanStep::Type type);
 
+/// A point of a query's anytime improvement: a plan found, and when.
+struct CostPoint {
+  double time = 0.0;  ///< s of the query's clock when the plan passed its final check
+  double cost = 0.0;  ///< its PlanCost()
+};
+
 /// What planning cost. Times are wall-clock seconds.
 struct PlanStatistics {
   double time_total = 0.0;
@@ -87,6 +93,20 @@ struct PlanStatistics {
   /// The steepest fingertip approach along the plan (rad): the largest angle between a
   /// grasping finger's distal link and the inward surface normal (PlanMaxApproachAngle).
   double max_approach_angle = 0.0;
+  /// Anytime improvement (Termination::optimise_time). The cost (PlanCost) of the first
+  /// plan found and the query's clock when it was found (s, its final check included) ...
+  double first_cost = 0.0;
+  double first_cost_time = 0.0;
+  /// ... and of the plan returned, the lowest found (the first when there was no
+  /// optimisation, or none improved on it).
+  double final_cost = 0.0;
+  double final_cost_time = 0.0;
+  /// Rounds of improvement run after the first plan (each grows the graph, then plans
+  /// again from it).
+  int optimise_rounds = 0;
+  /// Each plan that lowered the cost, the first included, in the order found: time
+  /// increasing, cost decreasing. Its last point is (final_cost_time, final_cost).
+  std::vector<CostPoint> cost_history;
 };
 
 /// @name Step helpers
@@ -119,6 +139,10 @@ std::vector<PlanStep> Reversed(const std::vector<PlanStep>& steps);
 
 /// The number of regrasp steps.
 int CountRegrasps(const std::vector<PlanStep>& steps);
+
+/// The cost the anytime improvement lowers: regrasps * `regrasp_weight` + the object path
+/// length (ObjectPathLength with `length_scale`).
+double PlanCost(const std::vector<PlanStep>& steps, double regrasp_weight, double length_scale);
 
 /// The object's path length over the transfers: the sum of PoseDistance() between
 /// consecutive waypoints (m of translation + `length_scale` m per rad of rotation).
@@ -167,8 +191,9 @@ struct Plan {
 
 /// What PlanToJson writes besides the plan itself.
 struct PlanJsonOptions {
-  /// Write the wall-clock times of the statistics (`time_*`). They differ from run to run;
-  /// without them the same problem, options and seed give byte-identical files
+  /// Write the wall-clock times of the statistics (`time_*`, and the anytime improvement's
+  /// `first_cost_time`, `final_cost_time` and the times of `cost_history`). They differ from
+  /// run to run; without them the same problem, options and seed give byte-identical files
   /// (`dexplan plan --no-timings`, docs/plan-format.md).
   bool timings = true;
 };
@@ -183,7 +208,8 @@ std::string PlanToJson(const Plan& plan, const HandModel& hand,
 /// time 0.
 /// @throws InputError naming `source` and the JSON path of the first problem (missing key,
 /// wrong type, wrong joint count, unknown finger, non-finite number, unknown step type,
-/// fewer than two waypoints, some but not all `time_*` keys).
+/// fewer than two waypoints, some but not all `time_*` keys, some but not all of the anytime
+/// improvement's keys, a cost time in a plan without the other times).
 Plan PlanFromJson(const std::string& json, const HandModel& hand, const std::string& source);
 
 /// Writes plan statistics as the `statistics` object of a plan file (docs/plan-format.md) on

@@ -38,6 +38,11 @@ std::string PlanResult::BriefReport() const {
         "margins     smallest eps_L1 {:.3g}; every grasp holds down to mu = {:.3g}; steepest "
         "fingertip approach {:.1f} deg from the normal\n",
         s.min_eps_l1, s.min_friction, s.max_approach_angle * 180.0 / M_PI);
+    out += fmt::format(
+        "cost        {:.3f} (regrasps x weight + object path), first plan {:.3f} at {:.3f} s; "
+        "{} rounds of improvement, {} better plans\n",
+        s.final_cost, s.first_cost, s.first_cost_time, s.optimise_rounds,
+        s.cost_history.empty() ? 0 : s.cost_history.size() - 1);
   }
   return out;
 }

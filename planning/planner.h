@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +37,15 @@ struct Termination {
   /// geodesic solver's factorisation) and the start and goal checks. A plan whose final
   /// check the limit cut short is not returned (kTimeout).
   double time_limit = 60.0;
+  /// Anytime improvement: seconds, >= 0, that the query goes on after its first plan to
+  /// find a cheaper one (PlanCost, DmpPlannerOptions::regrasp_weight); 0 returns the first
+  /// plan. Each round grows the graph, then searches, decomposes, post-processes and checks
+  /// again; the cheapest plan is returned. The time limit still bounds the whole query, and
+  /// a plan found before it ran out is returned when it does (kSolved).
+  double optimise_time = 0.0;
+  /// At most this many rounds of improvement, >= 0 (with a long optimise_time, a count
+  /// that does not depend on the clock, so the result is reproducible).
+  int max_optimise_rounds = std::numeric_limits<int>::max();
   /// If not null, set to true (from any thread) to stop the query: status kInterrupted.
   const std::atomic<bool>* stop = nullptr;
   /// If set, polled with `stop`: returning true stops the query (status kInterrupted).

@@ -23,6 +23,8 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Number("informed_slack", &O::informed_slack, Positive("a positive number (rad)"))
           .Integer("max_nodes", &O::max_nodes, AtLeast(2, ">= 2"))
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
+          .Number("regrasp_weight", &O::regrasp_weight, NonNegative("a number >= 0"))
+          .Number("optimise_growth", &O::optimise_growth, Positive("a positive number"))
           .Choice("decomposition", &O::decomposition,
                   {{"lazy", DecompositionMethod::kLazy},
                    {"dichotomic", DecompositionMethod::kDichotomic}})

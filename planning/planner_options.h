@@ -67,6 +67,12 @@ struct DmpPlannerOptions {
   int max_nodes = 20000;
   /// A* edge cost = metric distance + regrasp_cost * regrasps of the edge (m per regrasp).
   double regrasp_cost = 0.01;
+  /// The weight of one regrasp in a plan's cost (PlanCost: regrasps * regrasp_weight +
+  /// object path length), which the anytime improvement (Termination::optimise_time) lowers.
+  double regrasp_weight = 1.0;
+  /// Anytime improvement: each round grows the graph by this fraction of its nodes (at
+  /// least 10 explore() samples) before planning again.
+  double optimise_growth = 0.1;
   DecompositionMethod decomposition = DecompositionMethod::kLazy;
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its
   /// edge that still cannot be done by transfer + regrasps makes the edge fail.

@@ -108,6 +108,26 @@ TEST_F(BenchCommandTest, BadArgumentsAndFilesExitTwo) {
   EXPECT_THAT(merge.err, HasSubstr("runs.csv"));
 }
 
+// --optimise-time replaces every experiment's optimise_time; runs.csv records it.
+TEST_F(BenchCommandTest, OptimiseTimeOverridesTheFileAndIsChecked) {
+  const std::string out = (dir_ / "out").string();
+  const CliResult r =
+      RunCli({"bench", kTiny, "--out", out, "--runs", "1", "--optimise-time", "0.25"});
+  ASSERT_EQ(r.code, kExitSuccess) << r.out << r.err;
+  const auto records = ReadRunsCsv(dir_ / "out" / "runs.csv");
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].optimise_time_s, 0.25);
+  for (const char* bad : {"-1", "nan", "inf"}) {
+    const CliResult e = RunCli({"bench", kTiny, "--out", out, "--optimise-time", bad});
+    EXPECT_EQ(e.code, kExitBadInput) << bad;
+    EXPECT_THAT(e.err, HasSubstr("--optimise-time: expected a finite number of seconds >= 0"))
+        << e.err;
+  }
+  const CliResult text = RunCli({"bench", kTiny, "--out", out, "--optimise-time", "soon"});
+  EXPECT_EQ(text.code, kExitBadInput);
+  EXPECT_THAT(text.err, HasSubstr("--optimise-time")) << text.err;
+}
+
 TEST_F(BenchCommandTest, PlanTakesPlannerOptionsFromYaml) {
   const fs::path bad = dir_ / "bad_options.yaml";
   std::ofstream(bad) << "neighbors: 4\nlocal:\n  lift_hieght: 0.02\n";

@@ -123,6 +123,40 @@ TEST_F(BenchConfigTest, ErrorsNameFileLineAndKey) {
               HasSubstr("validate"));
 }
 
+TEST_F(BenchConfigTest, OptimiseTimeHasATopLevelDefaultAndPerEntryOverrides) {
+  const BenchConfig config = LoadBenchConfig(Write("bench.yaml", Problems() + R"(
+optimise_time: 2.5
+experiments:
+  - {problems: sphere, planners: dmp}
+  - {problems: box, planners: dmp, optimise_time: 0}
+  - {problems: box, planners: classic, optimise_time: 0.125}
+)"));
+  ASSERT_EQ(config.experiments.size(), 3u);
+  EXPECT_EQ(config.experiments[0].optimise_time, 2.5);
+  EXPECT_EQ(config.experiments[1].optimise_time, 0.0);
+  EXPECT_EQ(config.experiments[2].optimise_time, 0.125);
+  EXPECT_EQ(config.experiments[2].time_limit, 60.0);  // the other settings unchanged
+  const BenchConfig plain = LoadBenchConfig(
+      Write("plain.yaml", Problems() + "experiments:\n  - {problems: sphere, planners: dmp}\n"));
+  EXPECT_EQ(plain.experiments[0].optimise_time, 0.0);  // the default: off
+  // Negative, not a number, infinite, text: an error naming the file, line and key.
+  for (const std::string bad : {"-1", ".nan", ".inf", "soon"}) {
+    const std::string top =
+        ErrorOf(Problems() + "optimise_time: " + bad +
+                "\nexperiments:\n  - {problems: sphere, planners: dmp}\n");
+    EXPECT_THAT(top, HasSubstr("bench.yaml:4: optimise_time: expected")) << bad;
+    EXPECT_THAT(top, HasSubstr("'" + bad + "'")) << top;
+    const std::string entry =
+        ErrorOf(Problems() + "experiments:\n  - problems: sphere\n    planners: dmp\n"
+                             "    optimise_time: " + bad + "\n");
+    EXPECT_THAT(entry, HasSubstr("bench.yaml:7: ")) << entry;
+    EXPECT_THAT(entry, HasSubstr("optimise_time: expected")) << entry;
+  }
+  EXPECT_THAT(ErrorOf(Problems() + "optimise_time: -1\nexperiments:\n  - {problems: sphere, "
+                                   "planners: dmp}\n"),
+              HasSubstr("expected an optimisation time >= 0 (s; 0: off), got '-1'"));
+}
+
 TEST_F(BenchConfigTest, SelectsByGlobAndRejectsPatternsThatMatchNothing) {
   const BenchConfig config = LoadBenchConfig(Write("bench.yaml", Problems() + R"(
 experiments:

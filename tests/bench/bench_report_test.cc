@@ -54,6 +54,37 @@ std::vector<RunRecord> Records() {
           Run("dmp", 2, "crash", 0.5, 0, 0),       Run("dmp", 3, "graph_limit", 9, 5000, 0)};
 }
 
+// A run whose planner improved its plan: `history` the (time, cost) of each cheaper plan.
+RunRecord Improved(const std::string& planner, int run, double time,
+                   const std::vector<CostPoint>& history, double optimise_time) {
+  RunRecord r = Run(planner, run, "solved", time, 10, 4);
+  r.optimise_time_s = optimise_time;
+  r.stats->cost_history = history;
+  r.stats->first_cost = history.front().cost;
+  r.stats->first_cost_time = history.front().time;
+  r.stats->final_cost = history.back().cost;
+  r.stats->final_cost_time = history.back().time;
+  r.stats->optimise_rounds = static_cast<int>(history.size());
+  return r;
+}
+
+// dmp improves for 2 s after its first plan; classic returns its first. The problems' runs
+// end by 4 s, so the cost plot's grid is 0.04, 0.08, ..., 4 s.
+std::vector<RunRecord> ImprovedRecords() {
+  RunRecord timeout = Run("dmp", 2, "timeout", 4, 900, 0);  // statistics, no plan: no history
+  timeout.optimise_time_s = 2;
+  return {Improved("classic", 0, 2, {{2, 20}}, 0),
+          Improved("dmp", 0, 3.5, {{1, 10}, {2, 8}, {3, 6}}, 2),
+          Improved("dmp", 1, 4, {{2, 12}, {4, 9}}, 2), timeout};
+}
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 TEST(BenchReportTest, StatisticsAreOverSolvedRunsAndFailuresAreCounted) {
   const auto summaries = Summarise(Records());
   ASSERT_EQ(summaries.size(), 2u);
@@ -101,6 +132,86 @@ TEST(BenchReportTest, SummaryHasTheSeedTableRowsAndTheRatio) {
   EXPECT_THAT(md, HasSubstr("plots/sphere_regrasps.svg"));
   EXPECT_THAT(md, HasSubstr("classic / dmp mean time (default): 10.0x over solved runs"));
   EXPECT_THAT(md, HasSubstr("| sphere.dmp | 4 | 2 | – | 0 | 1 | 1 |"));
+}
+
+TEST(BenchReportTest, SummaryHasTheCostsAndTheTimeOfTheFirstPlan) {
+  const auto summaries = Summarise(ImprovedRecords());
+  ASSERT_EQ(summaries.size(), 2u);
+  const ExperimentSummary& dmp = summaries[1];
+  EXPECT_DOUBLE_EQ(dmp.first_cost_mean, 11.0);
+  EXPECT_DOUBLE_EQ(dmp.final_cost_min, 6.0);
+  EXPECT_DOUBLE_EQ(dmp.final_cost_max, 9.0);
+  EXPECT_DOUBLE_EQ(dmp.first_time_max, 2.0);
+  EXPECT_DOUBLE_EQ(dmp.optimise_time, 2.0);
+  const std::string md = SummaryMarkdown(ImprovedRecords());
+  EXPECT_THAT(md, HasSubstr("| first plan cost | 20.00 | 20.00 | 20.00 | 10.00 | 11.00 | "
+                            "12.00 |"));
+  EXPECT_THAT(md, HasSubstr("| final plan cost | 20.00 | 20.00 | 20.00 | 6.00 | 7.50 | 9.00 |"));
+  EXPECT_THAT(md, HasSubstr("| time of the first plan (s) | 2.00 | 2.00 | 2.00 | 1.00 | 1.50 | "
+                            "2.00 |"));
+  EXPECT_THAT(md, HasSubstr("| sphere.dmp | 3 | 2 | – | 1 | 0 | 0 | 3.75 | 3.83 | 60.0 | "
+                            "2.00 |"));
+  EXPECT_THAT(md, HasSubstr("plots/sphere_cost.svg"));
+  // Without cost histories (rows of an older dexplan) the rows are empty and there is no plot.
+  const std::string old = SummaryMarkdown(Records());
+  EXPECT_THAT(old, HasSubstr("| first plan cost | – | – | – | – | – | – |"));
+  EXPECT_THAT(old, HasSubstr("| sphere.classic | 2 | 1 | – | 1 | 0 | 0 | 20.0 | 40.0 | 60.0 | "
+                             "0.00 |"));
+  EXPECT_THAT(old, ::testing::Not(HasSubstr("_cost.svg")));
+}
+
+TEST(BenchReportTest, WritesTheCostPlotOnlyWhereRunsWereImproved) {
+  const fs::path dir = fs::temp_directory_path() / "dexplan_bench_report_cost_test";
+  fs::remove_all(dir);
+  const auto warnings = WriteReports(dir, ImprovedRecords());
+  ASSERT_TRUE(fs::exists(dir / "plots" / "sphere_cost.gp"));
+  const std::string data = ReadText(dir / "plots" / "sphere_cost.dat");
+  std::istringstream in(data);
+  std::vector<std::vector<std::string>> blocks(1);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) {
+      if (!blocks.back().empty()) blocks.emplace_back();
+    } else {
+      blocks.back().push_back(line);
+    }
+  }
+  if (blocks.back().empty()) blocks.pop_back();
+  ASSERT_EQ(blocks.size(), 2u) << data;
+  // classic: from its plan at 2 s on, one run at cost 20. A header line, then t = 2 ... 4 s.
+  const std::vector<std::string>& classic = blocks[0];
+  EXPECT_THAT(classic[0], HasSubstr("# sphere.classic: time (s)"));
+  ASSERT_EQ(classic.size(), 1u + 51u);
+  EXPECT_EQ(classic[1], "2 20 20 20 1");
+  EXPECT_EQ(classic.back(), "4 20 20 20 1");
+  // dmp: the runs' first plans at 1 s and 2 s; the timeout is left out. Quartiles interpolate
+  // between the two runs' costs.
+  const std::vector<std::string>& dmp = blocks[1];
+  EXPECT_THAT(dmp[0], HasSubstr("# sphere.dmp: time (s)"));
+  EXPECT_THAT(dmp[0], HasSubstr("(of 2 solved)"));
+  ASSERT_EQ(dmp.size(), 1u + 76u);
+  EXPECT_EQ(dmp[1], "1 10 10 10 1");     // run 0 alone
+  EXPECT_EQ(dmp[2], "1.04 10 10 10 1");
+  EXPECT_EQ(dmp[26], "2 10 9 11 2");     // run 0 at 8, run 1 found its first at 12
+  EXPECT_EQ(dmp[51], "3 9 7.5 10.5 2");  // run 0 at 6
+  EXPECT_EQ(dmp[50], "2.96 10 9 11 2");
+  EXPECT_EQ(dmp.back(), "4 7.5 6.75 8.25 2");  // run 1 at 9
+  const std::string script = ReadText(dir / "plots" / "sphere_cost.gp");
+  EXPECT_THAT(script, HasSubstr("set output 'sphere_cost.svg'"));
+  EXPECT_THAT(script, HasSubstr("'sphere_cost.dat' index 1 using 1:2 with lines lw 2 lc 2 "
+                                "title 'dmp (2 solved)'"));
+  if (warnings.empty()) {
+    EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_cost.svg"));
+  } else {
+    EXPECT_THAT(warnings.front(), HasSubstr("gnuplot"));
+  }
+  // No run with a cost history improved or had time to: no cost plot.
+  std::vector<RunRecord> first_only = ImprovedRecords();
+  first_only.erase(first_only.begin() + 1, first_only.end());
+  fs::remove_all(dir);
+  WriteReports(dir, first_only);
+  EXPECT_TRUE(fs::exists(dir / "plots" / "sphere_times.dat"));
+  EXPECT_FALSE(fs::exists(dir / "plots" / "sphere_cost.dat"));
+  fs::remove_all(dir);
 }
 
 TEST(BenchReportTest, ValidPlansCountTheSolvedRunsWhosePlanPassedTheReCheck) {

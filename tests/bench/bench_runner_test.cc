@@ -44,7 +44,8 @@ class BenchRunnerTest : public ::testing::Test {
 Problem* BenchRunnerTest::problem_ = nullptr;
 
 TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
-  const BenchExperiment e = Experiment();
+  BenchExperiment e = Experiment();
+  e.optimise_time = 0.125;  // passed to the planner, and recorded in every run's row
   const auto tasks = Tasks(e, 3);
   std::vector<RunRecord> records;
   BatchOptions options;
@@ -69,6 +70,7 @@ TEST_F(BenchRunnerTest, RunsEachTaskInItsOwnProcessAndRecordsIt) {
     EXPECT_GT(r.stats->time_graph, 0.0);  // the timings reach the batch process
     EXPECT_GT(r.max_rss_mb, 0.0);
     EXPECT_EQ(r.time_limit_s, e.time_limit);
+    EXPECT_EQ(r.optimise_time_s, e.optimise_time);
     // Every solved plan is re-checked by ValidatePlan in the run's process.
     EXPECT_EQ(r.valid, r.solved() ? "true" : "") << r.message;
   }

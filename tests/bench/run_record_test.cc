@@ -47,6 +47,12 @@ PlanStatistics SampleStatistics() {
   s.min_eps_l1 = 0.00025;
   s.min_friction = 0.5;
   s.max_approach_angle = 1.25;
+  s.first_cost = 9.0 + 1.0 / 3.0;
+  s.first_cost_time = 0.1 + 0.05;
+  s.final_cost = 7.25;
+  s.final_cost_time = 0.2 + 0.1;
+  s.optimise_rounds = 6;
+  s.cost_history = {{0.1 + 0.05, 9.0 + 1.0 / 3.0}, {0.25, 8.5}, {0.2 + 0.1, 7.25}};
   return s;
 }
 
@@ -63,6 +69,7 @@ RunRecord Sample() {
   r.valid = "true";
   r.params = "default";
   r.time_limit_s = 60;
+  r.optimise_time_s = 2.5;
   r.memory_limit_mb = 4096;
   r.max_rss_mb = 123.5;
   r.host = "node-1";
@@ -83,6 +90,7 @@ void ExpectSameFields(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.time_s, b.time_s);
   EXPECT_EQ(a.params, b.params);
   EXPECT_EQ(a.time_limit_s, b.time_limit_s);
+  EXPECT_EQ(a.optimise_time_s, b.optimise_time_s);
   EXPECT_EQ(a.memory_limit_mb, b.memory_limit_mb);
   EXPECT_EQ(a.max_rss_mb, b.max_rss_mb);
   EXPECT_EQ(a.host, b.host);
@@ -110,6 +118,16 @@ void ExpectSameCsvStatistics(const PlanStatistics& a, const PlanStatistics& b) {
   EXPECT_EQ(a.min_eps_l1, b.min_eps_l1);
   EXPECT_EQ(a.min_friction, b.min_friction);
   EXPECT_EQ(a.max_approach_angle, b.max_approach_angle);
+  EXPECT_EQ(a.first_cost, b.first_cost);
+  EXPECT_EQ(a.first_cost_time, b.first_cost_time);
+  EXPECT_EQ(a.final_cost, b.final_cost);
+  EXPECT_EQ(a.final_cost_time, b.final_cost_time);
+  EXPECT_EQ(a.optimise_rounds, b.optimise_rounds);
+  ASSERT_EQ(a.cost_history.size(), b.cost_history.size());
+  for (std::size_t i = 0; i < a.cost_history.size(); ++i) {
+    EXPECT_EQ(a.cost_history[i].time, b.cost_history[i].time) << i;
+    EXPECT_EQ(a.cost_history[i].cost, b.cost_history[i].cost) << i;
+  }
 }
 
 // Every field of the statistics.
@@ -169,15 +187,17 @@ TEST_F(RunRecordTest, CsvRoundTripIsExactAndMessagesStayOnOneLine) {
   // The statistics columns of a run without statistics are empty.
   const std::string row = ToCsvRow(crashed);
   EXPECT_NE(row.find(",crash,0.30000000000000004,,,,,,,,,,"), std::string::npos) << row;
-  EXPECT_NE(row.find(",default,,,,,,,,,,,60,4096,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",default,,,,,,,,,,,,,,,,,60,2.5,4096,"), std::string::npos) << row;
 }
 
 TEST_F(RunRecordTest, CsvRowHasTheStatisticsInTheirColumns) {
   EXPECT_EQ(ToCsvRow(Sample()),
             "sphere.dmp,sphere,dmp,3,18446744073709551557,solved,0.30000000000000004,41,60,2,"
             "9,17,123456789012,55,66,0.3333333333333333,true,default,80,1.2100000000000002,"
-            "0.020833333333333332,3.5,3.141592653589793,2,4,0.00025,0.5,1.25,60,4096,123.5,"
-            "node-1,"
+            "0.020833333333333332,3.5,3.141592653589793,2,4,0.00025,0.5,1.25,"
+            "9.333333333333334,0.15000000000000002,7.25,0.30000000000000004,6,"
+            "0.15000000000000002:9.333333333333334;0.25:8.5;0.30000000000000004:7.25,"
+            "60,2.5,4096,123.5,node-1,"
             "2026-12-13T21:00:00Z,"
             "\"a, \"\"quoted\"\" message\"\n");
 }
@@ -256,6 +276,52 @@ TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeThePlanShapeColumns) {
          "samples,time_graph_s,time_search_s,time_limit_s,memory_limit_mb,max_rss_mb,host,"
          "start_time,message\n";
   EXPECT_THROW(ReadRunsCsv(dir_ / "swapped.csv"), InputError);
+}
+
+TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeTheCostColumns) {
+  // The header and a row as dexplan wrote them before the anytime improvement's columns.
+  std::ofstream(dir_ / "old.csv")
+      << "experiment,problem,planner,run,seed,status,time_s,nodes,edges,components,regrasps,"
+         "regrasps_before_min,ik_solves,fc_tests,collision_checks,path_length,valid,params,"
+         "samples,time_graph_s,time_search_s,rotation_rad,start_goal_angle_rad,short_transfers,"
+         "regrasps_lower_bound,min_eps_l1,min_friction,max_approach_angle_rad,time_limit_s,"
+         "memory_limit_mb,max_rss_mb,host,start_time,message\n"
+         "box.dmp,box,dmp,7,42,solved,0.5,46,80,1,12,20,1000,200,3000,0.75,true,default,90,"
+         "0.25,0.125,3.5,1.5,1,4,0.001,0.4,1.2,60,4096,30.5,h,2026-12-13T21:00:00Z,\n";
+  const auto back = ReadRunsCsv(dir_ / "old.csv");
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_TRUE(back[0].stats.has_value());
+  EXPECT_EQ(back[0].stats->max_approach_angle, 1.2);
+  EXPECT_EQ(back[0].time_limit_s, 60.0);
+  EXPECT_EQ(back[0].memory_limit_mb, 4096.0);
+  EXPECT_EQ(back[0].optimise_time_s, 0.0);
+  EXPECT_EQ(back[0].stats->first_cost, 0.0);
+  EXPECT_EQ(back[0].stats->optimise_rounds, 0);
+  EXPECT_TRUE(back[0].stats->cost_history.empty());
+}
+
+TEST_F(RunRecordTest, CostHistoryFieldsAreCheckedAndMayBeEmpty) {
+  RunRecord r = Sample();
+  r.stats->cost_history.clear();  // no plan found: no point
+  WriteRunsCsv(dir_ / "empty.csv", {r});
+  const auto back = ReadRunsCsv(dir_ / "empty.csv");
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_TRUE(back[0].stats.has_value());
+  EXPECT_TRUE(back[0].stats->cost_history.empty());
+  EXPECT_EQ(back[0].stats->optimise_rounds, 6);
+  for (const std::string bad : {"0.25:8.5;0.3", "0.25:8.5;", "0.25:x", "1;2"}) {
+    std::string row = ToCsvRow(Sample());
+    const std::string good =
+        "0.15000000000000002:9.333333333333334;0.25:8.5;0.30000000000000004:7.25";
+    row.replace(row.find(good), good.size(), bad);
+    std::ofstream(dir_ / "bad_history.csv") << RunCsvHeader() << row;
+    try {
+      ReadRunsCsv(dir_ / "bad_history.csv");
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("bad_history.csv:2: column cost_history")) << bad;
+    }
+  }
 }
 
 TEST_F(RunRecordTest, AValidFieldOtherThanTrueFalseOrEmptyIsAnError) {

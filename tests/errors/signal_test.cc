@@ -38,6 +38,42 @@ std::string ReadFile(const std::filesystem::path& file) {
   return text.str();
 }
 
+// Starts `dexplan ARGS` with stdout and stderr into the files, sends it `signal_number`
+// after `delay` seconds and waits for it: its wait status, and the seconds from the signal
+// to its exit. Polls, so that a planner that does not stop fails the test (after 30 s)
+// instead of hanging it.
+void RunAndSignal(std::vector<std::string> args, const std::filesystem::path& out_file,
+                  const std::filesystem::path& err_file, double delay, int signal_number,
+                  int* status, double* waited) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  args.insert(args.begin(), kDexplan);
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, kDexplan.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+
+  std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+  ASSERT_EQ(::kill(pid, signal_number), 0);
+  const auto signalled = std::chrono::steady_clock::now();
+  while (::waitpid(pid, status, WNOHANG) == 0) {
+    *waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+    if (*waited > 30.0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, status, 0);
+      FAIL() << "dexplan did not stop within 30 s of the signal";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  *waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+}
+
 class SignalTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
@@ -50,40 +86,14 @@ TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
   const std::filesystem::path out_file = dir / "stdout.txt";
   const std::filesystem::path err_file = dir / "stderr.txt";
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   // Seed 22 needs about 10 s in Release: the signal, a second in, finds it building the
   // graph.
-  std::vector<std::string> args = {kDexplan, "plan", kPencil, "--seed", "22",
-                                   "--time-limit", "120", "--quiet", "--out",
-                                   plan_file.string()};
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, kDexplan.c_str(), &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-
-  std::this_thread::sleep_for(std::chrono::seconds(1));
-  ASSERT_EQ(::kill(pid, signal_number), 0);
-  const auto signalled = std::chrono::steady_clock::now();
   int status = 0;
   double waited = 0.0;
-  // Poll, so that a planner that does not stop fails the test instead of hanging it.
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
-    if (waited > 30.0) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      FAIL() << "dexplan plan did not stop within 30 s of the signal";
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  ASSERT_NO_FATAL_FAILURE(RunAndSignal({"plan", kPencil, "--seed", "22", "--time-limit", "120",
+                                        "--quiet", "--out", plan_file.string()},
+                                       out_file, err_file, 1.0, signal_number, &status,
+                                       &waited));
   const std::string out = ReadFile(out_file);
   const std::string err = ReadFile(err_file);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << err;
@@ -94,6 +104,34 @@ TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
                                          signal_number == SIGINT ? "SIGINT" : "SIGTERM",
                                          plan_file.string())));
   EXPECT_FALSE(std::filesystem::exists(plan_file));
+  std::filesystem::remove_all(dir);
+}
+
+// During the anytime improvement a plan has been found: SIGINT ends the improvement, and the
+// best plan so far is written (exit code 0), as when the optimisation time runs out.
+TEST(SignalDuringOptimisationTest, WritesTheBestPlanFound) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("dexplan_signal_opt_{}", ::getpid());
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path plan_file = dir / "plan.json";
+  const std::filesystem::path out_file = dir / "stdout.txt";
+  const std::filesystem::path err_file = dir / "stderr.txt";
+  // The sphere's first plan takes well under a second in Release; the signal comes when
+  // the improvement, 300 s long, has begun.
+  int status = 0;
+  double waited = 0.0;
+  ASSERT_NO_FATAL_FAILURE(RunAndSignal(
+      {"plan", dexplan::test::SeedProblemFile("sphere_reorientation"), "--optimise-time", "300",
+       "--time-limit", "600", "--quiet", "--out", plan_file.string()},
+      out_file, err_file, dexplan::test::Scaled(3.0), SIGINT, &status, &waited));
+  const std::string out = ReadFile(out_file);
+  const std::string err = ReadFile(err_file);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << err;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out << err;
+  EXPECT_LE(waited, dexplan::test::Scaled(1.0)) << "exit took " << waited << " s after the signal";
+  EXPECT_THAT(out, HasSubstr("status      solved"));
+  EXPECT_THAT(out, HasSubstr("written     " + plan_file.string()));
+  EXPECT_THAT(ReadFile(plan_file), HasSubstr("\"steps\""));
   std::filesystem::remove_all(dir);
 }
 

@@ -229,6 +229,77 @@ TEST(DmpPlannerTest, SameSeedSamePlan) {
   EXPECT_EQ(ra.stats.nodes, rb.stats.nodes);
 }
 
+// The anytime improvement, bounded by a count of rounds: the first plan is the plan found
+// without it, the cost only falls, the plan returned is the cheapest found and passes the
+// validator, and the result does not depend on the clock.
+TEST(DmpPlannerTest, AnytimeImprovementLowersTheCostReproducibly) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  const DmpPlannerOptions options;
+  DmpPlanner plain(problem, options, 1);
+  const PlanResult first = plain.Solve(Limit(60.0));
+  ASSERT_EQ(first.status, PlannerStatus::kSolved) << first.message;
+  const PlanStatistics& f = first.stats;
+  EXPECT_EQ(f.optimise_rounds, 0);
+  ASSERT_EQ(f.cost_history.size(), 1u);
+  EXPECT_EQ(f.first_cost, f.final_cost);
+  EXPECT_EQ(f.first_cost_time, f.final_cost_time);
+  EXPECT_DOUBLE_EQ(f.final_cost, PlanCost(first.plan->steps, options.regrasp_weight,
+                                          options.metric.length_scale));
+  EXPECT_DOUBLE_EQ(f.final_cost, f.regrasps * options.regrasp_weight + f.path_length);
+
+  Termination termination = Limit(120.0);
+  termination.optimise_time = 1000.0;  // never reached: the rounds end the improvement
+  termination.max_optimise_rounds = 40;
+  DmpPlanner a(problem, options, 1), b(problem, options, 1);
+  const PlanResult ra = a.Solve(termination);
+  const PlanResult rb = b.Solve(termination);
+  ASSERT_EQ(ra.status, PlannerStatus::kSolved) << ra.message;
+  ASSERT_EQ(rb.status, PlannerStatus::kSolved) << rb.message;
+  const PlanStatistics& s = ra.stats;
+  EXPECT_EQ(s.optimise_rounds, 40);
+  EXPECT_EQ(s.first_cost, f.first_cost);
+  // Seed 1 finds a cheaper plan within 40 rounds (a fact of this seed, kept as a check that
+  // the rounds plan at all).
+  EXPECT_LT(s.final_cost, s.first_cost);
+  ASSERT_GE(s.cost_history.size(), 2u);
+  for (std::size_t i = 1; i < s.cost_history.size(); ++i) {
+    EXPECT_LT(s.cost_history[i].cost, s.cost_history[i - 1].cost);
+    EXPECT_GE(s.cost_history[i].time, s.cost_history[i - 1].time);
+  }
+  EXPECT_EQ(s.cost_history.back().cost, s.final_cost);
+  EXPECT_EQ(s.cost_history.back().time, s.final_cost_time);
+  EXPECT_LE(s.final_cost_time, s.time_total);
+  EXPECT_DOUBLE_EQ(s.final_cost, PlanCost(ra.plan->steps, options.regrasp_weight,
+                                          options.metric.length_scale));
+  EXPECT_EQ(s.regrasps, ra.plan->num_regrasps());
+  EXPECT_EQ(s.rotation_travelled, ObjectRotationTravelled(ra.plan->steps));
+  ExpectChained(problem, *ra.plan);
+  EXPECT_TRUE(ValidatePlan(problem, *ra.plan).passed);
+  // Reproducible: the same rounds give the same plan.
+  EXPECT_EQ(rb.stats.final_cost, s.final_cost);
+  EXPECT_EQ(rb.stats.nodes, s.nodes);
+  ASSERT_EQ(rb.plan->steps.size(), ra.plan->steps.size());
+  for (std::size_t i = 0; i < ra.plan->steps.size(); ++i) {
+    ASSERT_EQ(rb.plan->steps[i].waypoints.size(), ra.plan->steps[i].waypoints.size());
+    EXPECT_EQ(rb.plan->steps[i].waypoints.back().q, ra.plan->steps[i].waypoints.back().q);
+  }
+}
+
+// The time limit ends the improvement, not the query's success: the best plan found by
+// then is returned.
+TEST(DmpPlannerTest, TimeLimitEndsTheImprovementWithThePlanFound) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  Termination termination = Limit(3.0);
+  termination.optimise_time = 1000.0;
+  DmpPlanner planner(problem, {}, 1);
+  const PlanResult r = planner.Solve(termination);
+  ASSERT_EQ(r.status, PlannerStatus::kSolved) << r.message;
+  EXPECT_GT(r.stats.optimise_rounds, 0);
+  EXPECT_LE(r.stats.final_cost, r.stats.first_cost);
+  EXPECT_LE(r.stats.time_total, termination.time_limit * 1.05 + 0.05);
+  EXPECT_TRUE(ValidatePlan(problem, *r.plan).passed);
+}
+
 TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
   Problem problem = SeedProblem("sphere_reorientation");
   problem.X_WO_start.translation().z() += 0.05;  // out of the fingers' reach

@@ -94,6 +94,13 @@ Plan MakePlan() {
   plan.stats.min_eps_l1 = 1.0 / 3000.0;
   plan.stats.min_friction = 0.1 + 0.2;
   plan.stats.max_approach_angle = 1.0 / 7.0;
+  // Three plans, each cheaper than the one before, the last returned after 4 rounds.
+  plan.stats.cost_history = {{0.1 + 0.2, 5.0 / 3.0}, {0.7, 1.0 + 1e-13}, {2.0 / 3.0 + 1.0, 0.5}};
+  plan.stats.first_cost = 5.0 / 3.0;
+  plan.stats.first_cost_time = 0.1 + 0.2;
+  plan.stats.final_cost = 0.5;
+  plan.stats.final_cost_time = 2.0 / 3.0 + 1.0;
+  plan.stats.optimise_rounds = 4;
   return plan;
 }
 
@@ -205,6 +212,16 @@ TEST(PlanTest, JsonRoundTripIsBitExact) {
   EXPECT_EQ(back.stats.min_eps_l1, 1.0 / 3000.0);
   EXPECT_EQ(back.stats.min_friction, 0.1 + 0.2);
   EXPECT_EQ(back.stats.max_approach_angle, 1.0 / 7.0);
+  EXPECT_EQ(back.stats.first_cost, 5.0 / 3.0);
+  EXPECT_EQ(back.stats.first_cost_time, 0.1 + 0.2);
+  EXPECT_EQ(back.stats.final_cost, 0.5);
+  EXPECT_EQ(back.stats.final_cost_time, 2.0 / 3.0 + 1.0);
+  EXPECT_EQ(back.stats.optimise_rounds, 4);
+  ASSERT_EQ(back.stats.cost_history.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back.stats.cost_history[i].time, plan.stats.cost_history[i].time);
+    EXPECT_EQ(back.stats.cost_history[i].cost, plan.stats.cost_history[i].cost);
+  }
   // And writing it again gives the same bytes.
   EXPECT_EQ(PlanToJson(back, Hand()), json);
 }
@@ -332,6 +349,115 @@ TEST(PlanTest, APlanFromBeforeTheShapeStatisticsReads) {
   EXPECT_THAT(text, HasSubstr("\"min_friction\": null"));
   EXPECT_EQ(PlanFromJson(text, Hand(), "open.json").stats.min_friction,
             std::numeric_limits<double>::infinity());
+}
+
+// Without timings no clock reading is written, the cost time keys nor the points' times,
+// and the costs still read back exactly.
+TEST(PlanTest, CostHistoryWithoutTimingsHasNoTimes) {
+  PlanJsonOptions no_timings;
+  no_timings.timings = false;
+  const std::string text = PlanToJson(MakePlan(), Hand(), no_timings);
+  EXPECT_EQ(text.find("time"), std::string::npos) << text;
+  const Json json = Json::parse(text);
+  const Json& stats = json["statistics"];
+  EXPECT_EQ(stats["cost_history"].size(), 3u);
+  EXPECT_EQ(stats["cost_history"][2], Json::parse(R"({"cost": 0.5})"));
+  const Plan back = PlanFromJson(text, Hand(), "plan.json");
+  EXPECT_EQ(back.stats.first_cost, 5.0 / 3.0);
+  EXPECT_EQ(back.stats.final_cost, 0.5);
+  EXPECT_EQ(back.stats.optimise_rounds, 4);
+  EXPECT_EQ(back.stats.first_cost_time, 0.0);
+  EXPECT_EQ(back.stats.final_cost_time, 0.0);
+  ASSERT_EQ(back.stats.cost_history.size(), 3u);
+  EXPECT_EQ(back.stats.cost_history[1].cost, 1.0 + 1e-13);
+  EXPECT_EQ(back.stats.cost_history[1].time, 0.0);
+  EXPECT_EQ(PlanToJson(back, Hand(), no_timings), text);
+  // With timings, the keys in their order and each point's time before its cost.
+  const Json timed = Json::parse(PlanToJson(MakePlan(), Hand()))["statistics"];
+  std::vector<std::string> keys;
+  for (auto it = timed.begin(); it != timed.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(std::vector<std::string>(keys.end() - 6, keys.end()),
+            (std::vector<std::string>{"first_cost", "first_cost_time", "final_cost",
+                                      "final_cost_time", "optimise_rounds", "cost_history"}));
+  EXPECT_EQ(timed["cost_history"][0].begin().key(), "time");
+  // The statistics line of the benchmark's run records round-trips the same way.
+  const PlanStatistics line =
+      PlanStatisticsFromJson(PlanStatisticsToJson(MakePlan().stats), "record");
+  ASSERT_EQ(line.cost_history.size(), 3u);
+  EXPECT_EQ(line.cost_history[2].time, 2.0 / 3.0 + 1.0);
+  EXPECT_EQ(line.final_cost_time, 2.0 / 3.0 + 1.0);
+}
+
+TEST(PlanTest, APlanFromBeforeTheCostStatisticsReads) {
+  for (const bool timings : {true, false}) {
+    PlanJsonOptions options;
+    options.timings = timings;
+    Json j = Json::parse(PlanToJson(MakePlan(), Hand(), options));
+    for (const char* key : {"first_cost", "first_cost_time", "final_cost", "final_cost_time",
+                            "optimise_rounds", "cost_history"}) {
+      j["statistics"].erase(key);
+    }
+    const Plan back = PlanFromJson(j.dump(), Hand(), "old.json");
+    EXPECT_EQ(back.stats.regrasps, 1);
+    EXPECT_EQ(back.stats.first_cost, 0.0);
+    EXPECT_EQ(back.stats.final_cost, 0.0);
+    EXPECT_EQ(back.stats.optimise_rounds, 0);
+    EXPECT_TRUE(back.stats.cost_history.empty());
+  }
+  // With the times, the two cost times may be left out (both); the points then have none.
+  Json j = Json::parse(PlanToJson(MakePlan(), Hand()));
+  j["statistics"].erase("first_cost_time");
+  j["statistics"].erase("final_cost_time");
+  for (Json& point : j["statistics"]["cost_history"]) point.erase("time");
+  const Plan back = PlanFromJson(j.dump(), Hand(), "plan.json");
+  EXPECT_EQ(back.stats.time_total, MakePlan().stats.time_total);
+  EXPECT_EQ(back.stats.first_cost_time, 0.0);
+  EXPECT_EQ(back.stats.final_cost, 0.5);
+}
+
+TEST(PlanTest, PartialCostStatisticsAreRejected) {
+  // The group: all of first_cost, final_cost, optimise_rounds and cost_history, or none.
+  for (const char* key : {"first_cost", "final_cost", "optimise_rounds", "cost_history"}) {
+    ExpectBad([&](Json& j) { j["statistics"].erase(key); }, std::string("statistics.") + key,
+              "missing key");
+  }
+  ExpectBad([](Json& j) { j["statistics"]["optimise_rounds"] = -1; },
+            "statistics.optimise_rounds", "expected an integer in [0,");
+  ExpectBad([](Json& j) { j["statistics"]["final_cost"] = nullptr; }, "statistics.final_cost",
+            "expected a finite number");
+  ExpectBad([](Json& j) { j["statistics"]["cost_history"] = 3; }, "statistics.cost_history",
+            "expected a list");
+  ExpectBad([](Json& j) { j["statistics"]["cost_history"][1].erase("cost"); },
+            "statistics.cost_history[1].cost", "missing key");
+  // The cost times: both or neither, and the points' times with them.
+  ExpectBad([](Json& j) { j["statistics"].erase("final_cost_time"); },
+            "statistics.final_cost_time", "missing key");
+  ExpectBad([](Json& j) { j["statistics"]["cost_history"][0].erase("time"); },
+            "statistics.cost_history[0].time", "missing key");
+  ExpectBad(
+      [](Json& j) {
+        j["statistics"].erase("first_cost_time");
+        j["statistics"].erase("final_cost_time");
+      },
+      "statistics.cost_history[0].time", "unknown key");
+  // No cost time in a plan without the other times.
+  ExpectBad(
+      [](Json& j) {
+        for (const char* key : {"time_total", "time_graph", "time_sampling", "time_search",
+                                "time_decompose", "time_minimise", "time_smooth",
+                                "time_validate"}) {
+          j["statistics"].erase(key);
+        }
+      },
+      "statistics.first_cost_time", "a plan without the other times");
+  // The cost times without the rest of the group.
+  ExpectBad(
+      [](Json& j) {
+        for (const char* key : {"first_cost", "final_cost", "optimise_rounds", "cost_history"}) {
+          j["statistics"].erase(key);
+        }
+      },
+      "statistics.first_cost", "missing key");
 }
 
 TEST(PlanTest, NotJsonAtAll) {
