@@ -81,6 +81,16 @@ void PrintObject(const ObjectModel& object, std::ostream& out) {
   out << fmt::format("  torque scale  rho = {:.6g} m\n", object.rho());
 }
 
+void PrintFreeFingers(const HandModel& hand, const Grasp& grasp, std::ostream& out) {
+  if (static_cast<int>(grasp.contacts.size()) == hand.num_fingers()) return;
+  std::string free;
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    if (grasp.Find(f) == nullptr) free += (free.empty() ? "" : ", ") + hand.finger(f).name;
+  }
+  out << fmt::format("  free fingers: {}\n", free);
+}
+
+// The object pose and every contact, in the object and the world frame.
 void PrintState(const char* label, const Problem& problem, const Eigen::Isometry3d& X_WO,
                 const Grasp& grasp, std::ostream& out) {
   out << fmt::format("{:<9} object pose {}\n", label, Pose(X_WO));
@@ -92,21 +102,51 @@ void PrintState(const char* label, const Problem& problem, const Eigen::Isometry
                        c.distance_to_surface < 1e-12 ? 0.0 : c.distance_to_surface,
                        Vec(c.point.n_O), Vec(X_WO * c.point.p_OS));
   }
-  if (static_cast<int>(grasp.contacts.size()) < problem.hand.num_fingers()) {
-    std::string free;
-    for (int f = 0; f < problem.hand.num_fingers(); ++f) {
-      if (grasp.Find(f) == nullptr) free += (free.empty() ? "" : ", ") + problem.hand.finger(f).name;
+  PrintFreeFingers(problem.hand, grasp, out);
+}
+
+void PrintStart(const Problem& problem, std::ostream& out) {
+  PrintState("start", problem, problem.X_WO_start, problem.start_grasp, out);
+  if (problem.start_q.empty()) return;
+  // A start given by joint angles: its contacts are the fingertips' closest surface points.
+  std::string joints;
+  for (int f = 0; f < problem.hand.num_fingers(); ++f) {
+    if (!problem.start_q[f]) continue;
+    const FingerJointVector& q = *problem.start_q[f];
+    std::string angles;
+    for (int k = 0; k < q.size(); ++k) {
+      angles += fmt::format("{}{:.2f}", k == 0 ? "" : ", ", q[k] * kRadToDeg);
     }
-    out << fmt::format("  free fingers: {}\n", free);
+    joints += fmt::format("{}{} [{}]", joints.empty() ? "" : ", ", problem.hand.finger(f).name,
+                          angles);
   }
+  out << fmt::format("  joints (deg)  {} (contacts: the fingertips' closest surface points)\n",
+                     joints);
+}
+
+void PrintGoal(const Problem& problem, std::ostream& out) {
+  if (problem.goal_grasp.contacts.empty()) {
+    out << fmt::format("{:<9} object pose {}\n", "goal", Pose(problem.X_WO_goal));
+    out << "  grasp         any (none given): every valid grasp at a goal pose is a goal\n";
+  } else {
+    PrintState("goal", problem, problem.X_WO_goal, problem.goal_grasp, out);
+  }
+  const GoalRegion& region = problem.goal_region;
+  if (region.exact()) {
+    out << "  region        exact: the goal pose alone\n";
+    return;
+  }
+  out << fmt::format("  region        position {:g} m, orientation {:g} deg, free axis {}\n",
+                     region.position_tolerance, region.orientation_tolerance * kRadToDeg,
+                     region.has_free_axis() ? Vec(region.free_axis) + " (object frame)"
+                                            : std::string("none"));
 }
 
 // Runs every check on one of the problem's configurations and prints them; returns the
 // number of failures (a grasp without every finger counts as one, as the planners need all).
-int PrintChecks(const char* label, const Problem& problem, const Eigen::Isometry3d& X_WO,
-                const Grasp& grasp, ValidityChecker* checker, std::ostream& out) {
+int PrintChecks(const char* label, const Problem& problem, ManipulationConfiguration config,
+                ValidityChecker* checker, std::ostream& out) {
   const HandModel& hand = problem.hand;
-  ManipulationConfiguration config = MakeConfiguration(hand, X_WO, grasp);
   const ConfigurationCheckReport report = CheckAll(checker, &config);
   std::vector<std::string> failures;
   if (config.num_grasping() != hand.num_fingers()) {
@@ -161,14 +201,19 @@ void AddInspectCommand(CLI::App* app, std::ostream& out) {
     PrintObject(problem.object, out);
     out << fmt::format("contacts  tolerance {:g} m to the surface\n",
                        problem.contact_tolerance);
-    PrintState("start", problem, problem.X_WO_start, problem.start_grasp, out);
-    PrintState("goal", problem, problem.X_WO_goal, problem.goal_grasp, out);
+    PrintStart(problem, out);
+    PrintGoal(problem, out);
     if (!*check) return;
     ValidityChecker checker(problem.hand, problem.object);
     const int start_failures =
-        PrintChecks("start", problem, problem.X_WO_start, problem.start_grasp, &checker, out);
-    const int goal_failures =
-        PrintChecks("goal", problem, problem.X_WO_goal, problem.goal_grasp, &checker, out);
+        PrintChecks("start", problem, MakeStartConfiguration(problem), &checker, out);
+    int goal_failures = 0;
+    if (problem.goal_grasp.contacts.empty()) {
+      out << "check     goal: any grasp (none given): no contacts to check; the planner "
+             "samples valid grasps at the goal pose\n";
+    } else {
+      goal_failures = PrintChecks("goal", problem, MakeGoalConfiguration(problem), &checker, out);
+    }
     if (start_failures + goal_failures == 0) {
       out << "result    PASSED\n";
       return;

@@ -5,8 +5,10 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "apps/cli.h"
 #include "apps/commands.h"
@@ -32,6 +34,16 @@ void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
     if (!plan.problem.empty() && plan.problem != problem.name) {
       err << fmt::format("dexplan: warning: the plan was made for problem '{}', not '{}'\n",
                          plan.problem, problem.name);
+    }
+    // A goal record that is not the problem's goal: the plan is checked against the problem
+    // all the same (its `goal` check decides), so this only warns.
+    if (plan.goal) {
+      const std::vector<std::string> differences =
+          GoalDifferences(*plan.goal, GoalOf(problem), problem.hand);
+      if (!differences.empty()) {
+        err << fmt::format("dexplan: warning: the plan was made for another goal: {}\n",
+                           fmt::join(differences, "; "));
+      }
     }
     const PlanValidationOptions options;
     const PlanValidationReport report = ValidatePlan(problem, plan, options);

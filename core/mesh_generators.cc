@@ -169,6 +169,45 @@ TriangleMesh MakePencil(double length, double width, double tip_length) {
   return mesh;
 }
 
+TriangleMesh MakeCylinder(double radius, double height, int segments) {
+  DemandPositive("MakeCylinder", "radius", radius);
+  DemandPositive("MakeCylinder", "height", height);
+  if (segments < 3) {
+    throw InputError(
+        fmt::format("MakeCylinder: need at least 3 segments around the axis, got {}", segments));
+  }
+  // Bands along the axis about as tall as a segment is wide, so that the side's triangles
+  // are not slivers (the geodesic solver and the surface paths work on the triangles).
+  const double width = 2.0 * radius * std::sin(std::numbers::pi / segments);
+  const int bands = std::max(1, static_cast<int>(std::lround(height / width)));
+  TriangleMesh mesh;
+  for (int b = 0; b <= bands; ++b) {
+    const double z = -0.5 * height + height * b / bands;
+    for (int k = 0; k < segments; ++k) {
+      const double angle = 2.0 * std::numbers::pi * k / segments;
+      mesh.vertices.emplace_back(radius * std::cos(angle), radius * std::sin(angle), z);
+    }
+  }
+  auto id = [&](int b, int k) { return b * segments + k % segments; };
+  for (int b = 0; b < bands; ++b) {
+    for (int k = 0; k < segments; ++k) {
+      mesh.triangles.emplace_back(id(b, k), id(b, k + 1), id(b + 1, k + 1));
+      mesh.triangles.emplace_back(id(b, k), id(b + 1, k + 1), id(b + 1, k));
+    }
+  }
+  // Each cap a fan about its centre.
+  const int bottom = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.emplace_back(0.0, 0.0, -0.5 * height);
+  const int top = bottom + 1;
+  mesh.vertices.emplace_back(0.0, 0.0, 0.5 * height);
+  for (int k = 0; k < segments; ++k) {
+    mesh.triangles.emplace_back(bottom, id(0, k + 1), id(0, k));
+    mesh.triangles.emplace_back(top, id(bands, k), id(bands, k + 1));
+  }
+  OrientOutwardAboutOrigin(&mesh);
+  return mesh;
+}
+
 TriangleMesh MakeTorus(double major, double minor, int n_major, int n_minor) {
   if (!(minor > 0.0) || !(major > minor) || !std::isfinite(major) || n_major < 3 ||
       n_minor < 3) {

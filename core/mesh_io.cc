@@ -275,6 +275,15 @@ double ReadPositive(const ConfigNode& node, std::string_view key) {
   return value;
 }
 
+// The optional integer `key` of `node` in [lo, hi], `fallback` when absent.
+int ReadIntegerIn(const ConfigNode& node, const char* key, int fallback, int lo, int hi) {
+  const auto child = node.Find(key);
+  if (!child) return fallback;
+  const int value = child->AsInt();
+  if (value < lo || value > hi) child->Fail(fmt::format("an integer in [{}, {}]", lo, hi));
+  return value;
+}
+
 }  // namespace
 
 TriangleMesh LoadMeshFile(const std::filesystem::path& file, double scale) {
@@ -317,12 +326,7 @@ ObjectModel LoadObject(const ConfigNode& node) {
   if (shape == "sphere") {
     node.ExpectKeys({"shape", "name", "reference_point", "rho", "radius", "subdivisions"});
     const double radius = ReadPositive(node, "radius");
-    int subdivisions = 3;
-    if (const auto child = node.Find("subdivisions")) {
-      subdivisions = child->AsInt();
-      if (subdivisions < 0 || subdivisions > 7) child->Fail("an integer in [0, 7]");
-    }
-    mesh = MakeIcosphere(radius, subdivisions);
+    mesh = MakeIcosphere(radius, ReadIntegerIn(node, "subdivisions", 3, 0, 7));
   } else if (shape == "box") {
     node.ExpectKeys({"shape", "name", "reference_point", "rho", "size"});
     const ConfigNode size_node = node.Child("size");
@@ -342,6 +346,12 @@ ObjectModel LoadObject(const ConfigNode& node) {
       }
     }
     mesh = MakePencil(length, width, tip_length);
+  } else if (shape == "cylinder") {
+    node.ExpectKeys({"shape", "name", "reference_point", "rho", "radius", "height",
+                     "segments"});
+    const double radius = ReadPositive(node, "radius");
+    const double height = ReadPositive(node, "height");
+    mesh = MakeCylinder(radius, height, ReadIntegerIn(node, "segments", 32, 3, 1024));
   } else if (shape == "mesh") {
     node.ExpectKeys({"shape", "name", "reference_point", "rho", "file", "scale"});
     const ConfigNode file_node = node.Child("file");
@@ -358,7 +368,7 @@ ObjectModel LoadObject(const ConfigNode& node) {
     }
     source = fmt::format("{} ({})", file_node.Where(), file.string());
   } else {
-    shape_node.Fail("one of sphere, box, pencil, mesh");
+    shape_node.Fail("one of sphere, box, pencil, cylinder, mesh");
   }
 
   const std::string name = node.GetString("name", shape);

@@ -142,6 +142,12 @@ TriangleMesh MakeBox(const Eigen::Vector3d& size);
 /// sharpened into a hexagonal pyramid of that height (included in `length`).
 TriangleMesh MakePencil(double length, double width, double tip_length);
 
+/// Cylinder along the z axis, centred at the origin: `radius` and `height` (m), `segments`
+/// (>= 3) around the axis, the side in bands about as tall as a segment is wide, each cap a
+/// fan about its centre (a can). Throws InputError for a radius or height that is not
+/// positive, or fewer than 3 segments.
+TriangleMesh MakeCylinder(double radius, double height, int segments);
+
 /// Torus about the z axis, centred at the origin: tube centre radius `major` (m), tube radius
 /// `minor` (m), `n_major` segments around z and `n_minor` around the tube (2 n_major n_minor
 /// triangles, wound outward). Throws InputError unless major > minor > 0 and both counts are

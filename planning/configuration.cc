@@ -28,6 +28,19 @@ ManipulationConfiguration MakeConfiguration(const HandModel& hand, const Eigen::
   return config;
 }
 
+ManipulationConfiguration MakeStartConfiguration(const Problem& problem) {
+  ManipulationConfiguration config =
+      MakeConfiguration(problem.hand, problem.X_WO_start, problem.start_grasp);
+  for (std::size_t f = 0; f < problem.start_q.size(); ++f) {
+    if (problem.start_q[f]) config.q[f] = *problem.start_q[f];
+  }
+  return config;
+}
+
+ManipulationConfiguration MakeGoalConfiguration(const Problem& problem) {
+  return MakeConfiguration(problem.hand, problem.X_WO_goal, problem.goal_grasp);
+}
+
 PlanningCounters& PlanningCounters::operator+=(const PlanningCounters& other) {
   ik_solves += other.ik_solves;
   fc_tests += other.fc_tests;

@@ -37,6 +37,15 @@ struct ManipulationConfiguration {
 ManipulationConfiguration MakeConfiguration(const HandModel& hand, const Eigen::Isometry3d& X_WO,
                                             const Grasp& grasp);
 
+/// The configuration of a problem's start: MakeConfiguration() of its pose and grasp, with
+/// the joints of every finger the start gave joint angles for (`Problem::start_q`) set to
+/// them, so that IK, which starts from `q`, keeps them.
+ManipulationConfiguration MakeStartConfiguration(const Problem& problem);
+
+/// The configuration of a problem's goal: MakeConfiguration() of its pose and grasp; every
+/// finger is free when the goal gives no grasp.
+ManipulationConfiguration MakeGoalConfiguration(const Problem& problem);
+
 /// Work counters shared by the validity checks and local planners, for statistics and
 /// benchmarks.
 struct PlanningCounters {

@@ -31,6 +31,11 @@ namespace {
 
 // Anytime improvement: the fewest iterations of Algorithm 1's loop per round.
 constexpr int kMinOptimiseIterations = 10;
+// A goal region or a goal without a grasp: the fraction of explore() samples that are goal
+// configurations (GsNodeSampler::SampleGoal).
+constexpr double kGoalSampleFraction = 0.1;
+// Tries for the first goal configuration of such a goal before the query starts.
+constexpr int kFirstGoalTries = 1000;
 // Anytime improvement: the largest random factor on an edge's cost beyond 1.
 constexpr double kPathPerturbation = 1.0;
 
@@ -93,6 +98,18 @@ struct Query {
   std::unordered_set<std::uint64_t> tried_shortcuts;
   int samples = 0;
   double time_sampling = 0.0;
+  // The goal nodes: node 1, and with sample_goals those explore() adds.
+  std::vector<int> goal_nodes = {1};
+  // The problem's goal is a region of poses or any grasp (no goal grasp).
+  bool sample_goals = false;
+
+  // True if the start's component holds a goal node.
+  bool ReachesGoal() {
+    for (int g : goal_nodes) {
+      if (graph.SameComponent(0, g)) return true;
+    }
+    return false;
+  }
 
   double Elapsed() const { return now() - t0; }
 
@@ -132,11 +149,16 @@ struct Query {
 
   void Explore() {
     const double sampling_start = now();
-    std::optional<ManipulationConfiguration> sample = sampler.Sample(&rng);
+    // A goal that is a region or any grasp is sampled as the graph grows: a goal_fraction
+    // of the samples are goal configurations.
+    const bool goal = sample_goals && rng.Uniform01() < kGoalSampleFraction;
+    std::optional<ManipulationConfiguration> sample =
+        goal ? sampler.SampleGoal(&rng) : sampler.Sample(&rng);
     ++samples;
     time_sampling += now() - sampling_start;
     if (!sample) return;
     const int id = graph.AddNode(std::move(*sample));
+    if (goal) goal_nodes.push_back(id);
     const std::vector<int> nearest = graph.Nearest(graph.node(id), options.neighbors + 1);
     if (strategy == ConnectionStrategy::kTransferRegrasp) {
       ConnectByTransferRegrasp(id, nearest);
@@ -233,7 +255,8 @@ struct Query {
     if (r < 0.25) {
       component = graph.Component(0);
     } else if (r < 0.5) {
-      component = graph.Component(1);
+      component = graph.Component(
+          sample_goals ? goal_nodes[rng.UniformIndex(goal_nodes.size())] : 1);
     } else {
       const std::vector<int> components = graph.Components();
       component = components[rng.UniformIndex(components.size())];
@@ -313,12 +336,12 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
                        : finish(PlannerStatus::kTimeout, "the time limit ran out");
   };
 
-  ManipulationConfiguration start =
-      MakeConfiguration(problem_.hand, problem_.X_WO_start, problem_.start_grasp);
-  ManipulationConfiguration goal =
-      MakeConfiguration(problem_.hand, problem_.X_WO_goal, problem_.goal_grasp);
+  ManipulationConfiguration start = MakeStartConfiguration(problem_);
+  ManipulationConfiguration goal = MakeGoalConfiguration(problem_);
   const int n = problem_.hand.num_fingers();
-  if (start.num_grasping() != n || goal.num_grasping() != n) {
+  // Without a goal grasp any valid grasp at a goal pose is a goal.
+  const bool any_goal_grasp = problem_.goal_grasp.contacts.empty();
+  if (start.num_grasping() != n || (!any_goal_grasp && goal.num_grasping() != n)) {
     return finish(start.num_grasping() != n ? PlannerStatus::kInvalidStart
                                             : PlannerStatus::kInvalidGoal,
                   "the DMP planner explores GS_n: every finger must grasp at the start and "
@@ -327,12 +350,29 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   if (const ValidityReport r = m.checker.Check(&start); !r.valid()) {
     return finish(PlannerStatus::kInvalidStart, "invalid start: " + r.Describe(problem_.hand));
   }
-  if (const ValidityReport r = m.checker.Check(&goal); !r.valid()) {
+  m.sample_goals = any_goal_grasp || !problem_.goal_region.exact();
+  m.decomposer.set_goal_contacts_free(any_goal_grasp);
+  if (any_goal_grasp) {
+    // The first goal node: a goal configuration sampled at a goal pose.
+    std::optional<ManipulationConfiguration> sampled;
+    for (int i = 0; i < kFirstGoalTries && !sampled && !m.TimeUp(); ++i) {
+      sampled = m.sampler.SampleGoal(&m.rng);
+    }
+    if (!sampled) {
+      if (m.TimeUp()) return stopped();
+      return finish(PlannerStatus::kInvalidGoal,
+                    fmt::format("invalid goal: no valid grasp found at the goal pose in {} "
+                                "samples (GsNodeSampler::SampleGoal)",
+                                kFirstGoalTries));
+    }
+    goal = std::move(*sampled);
+  } else if (const ValidityReport r = m.checker.Check(&goal); !r.valid()) {
     return finish(PlannerStatus::kInvalidGoal, "invalid goal: " + r.Describe(problem_.hand));
   }
   // Transfers keep the contacts and a regrasp needs the other fingers to be force closure:
-  // unless the goal has the start's contacts, both must let some finger go.
-  if (!SameContacts(start, goal)) {
+  // unless the goal has the start's contacts, both must let some finger go. Any grasp will
+  // do for a goal without one: the plan may end in the start's contacts.
+  if (!any_goal_grasp && !SameContacts(start, goal)) {
     if (const ReleaseReport r = CheckReleasable(problem_.object, start, options_.validity);
         !r.any()) {
       return finish(PlannerStatus::kInvalidStart, "invalid start: " + r.Describe(problem_.hand));
@@ -343,7 +383,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     }
   }
   stats.start_goal_angle = RotationAngle(start.X_WO.linear().transpose() * goal.X_WO.linear());
-  stats.regrasps_lower_bound = RegraspLowerBound(start, goal);
+  stats.regrasps_lower_bound = any_goal_grasp ? 0 : RegraspLowerBound(start, goal);
   graph.AddNode(start);
   graph.AddNode(goal);
   double next_progress = termination.progress_interval;
@@ -355,12 +395,12 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     }
   };
 
-  // Algorithm 1's loop until start and goal share a component, or the clock or max_nodes
+  // Algorithm 1's loop until the start shares a component with a goal node, or the clock or max_nodes
   // ends it (false).
   auto grow = [&] {
     const double graph_start = m.now();
     bool ok = true;
-    while (!graph.SameComponent(0, 1)) {
+    while (!m.ReachesGoal()) {
       report_progress();
       if (m.TimeUp() || graph.num_nodes() >= options_.max_nodes) {
         ok = false;
@@ -378,14 +418,14 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   auto search_and_decompose = [&](std::vector<int>* path_out,
                                   const std::vector<double>& cost_scale = {}) {
     const double search_start = m.now();
-    std::optional<std::vector<int>> path = graph.ShortestPath(0, 1, cost_scale);
+    std::optional<std::vector<int>> path = graph.ShortestPathToAny(0, m.goal_nodes, cost_scale);
     DEXPLAN_DEMAND(path.has_value());
     if (options_.shortcut_paths && m.strategy == ConnectionStrategy::kGsPaths) {
       if (m.ShortcutPath(*path)) {
         // The shortcuts are new edges: they cost what they are.
         std::vector<double> scale = cost_scale;
         if (!scale.empty()) scale.resize(graph.num_edges(), 1.0);
-        path = graph.ShortestPath(0, 1, scale);
+        path = graph.ShortestPathToAny(0, m.goal_nodes, scale);
       }
       DEXPLAN_DEMAND(path.has_value());
     }
@@ -453,7 +493,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     return Verdict::kPassed;
   };
 
-  // The first plan: the graph grows until start and goal share a component, and again
+  // The first plan: the graph grows until the start shares a component with a goal node,
+  // and again
   // whenever an edge of the path found cannot be decomposed (it is blocked then, so this
   // loop ends; the clock bounds it).
   std::vector<int> path;
@@ -499,8 +540,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
       const int iterations =
           std::max(kMinOptimiseIterations,
                    static_cast<int>(std::ceil(options_.optimise_growth * graph.num_nodes())));
-      // Only explore(): start and goal share a component, and other components do not
-      // matter to the path.
+      // Only explore(): the components that hold neither the start nor a goal do not matter
+      // to the path.
       const double graph_start = m.now();
       for (int i = 0; i < iterations && !m.TimeUp() && graph.num_nodes() < options_.max_nodes;
            ++i) {
@@ -508,7 +549,9 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
         m.Explore();
       }
       stats.time_graph += m.now() - graph_start;
-      if (m.TimeUp()) break;
+      // A decomposition that failed removed an edge, which may have cut every path to a
+      // goal: Algorithm 1 joins them again.
+      if (m.TimeUp() || !grow()) break;
       // Every other round the search draws a factor in [1, 1 + kPathPerturbation] for each
       // edge's cost: the regrasps of a path depend on where its fingers run out of reach,
       // which the metric does not see, so paths a little longer than the cheapest are as
@@ -546,6 +589,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   plan.problem = problem_.name;
   plan.planner = std::string(name());
   plan.seed = seed_;
+  plan.goal = GoalOf(problem_);
   plan.steps = std::move(best.steps);
   result.plan = std::move(plan);
   return finish(PlannerStatus::kSolved, "");

@@ -226,8 +226,8 @@ std::optional<std::vector<PlanStep>> EdgeDecomposer::StepsOfLazily(const std::ve
     prefix_.push_back({e, next, steps.size(), current});
   }
   prefix_steps_ = steps;
-  // The goal's own contacts.
-  if (!sequencer_->Relocate(&current, graph.node(1), -1, kAll, &steps)) {
+  // The goal's own contacts (the path ends at node `at`), unless any grasp will do.
+  if (!goal_contacts_free_ && !sequencer_->Relocate(&current, graph.node(at), -1, kAll, &steps)) {
     if (!path.empty()) roadmap_->Block(path.back());
     return std::nullopt;
   }

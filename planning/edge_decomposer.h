@@ -29,9 +29,15 @@ class EdgeDecomposer {
   EdgeDecomposer(Roadmap* roadmap, MotionSequencer* sequencer, DecompositionMethod method,
                  double min_fraction, bool lookahead);
 
-  /// The steps of `path` (edge ids, start to goal), ending in the goal's contacts; nullopt
+  /// The steps of `path` (edge ids, from the start node 0 to a goal node), ending in that
+  /// node's contacts (see set_goal_contacts_free); nullopt
   /// if an edge could not be decomposed (that edge is then blocked) or the time ran out.
   std::optional<std::vector<PlanStep>> StepsOf(const std::vector<int>& path);
+
+  /// With `free` (a problem without a goal grasp) the lazy method ends a path in the
+  /// contacts it reached, not relocated to the last node's own: any valid grasp at a goal
+  /// pose is a goal. Off by default.
+  void set_goal_contacts_free(bool free) { goal_contacts_free_ = free; }
 
  private:
   // The seed paper's dichotomic decomposition of configs[i..j] (recursive halving).
@@ -51,6 +57,7 @@ class EdgeDecomposer {
   DecompositionMethod method_;
   double min_fraction_;
   bool lookahead_;
+  bool goal_contacts_free_ = false;
   // The lazy decomposition of the last path, edge by edge from the start, as far as it got:
   // after path edge k the plan had prefix_[k].steps_end steps of prefix_steps_ and reached
   // node prefix_[k].node in configuration prefix_[k].end.

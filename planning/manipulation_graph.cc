@@ -225,23 +225,39 @@ std::vector<int> ManipulationGraph::Members(int component) {
 
 std::optional<std::vector<int>> ManipulationGraph::ShortestPath(
     int start, int goal, const std::vector<double>& cost_scale) const {
-  DEXPLAN_DEMAND(start >= 0 && start < num_nodes() && goal >= 0 && goal < num_nodes());
+  return ShortestPathToAny(start, {goal}, cost_scale);
+}
+
+std::optional<std::vector<int>> ManipulationGraph::ShortestPathToAny(
+    int start, const std::vector<int>& goals, const std::vector<double>& cost_scale) const {
+  DEXPLAN_DEMAND(start >= 0 && start < num_nodes() && !goals.empty());
+  for (int goal : goals) DEXPLAN_DEMAND(goal >= 0 && goal < num_nodes());
   DEXPLAN_DEMAND(cost_scale.empty() || static_cast<int>(cost_scale.size()) == num_edges());
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> g(num_nodes(), kInf);
   std::vector<int> via(num_nodes(), -1);  // edge that reached each node
   std::vector<char> closed(num_nodes(), 0);
+  std::vector<char> is_goal(num_nodes(), 0);
+  for (int goal : goals) is_goal[goal] = 1;
+  auto heuristic = [&](int v) {
+    double h = kInf;
+    for (int goal : goals) h = std::min(h, metric_.PoseDistance(nodes_[v], nodes_[goal]));
+    return h;
+  };
   using Entry = std::pair<double, int>;  // (f = g + h, node)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  const ManipulationConfiguration& target = nodes_[goal];
   g[start] = 0.0;
-  open.emplace(metric_.PoseDistance(nodes_[start], target), start);
+  open.emplace(heuristic(start), start);
+  int reached = -1;
   while (!open.empty()) {
     const int u = open.top().second;
     open.pop();
     if (closed[u]) continue;
     closed[u] = 1;
-    if (u == goal) break;
+    if (is_goal[u]) {
+      reached = u;
+      break;
+    }
     for (int e : adjacency_[u]) {
       if (removed_[e]) continue;
       const GraphEdge& edge = edges_[e];
@@ -249,18 +265,19 @@ std::optional<std::vector<int>> ManipulationGraph::ShortestPath(
       // A closed node keeps its parent: with zero-cost edges, a tie could otherwise point
       // parents around a cycle.
       if (closed[v]) continue;
-      const double candidate = g[u] + (cost_scale.empty() ? edge.cost : edge.cost * cost_scale[e]);
+      const double candidate =
+          g[u] + (cost_scale.empty() ? edge.cost : edge.cost * cost_scale[e]);
       // Ties go to the lower edge id, so the result does not depend on heap order.
       if (candidate < g[v] || (candidate == g[v] && via[v] > e)) {
         g[v] = candidate;
         via[v] = e;
-        open.emplace(candidate + metric_.PoseDistance(nodes_[v], target), v);
+        open.emplace(candidate + heuristic(v), v);
       }
     }
   }
-  if (g[goal] == kInf) return std::nullopt;
+  if (reached < 0) return std::nullopt;
   std::vector<int> path;
-  for (int v = goal; v != start;) {
+  for (int v = reached; v != start;) {
     const GraphEdge& edge = edges_[via[v]];
     path.push_back(via[v]);
     v = edge.a == v ? edge.b : edge.a;

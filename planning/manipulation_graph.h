@@ -107,6 +107,11 @@ class ManipulationGraph {
   /// other than the cheapest.
   std::optional<std::vector<int>> ShortestPath(int start, int goal,
                                                const std::vector<double>& cost_scale = {}) const;
+  /// ShortestPath() to the cheapest of several goals (non-empty): the heuristic is the pose
+  /// distance to the nearest of them (admissible), and the search ends at the first goal it
+  /// closes. With one goal it is ShortestPath().
+  std::optional<std::vector<int>> ShortestPathToAny(
+      int start, const std::vector<int>& goals, const std::vector<double>& cost_scale = {}) const;
 
  private:
   NodeMetric metric_;

@@ -39,9 +39,100 @@ GsNodeSampler::GsNodeSampler(const Problem& problem, const NodeSamplerOptions& o
                              GsProjector* projector, ValidityChecker* checker)
     : problem_(problem), options_(options), projector_(projector), checker_(checker) {}
 
-std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* rng) {
+std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Isometry3d& X_WO,
+                                                         RandomGenerator* rng) const {
   const HandModel& hand = problem_.hand;
   const ObjectModel& object = problem_.object;
+  const double min_cos = std::cos(options_.contact_cone_angle);
+  const Eigen::Vector3d c_W = X_WO * object.reference_point();
+  Eigen::Vector3d towards = (hand.X_WH() * hand.finger(f).X_HB).translation() - c_W;
+  towards.z() = 0.0;
+  if (towards.norm() < 1e-9) towards = Eigen::Vector3d::UnitX();
+  towards.normalize();
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    SurfacePoint point;
+    if (object.is_star_shaped()) {
+      const Eigen::Vector3d d_W = rng->UnitVector();
+      if (d_W.dot(towards) < min_cos) continue;
+      const auto hit = object.RadialRayCast(X_WO.linear().transpose() * d_W);
+      if (!hit) continue;
+      point = *hit;
+    } else {
+      point = object.SampleSurface(rng);
+      const Eigen::Vector3d d_W = (X_WO * point.p_OS - c_W).normalized();
+      if (d_W.dot(towards) < min_cos) continue;
+    }
+    // The surface must face the finger too, or its distal link cannot approach it from
+    // outside (the validity check's approach test).
+    if ((X_WO.linear() * point.n_O).dot(towards) < min_cos) continue;
+    return point;
+  }
+  return std::nullopt;
+}
+
+Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng) {
+  const GoalRegion& region = problem.goal_region;
+  Eigen::Isometry3d X = problem.X_WO_goal;
+  if (region.exact()) return X;
+  if (region.position_tolerance > 0.0) {
+    // Uniform in the ball: a uniform direction, the radius by the cube root.
+    X.translation() += region.position_tolerance * std::cbrt(rng->Uniform01()) * rng->UnitVector();
+  }
+  if (region.has_free_axis()) {
+    X.linear() = X.linear() *
+                 Eigen::AngleAxisd(rng->Uniform(-M_PI, M_PI), region.free_axis).matrix();
+  }
+  if (region.orientation_tolerance > 0.0) {
+    // A uniform rotation within the tolerance: its angle has density proportional to
+    // 1 - cos(a) (the Haar measure), drawn by rejection.
+    const double t = std::min(region.orientation_tolerance, M_PI);
+    double a = 0.0;
+    do {
+      a = rng->Uniform(0.0, t);
+    } while (rng->Uniform01() * (1.0 - std::cos(t)) > 1.0 - std::cos(a));
+    X.linear() = X.linear() * Eigen::AngleAxisd(a, rng->UnitVector()).matrix();
+  }
+  return X;
+}
+
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config) {
+  const HandModel& hand = checker->hand();
+  for (int f : config->GraspingFingers()) {
+    bool reached = false;
+    for (int step = 0; step < kGoalProjectionSteps && !reached; ++step) {
+      const ValidityReport r = checker->SolveFinger(config, f);
+      if (r.valid()) {
+        reached = true;
+      } else if (r.failure == ValidityFailure::kIk) {
+        const Eigen::Vector3d p_OT =
+            config->X_WO.inverse() * FingertipPosition(hand, f, config->q[f]);
+        config->contacts[f] = checker->object().FindClosestPoint(p_OT).point;
+      } else {
+        return false;  // reached from inside the object: another contact will not help
+      }
+    }
+    if (!reached) return false;
+  }
+  return true;
+}
+
+std::optional<ManipulationConfiguration> GsNodeSampler::SampleGoal(RandomGenerator* rng) {
+  const HandModel& hand = problem_.hand;
+  const Eigen::Isometry3d X_WO = SampleGoalPose(problem_, rng);
+  ManipulationConfiguration node = MakeConfiguration(hand, X_WO, problem_.goal_grasp);
+  if (problem_.goal_grasp.contacts.empty()) {
+    for (int f = 0; f < hand.num_fingers(); ++f) {
+      node.contacts[f] = SampleContact(f, X_WO, rng);
+      if (!node.contacts[f]) return std::nullopt;
+    }
+    if (!ProjectAtPose(checker_, &node)) return std::nullopt;
+  }
+  if (!checker_->Check(&node).valid()) return std::nullopt;
+  return node;
+}
+
+std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* rng) {
+  const HandModel& hand = problem_.hand;
   GsSample sample;
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options_.position_margin);
   const Eigen::Vector3d lo =
@@ -54,34 +145,12 @@ std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* 
                                                 options_.informed_slack, rng)
                              : RandomRotation(rng);
   for (int k = 0; k < 3; ++k) sample.X_WO.translation()[k] = rng->Uniform(lo[k], hi[k]);
-  const double min_cos = std::cos(options_.contact_cone_angle);
-  const Eigen::Vector3d c_W = sample.X_WO * object.reference_point();
   for (int f = 0; f < hand.num_fingers(); ++f) {
-    Eigen::Vector3d towards = (hand.X_WH() * hand.finger(f).X_HB).translation() - c_W;
-    towards.z() = 0.0;
-    if (towards.norm() < 1e-9) towards = Eigen::Vector3d::UnitX();
-    towards.normalize();
+    std::optional<SurfacePoint> point = SampleContact(f, sample.X_WO, rng);
+    if (!point) return std::nullopt;
     Contact contact;
     contact.finger = f;
-    bool found = false;
-    for (int attempt = 0; attempt < 200 && !found; ++attempt) {
-      if (object.is_star_shaped()) {
-        const Eigen::Vector3d d_W = rng->UnitVector();
-        if (d_W.dot(towards) < min_cos) continue;
-        const auto hit = object.RadialRayCast(sample.X_WO.linear().transpose() * d_W);
-        if (!hit) continue;
-        contact.point = *hit;
-      } else {
-        contact.point = object.SampleSurface(rng);
-        const Eigen::Vector3d d_W = (sample.X_WO * contact.point.p_OS - c_W).normalized();
-        if (d_W.dot(towards) < min_cos) continue;
-      }
-      // The surface must face the finger too, or its distal link cannot approach it from
-      // outside (the validity check's approach test).
-      if ((sample.X_WO.linear() * contact.point.n_O).dot(towards) < min_cos) continue;
-      found = true;
-    }
-    if (!found) return std::nullopt;
+    contact.point = *point;
     sample.grasp.contacts.push_back(contact);
   }
   const GsProjectionResult projected = projector_->Project(sample);

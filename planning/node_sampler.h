@@ -39,6 +39,24 @@ inline constexpr int kInformedRotationTries = 1000;
 Eigen::Matrix3d InformedRotation(const Eigen::Matrix3d& R_start, const Eigen::Matrix3d& R_goal,
                                  double slack, RandomGenerator* rng);
 
+/// A uniform random object pose of the problem's goal region (GoalRegion): the position
+/// uniform in the ball of radius position_tolerance about the goal position; the
+/// orientation the goal's, turned about the free axis by a uniform angle, then by a uniform
+/// rotation of at most orientation_tolerance. The goal pose itself for an exact region;
+/// no draw from `rng` then.
+Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng);
+
+/// Projection onto GS_n with the object pose fixed. With the pose fixed the fingers do not
+/// interact in the constraints, so each finger is projected on its own by alternating
+/// projections between the set its fingertip reaches and the surface: IK to the contact
+/// (warm-started from config->q), then the contact moved to the surface point closest to
+/// the fingertip IK reached, up to kGoalProjectionSteps times, until IK reaches it. True if
+/// every grasping finger reaches its contact (joints in config->q).
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config);
+
+/// Alternations of ProjectAtPose per finger.
+inline constexpr int kGoalProjectionSteps = 6;
+
 /// Samples configurations of GS_n for Algorithm 1's explore() (seed paper §II.B.1): a
 /// random object pose and one random surface contact per finger (radial ray casts on a
 /// star-shaped object, uniform surface samples otherwise), projected onto GS_n by
@@ -56,7 +74,20 @@ class GsNodeSampler {
   /// projected configuration is not valid. Draws from `rng` only.
   std::optional<ManipulationConfiguration> Sample(RandomGenerator* rng);
 
+  /// One goal configuration: an object pose drawn in the problem's goal region
+  /// (SampleGoalPose) and, when the problem gives a goal grasp, that grasp; otherwise one
+  /// random contact per finger, each moved to one its finger reaches by projection onto
+  /// GS_n with the object pose fixed (ProjectAtPose). nullopt if it is not valid. Draws from
+  /// `rng` only.
+  std::optional<ManipulationConfiguration> SampleGoal(RandomGenerator* rng);
+
  private:
+  // A random surface point for finger f with the object at X_WO: within the contact cone
+  // of the direction to the finger's base, its normal facing the finger; nullopt after 200
+  // draws outside it.
+  std::optional<SurfacePoint> SampleContact(int f, const Eigen::Isometry3d& X_WO,
+                                            RandomGenerator* rng) const;
+
   const Problem& problem_;
   NodeSamplerOptions options_;
   GsProjector* projector_;

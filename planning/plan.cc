@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -148,6 +149,77 @@ bool SameJoints(const PlanWaypoint& a, const PlanWaypoint& b, double tolerance) 
   return true;
 }
 
+PlanGoal GoalOf(const Problem& problem) {
+  PlanGoal goal;
+  goal.X_WO = problem.X_WO_goal;
+  goal.region = problem.goal_region;
+  if (!problem.goal_grasp.contacts.empty()) goal.grasp = MakeGoalConfiguration(problem).contacts;
+  return goal;
+}
+
+namespace {
+
+// Goals closer than this (m, rad) are the same goal (GoalDifferences).
+constexpr double kSameGoalTolerance = 1e-9;
+
+std::string PointText(const Eigen::Vector3d& p) {
+  return fmt::format("[{:.6g}, {:.6g}, {:.6g}]", p.x(), p.y(), p.z());
+}
+
+std::string RegionText(const GoalRegion& region) {
+  if (region.exact()) return "exact";
+  std::string text = fmt::format("position_tolerance {:.6g} m, orientation_tolerance {:.6g} rad",
+                                 region.position_tolerance, region.orientation_tolerance);
+  if (region.has_free_axis()) text += ", free_axis " + PointText(region.free_axis);
+  return text;
+}
+
+bool SameRegion(const GoalRegion& a, const GoalRegion& b) {
+  return std::abs(a.position_tolerance - b.position_tolerance) <= kSameGoalTolerance &&
+         std::abs(a.orientation_tolerance - b.orientation_tolerance) <= kSameGoalTolerance &&
+         (a.free_axis - b.free_axis).lpNorm<Eigen::Infinity>() <= kSameGoalTolerance;
+}
+
+}  // namespace
+
+std::vector<std::string> GoalDifferences(const PlanGoal& plan_goal, const PlanGoal& problem_goal,
+                                         const HandModel& hand) {
+  std::vector<std::string> differences;
+  const double distance =
+      (plan_goal.X_WO.translation() - problem_goal.X_WO.translation()).norm();
+  const double angle =
+      RotationAngle(plan_goal.X_WO.linear().transpose() * problem_goal.X_WO.linear());
+  if (distance > kSameGoalTolerance || angle > kSameGoalTolerance) {
+    differences.push_back(fmt::format("object pose {:.3g} m and {:.3g} rad from the problem's",
+                                      distance, angle));
+  }
+  if (!SameRegion(plan_goal.region, problem_goal.region)) {
+    differences.push_back(fmt::format("region {}, the problem's {}", RegionText(plan_goal.region),
+                                      RegionText(problem_goal.region)));
+  }
+  if (plan_goal.grasp.empty() != problem_goal.grasp.empty()) {
+    differences.push_back(plan_goal.grasp.empty() ? "any grasp, the problem's a given grasp"
+                                                  : "a given grasp, the problem's any grasp");
+    return differences;
+  }
+  DEXPLAN_DEMAND(plan_goal.grasp.size() == problem_goal.grasp.size());
+  DEXPLAN_DEMAND(plan_goal.grasp.empty() ||
+                 static_cast<int>(plan_goal.grasp.size()) == hand.num_fingers());
+  for (std::size_t f = 0; f < plan_goal.grasp.size(); ++f) {
+    const std::optional<SurfacePoint>& a = plan_goal.grasp[f];
+    const std::optional<SurfacePoint>& b = problem_goal.grasp[f];
+    const auto contact_text = [](const std::optional<SurfacePoint>& c) {
+      return c ? "on " + PointText(c->p_OS) : std::string("free");
+    };
+    if (a.has_value() != b.has_value() ||
+        (a && (a->p_OS - b->p_OS).norm() > kSameGoalTolerance)) {
+      differences.push_back(fmt::format("{} {}, the problem's {}", hand.finger(f).name,
+                                        contact_text(a), contact_text(b)));
+    }
+  }
+  return differences;
+}
+
 namespace {
 
 // ordered_json keeps insertion order, so the keys come out in the documented order.
@@ -200,6 +272,22 @@ Json WaypointJson(const PlanWaypoint& waypoint, const HandModel& hand) {
   Json json = Json::object();
   json["X_WO"] = PoseJson(waypoint.X_WO);
   json["q"] = std::move(q);
+  return json;
+}
+
+Json GoalJson(const PlanGoal& goal, const HandModel& hand) {
+  // A given grasp holds with some finger; no grasp at all is written `null` (any grasp).
+  DEXPLAN_DEMAND(goal.grasp.empty() ||
+                 std::any_of(goal.grasp.begin(), goal.grasp.end(),
+                             [](const std::optional<SurfacePoint>& c) { return c.has_value(); }));
+  Json region = Json::object();
+  region["position_tolerance"] = goal.region.position_tolerance;
+  region["orientation_tolerance"] = goal.region.orientation_tolerance;
+  region["free_axis"] = VectorJson(goal.region.free_axis);
+  Json json = Json::object();
+  json["object_pose"] = PoseJson(goal.X_WO);
+  json["grasp"] = goal.grasp.empty() ? Json(nullptr) : ContactsJson(goal.grasp, hand);
+  json["region"] = std::move(region);
   return json;
 }
 
@@ -446,6 +534,42 @@ PlanStep ParseStep(const Node& node, const HandModel& hand) {
   return step;
 }
 
+GoalRegion ParseGoalRegion(const Node& node) {
+  node.CheckKeys({"position_tolerance", "orientation_tolerance", "free_axis"});
+  GoalRegion region;
+  const Node position = node.Key("position_tolerance");
+  region.position_tolerance = position.Number();
+  if (region.position_tolerance < 0.0) position.Fail("expected a number >= 0 (m)");
+  const Node orientation = node.Key("orientation_tolerance");
+  region.orientation_tolerance = orientation.Number();
+  if (region.orientation_tolerance < 0.0 || region.orientation_tolerance > std::numbers::pi) {
+    orientation.Fail("expected a number in [0, pi] (rad)");
+  }
+  const Node free_axis = node.Key("free_axis");
+  region.free_axis = free_axis.Numbers(3);
+  if (region.has_free_axis() && std::abs(region.free_axis.norm() - 1.0) > 1e-6) {
+    free_axis.Fail("expected [0, 0, 0] (no free axis) or a unit vector (to 1e-6)");
+  }
+  return region;
+}
+
+PlanGoal ParseGoal(const Node& node, const HandModel& hand) {
+  node.CheckKeys({"object_pose", "grasp", "region"});
+  PlanGoal goal;
+  goal.X_WO = ParsePose(node.Key("object_pose"));
+  const Node grasp = node.Key("grasp");
+  if (!grasp.is_null()) {
+    goal.grasp = ParseContacts(grasp, hand);
+    if (std::none_of(goal.grasp.begin(), goal.grasp.end(),
+                     [](const std::optional<SurfacePoint>& c) { return c.has_value(); })) {
+      grasp.Fail("expected a contact for at least one finger (null instead of the map for any "
+                 "grasp)");
+    }
+  }
+  goal.region = ParseGoalRegion(node.Key("region"));
+  return goal;
+}
+
 // The anytime improvement's statistics. They came later (plans of older versions lack them):
 // first_cost, final_cost, optimise_rounds and cost_history all or none. Their clock readings
 // (first_cost_time, final_cost_time and each point's time) go with the other times: both or
@@ -565,6 +689,7 @@ std::string PlanToJson(const Plan& plan, const HandModel& hand, const PlanJsonOp
   json["planner"] = plan.planner;
   json["seed"] = plan.seed;
   json["hand"] = hand.name();
+  if (plan.goal) json["goal"] = GoalJson(*plan.goal, hand);
   json["regrasps"] = plan.num_regrasps();
   json["statistics"] = StatisticsJson(plan.stats, options.timings);
   Json steps = Json::array();
@@ -599,8 +724,8 @@ Plan PlanFromJson(const std::string& text, const HandModel& hand, const std::str
     throw InputError(fmt::format("{}: invalid JSON: {}", source, e.what()));
   }
   const Node root(json, "", &source);
-  root.CheckKeys({"format", "version", "problem", "planner", "seed", "hand", "regrasps",
-                  "statistics", "steps"});
+  root.CheckKeys({"format", "version", "problem", "planner", "seed", "hand", "goal",
+                  "regrasps", "statistics", "steps"});
   const Node format = root.Key("format");
   if (format.String() != kFormatName) {
     format.Fail(fmt::format("expected '{}', got '{}'", kFormatName, format.String()));
@@ -619,6 +744,8 @@ Plan PlanFromJson(const std::string& text, const HandModel& hand, const std::str
   plan.problem = root.Key("problem").String();
   plan.planner = root.Key("planner").String();
   plan.seed = root.Key("seed").Unsigned();
+  // The goal record came later: plans of older versions lack it.
+  if (root.Has("goal")) plan.goal = ParseGoal(root.Key("goal"), hand);
   plan.stats = ParseStatistics(root.Key("statistics"));
   const Node steps = root.Key("steps");
   const std::size_t n = steps.RequireArray();

@@ -11,6 +11,7 @@
 
 #include "core/hand_model.h"
 #include "core/object_model.h"
+#include "core/problem.h"
 #include "planning/configuration.h"
 
 namespace dexplan {
@@ -177,6 +178,30 @@ bool SameJoints(const PlanWaypoint& a, const PlanWaypoint& b, double tolerance);
 
 /// @}
 
+/// The goal as the problem gave it, recorded in the plan file (its `goal` key) so that a
+/// reader knows what the plan was for without the problem file.
+struct PlanGoal {
+  /// The goal's object pose (Problem::X_WO_goal).
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  /// The goal poses around it (Problem::goal_region); the pose alone when default.
+  GoalRegion region;
+  /// The goal's contacts (object frame): grasp[f] for every finger f, nullopt for a finger
+  /// the goal leaves free; empty when the problem gives no grasp (any grasp is a goal).
+  std::vector<std::optional<SurfacePoint>> grasp;
+};
+
+/// The goal of `problem`: its goal pose, region and grasp (empty when it gives none).
+PlanGoal GoalOf(const Problem& problem);
+
+/// How two goals differ, one phrase per differing part ("object pose: ...", "region: ...",
+/// "grasp: ..."), with `a` named "the plan's" and `b` "the problem's"; empty when they are
+/// the same. The same: poses within 1e-9 m and 1e-9 rad, region tolerances within 1e-9 (m,
+/// rad), free axes within 1e-9 per component, the same fingers grasping, each contact within
+/// 1e-9 m. Finger names from `hand`.
+/// @pre both grasps are empty or have hand.num_fingers() entries.
+std::vector<std::string> GoalDifferences(const PlanGoal& a, const PlanGoal& b,
+                                         const HandModel& hand);
+
 /// A manipulation plan: an ordered list of transfer and regrasp steps from the problem's
 /// start to its goal. The end of each step is the start of the next.
 struct Plan {
@@ -185,6 +210,10 @@ struct Plan {
   std::uint64_t seed = 0;
   std::vector<PlanStep> steps;
   PlanStatistics stats;
+  /// The goal the plan was made for (GoalOf() of its problem); none in plans from before
+  /// the record and in hand-made plans that leave it out. (Last and initialised, so that the
+  /// aggregate initialisations `Plan{name, planner, seed, steps, stats}` stay valid.)
+  std::optional<PlanGoal> goal = std::nullopt;
 
   int num_regrasps() const;
 };
@@ -209,7 +238,9 @@ std::string PlanToJson(const Plan& plan, const HandModel& hand,
 /// @throws InputError naming `source` and the JSON path of the first problem (missing key,
 /// wrong type, wrong joint count, unknown finger, non-finite number, unknown step type,
 /// fewer than two waypoints, some but not all `time_*` keys, some but not all of the anytime
-/// improvement's keys, a cost time in a plan without the other times).
+/// improvement's keys, a cost time in a plan without the other times, a `goal` region with a
+/// negative tolerance, an orientation tolerance above pi or a free axis neither zero nor
+/// unit).
 Plan PlanFromJson(const std::string& json, const HandModel& hand, const std::string& source);
 
 /// Writes plan statistics as the `statistics` object of a plan file (docs/plan-format.md) on

@@ -315,11 +315,34 @@ class Validator {
     }
     const int last = static_cast<int>(plan_.steps.size()) - 1;
     const PlanStep& final_step = plan_.steps.back();
-    if (!final_step.waypoints.empty()) {
+    const GoalRegion& region = problem_.goal_region;
+    if (!final_step.waypoints.empty() && region.exact()) {
       pose_check(final_step.waypoints.back().X_WO, problem_.X_WO_goal, last,
                  static_cast<int>(final_step.waypoints.size()) - 1, "goal", "goal");
+    } else if (!final_step.waypoints.empty()) {
+      // Any pose of the region: the position within its tolerance, the orientation within
+      // its tolerance once a turn about the free axis is taken out.
+      const Eigen::Isometry3d& X = final_step.waypoints.back().X_WO;
+      const double dp = (X.translation() - problem_.X_WO_goal.translation()).norm();
+      const double da = GoalOrientationError(region, problem_.X_WO_goal.linear(), X.linear());
+      if (dp > region.position_tolerance + options_.endpoint_tolerance ||
+          da > region.orientation_tolerance + options_.endpoint_tolerance) {
+        Fail(last, "goal", "pose",
+             fmt::format("the object pose is {:.3g} mm, {:.3g} deg from the problem's goal pose, "
+                         "outside its region ({:.3g} mm, {:.3g} deg{})",
+                         dp * kMm, da * 180.0 / std::numbers::pi,
+                         region.position_tolerance * kMm,
+                         region.orientation_tolerance * 180.0 / std::numbers::pi,
+                         region.has_free_axis() ? ", free axis" : ""),
+             static_cast<int>(final_step.waypoints.size()) - 1);
+      }
     }
-    if (static_cast<int>(grasp.size()) != hand_.num_fingers()) return;
+    // Without a goal grasp any final grasp is a goal (it holds the object: every step's
+    // grasp is checked for force closure).
+    if (static_cast<int>(grasp.size()) != hand_.num_fingers() ||
+        problem_.goal_grasp.contacts.empty()) {
+      return;
+    }
     for (int f = 0; f < hand_.num_fingers(); ++f) {
       const Contact* goal = problem_.goal_grasp.Find(f);
       if ((goal != nullptr) != grasp[f].has_value()) {

@@ -51,10 +51,12 @@ dexplan_add_tests(dexplan_grasp_tests
 dexplan_add_tests(dexplan_planning_tests
   SOURCES
     planning/collision_test.cc
+    planning/configuration_test.cc
     planning/dmp_planner_test.cc
     planning/edge_decomposer_test.cc
     planning/finger_motion_test.cc
     planning/five_finger_test.cc
+    planning/goal_region_test.cc
     planning/local_paths_test.cc
     planning/manipulation_graph_test.cc
     planning/motion_sequences_test.cc

@@ -18,6 +18,7 @@
 #include "core/object_model.h"
 #include "core/problem.h"
 #include "core/random.h"
+#include "planning/planner.h"
 
 namespace dexplan::test {
 
@@ -60,6 +61,14 @@ inline std::string SeedProblemFile(const std::string& name) {
   return std::string(DEXPLAN_SOURCE_DIR "/configs/problems/") + name + ".yaml";
 }
 
+/// A termination for a query the test expects to solve: a time limit of `seconds` times
+/// TimeScale().
+inline Termination ScaledLimit(double seconds) {
+  Termination termination;
+  termination.time_limit = Scaled(seconds);
+  return termination;
+}
+
 /// The problem of SeedProblemFile(name), loaded.
 inline Problem SeedProblem(const std::string& name) { return LoadProblem(SeedProblemFile(name)); }
 
@@ -89,6 +98,22 @@ inline HandModel RedundantHand(int base_finger) {
   finger.capsules.clear();
   finger.p_LT = Eigen::Vector3d(0.0, 0.0, 0.02);
   return HandModel("redundant_hand", seed.X_WH(), seed.palm(), {finger}, "test");
+}
+
+/// The smallest value of `f` on [lo, hi], by ternary search: exact (to rounding) for a
+/// function that decreases, then increases on the interval.
+template <typename Function>
+double MinimumOfUnimodal(const Function& f, double lo, double hi) {
+  for (int i = 0; i < 200; ++i) {
+    const double m1 = lo + (hi - lo) / 3.0;
+    const double m2 = hi - (hi - lo) / 3.0;
+    if (f(m1) < f(m2)) {
+      hi = m2;
+    } else {
+      lo = m1;
+    }
+  }
+  return f(0.5 * (lo + hi));
 }
 
 /// The message of the InputError `fn` throws, or a test failure and "".

@@ -70,7 +70,7 @@ TEST(CliTest, BadProblemExitsTwoWithOneLineNamingFileLineAndKey) {
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err, "dexplan: error: " + file +
                        ":7: start.grasps: unknown key 'grasps' (allowed here: object_pose, "
-                       "grasp)\n");
+                       "grasp, q, q_deg)\n");
 }
 
 TEST(CliTest, MissingFileExitsTwo) {

@@ -122,6 +122,39 @@ TEST_F(ValidateCommandTest, PlanThatDoesNotReachTheGoalExitsOne) {
   EXPECT_THAT(r.err, Not(HasSubstr("start:")));
 }
 
+// The plan's record of its goal (`goal`, docs/plan-format.md) is compared with the problem's
+// goal: another goal is a warning, and the plan is checked against the problem as ever.
+TEST_F(ValidateCommandTest, AGoalRecordOfAnotherGoalWarns) {
+  Plan plan = *plan_;
+  plan.goal = GoalOf(LoadProblem(problem_file_));
+  const std::string same = TempFile("lift_plan_with_goal.json");
+  SavePlan(plan, *hand_, same);
+  CliResult r = RunCli({"validate", same, "--problem", problem_file_});
+  ASSERT_EQ(r.code, kExitSuccess) << r.out << r.err;
+  EXPECT_EQ(r.err, "");
+
+  // Made for 2 mm higher, within 1 cm, in any grasp.
+  plan.goal->X_WO.translation().z() += 0.002;
+  plan.goal->region.position_tolerance = 0.01;
+  plan.goal->grasp.clear();
+  const std::string other = TempFile("lift_plan_other_goal.json");
+  SavePlan(plan, *hand_, other);
+  r = RunCli({"validate", other, "--problem", problem_file_});
+  EXPECT_EQ(r.code, kExitSuccess) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("result    PASSED"));
+  EXPECT_EQ(r.err,
+            "dexplan: warning: the plan was made for another goal: object pose 0.002 m and 0 rad "
+            "from the problem's; region position_tolerance 0.01 m, orientation_tolerance 0 rad, "
+            "the problem's exact; any grasp, the problem's a given grasp\n");
+
+  // A plan that fails still gets the warning, before its failures.
+  r = RunCli({"validate", same, "--problem", kSphere});
+  EXPECT_EQ(r.code, kExitFailure);
+  EXPECT_THAT(r.err, HasSubstr("warning: the plan was made for another goal: object pose 0.003 m "
+                               "and 3.14 rad from the problem's; east on ["));
+  EXPECT_LT(r.err.find("another goal"), r.err.find("the plan fails validation"));
+}
+
 TEST_F(ValidateCommandTest, CorruptedPlanExitsOneAndSaysWhere) {
   Plan bad = *plan_;
   bad.steps[0].waypoints[1].q[hand_->FindFinger("west")][2] += 0.05;

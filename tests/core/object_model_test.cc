@@ -395,6 +395,33 @@ TEST(ObjectModelTest, WindingNumberAgreesWithTheRadialTestOnStarShapedObjects) {
   }
 }
 
+TEST(ObjectModelTest, CylinderMatchesTheAnalyticCan) {
+  // Volume and area of the inscribed prism (exact for the mesh), closed and outward wound,
+  // star-shaped about its centre, and every vertex on the analytic can.
+  const double r = 0.02;
+  const double h = 0.07;
+  const int n = 40;
+  const ObjectModel can("can", MakeCylinder(r, h, n));
+  const double polygon_area = 0.5 * n * r * r * std::sin(2 * kPi / n);
+  const double polygon_perimeter = 2 * n * r * std::sin(kPi / n);
+  EXPECT_NEAR(can.volume(), polygon_area * h, 1e-12);
+  EXPECT_NEAR(can.surface_area(), 2 * polygon_area + polygon_perimeter * h, 1e-12);
+  EXPECT_TRUE(can.is_star_shaped());
+  for (const Eigen::Vector3d& v : can.mesh().vertices) {
+    const double radial = std::hypot(v.x(), v.y());
+    EXPECT_TRUE(std::abs(radial - r) < 1e-12 || radial < 1e-12) << v.transpose();
+    EXPECT_LE(std::abs(v.z()), 0.5 * h + 1e-12);
+  }
+  // The side's triangles are not slivers: bands about as tall as a segment is wide.
+  const double width = 2 * r * std::sin(kPi / n);
+  const int bands = static_cast<int>(std::lround(h / width));
+  EXPECT_EQ(can.mesh().triangles.size(), static_cast<std::size_t>(2 * n * (bands + 1)));
+  EXPECT_TRUE(can.Contains(Eigen::Vector3d(0.0, 0.0, 0.0)));
+  EXPECT_FALSE(can.Contains(Eigen::Vector3d(0.0, 0.0, 0.6 * h)));
+  EXPECT_THROW(MakeCylinder(r, h, 2), InputError);
+  EXPECT_THROW(MakeCylinder(0.0, h, 8), InputError);
+}
+
 TEST(ObjectModelTest, TorusInsideTestMatchesTheAnalyticTorus) {
   // A fine torus: away from the surface by more than the mesh's sagitta, the mesh and the
   // analytic torus agree on inside and outside, the hole included.
@@ -1134,9 +1161,14 @@ TEST(LoadObjectTest, BadValuesAreNamed) {
   EXPECT_THAT(
       LoadObjectError("object:\n  shape: sphere\n  radius: 1\n  reference_point: [0, .nan, 0]\n"),
       HasSubstr("object.reference_point"));
+  EXPECT_THAT(LoadObjectError("object:\n  shape: cone\n  radius: 1\n"),
+              ::testing::AllOf(HasSubstr("object.shape"), HasSubstr("cone"),
+                               HasSubstr("sphere, box, pencil, cylinder, mesh")));
   EXPECT_THAT(LoadObjectError("object:\n  shape: cylinder\n  radius: 1\n"),
-              ::testing::AllOf(HasSubstr("object.shape"), HasSubstr("cylinder"),
-                               HasSubstr("sphere, box, pencil, mesh")));
+              HasSubstr("height"));
+  EXPECT_THAT(
+      LoadObjectError("object:\n  shape: cylinder\n  radius: 1\n  height: 1\n  segments: 2\n"),
+      HasSubstr("object.segments: expected an integer in [3, 1024]"));
   EXPECT_THAT(LoadObjectError("object: [1, 2]\n"), HasSubstr("object"));
 }
 

@@ -17,6 +17,7 @@
 #include "core/object_model.h"
 #include "core/random.h"
 #include "core/ray_triangle.h"
+#include "tests/test_utils.h"
 
 namespace dexplan {
 namespace {
@@ -211,16 +212,7 @@ double LineBoxDistance(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
     const Eigen::Vector3d p = o + t * d;
     return ((lo - p).cwiseMax(0.0) + (p - hi).cwiseMax(0.0)).norm();
   };
-  double a = -reach, b = reach;
-  for (int i = 0; i < 200; ++i) {
-    const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
-    if (distance(m1) < distance(m2)) {
-      b = m2;
-    } else {
-      a = m1;
-    }
-  }
-  return distance(0.5 * (a + b));
+  return test::MinimumOfUnimodal(distance, -reach, reach);
 }
 
 TEST(TriangleBvhTest, GrazingLinesFromFarAwayVisitEveryAcceptedFace) {

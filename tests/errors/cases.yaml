@@ -72,7 +72,7 @@
   input: "an unknown object shape"
   args: ["inspect", "tests/data/bad/problems/unknown_shape.yaml"]
   exit: 2
-  stderr: "dexplan: error: tests/data/bad/problems/unknown_shape.yaml:5: object.shape: expected one of sphere, box, pencil, mesh, got 'torus'"
+  stderr: "dexplan: error: tests/data/bad/problems/unknown_shape.yaml:5: object.shape: expected one of sphere, box, pencil, cylinder, mesh, got 'torus'"
 - id: problem_contact_off_surface
   input: "a contact 15 mm off the surface"
   args: ["inspect", "tests/data/bad/problems/contact_off_surface.yaml"]
@@ -98,6 +98,56 @@
   args: ["inspect", "tests/data/bad/problems/start_equals_goal.yaml"]
   exit: 2
   stderr: "dexplan: error: tests/data/bad/problems/start_equals_goal.yaml:15: goal: expected a goal that differs from the start (object pose or grasp), got the start itself: nothing to plan"
+- id: problem_goal_region_holds_start
+  input: "a goal without a grasp whose region holds the start pose"
+  args: ["inspect", "tests/data/bad/problems/goal_region_holds_start.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/goal_region_holds_start.yaml:15: goal: expected a goal region without the start's object pose (with no goal.grasp, any grasp there is a goal), got the start itself: nothing to plan"
+- id: problem_start_grasp_and_q
+  input: "a start with both `grasp` and `q_deg`"
+  args: ["inspect", "tests/data/bad/problems/start_grasp_and_q.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/start_grasp_and_q.yaml:15: start.q_deg: expected the start's contacts (grasp) or its joint angles (q or q_deg), got both grasp and q_deg"
+- id: problem_start_no_grasp_no_q
+  input: "a start with neither `grasp` nor `q`"
+  args: ["inspect", "tests/data/bad/problems/start_no_grasp_no_q.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/start_no_grasp_no_q.yaml:8: start: expected the start's contacts (grasp) or its joint angles (q or q_deg), got neither"
+- id: problem_start_q_wrong_length
+  input: "2 joint angles for a 3-joint finger"
+  args: ["inspect", "tests/data/bad/problems/start_q_wrong_length.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/start_q_wrong_length.yaml:12: start.q_deg.north: expected 3 joint angles in deg for finger north (abduction, proximal, distal), got 2"
+- id: problem_start_q_out_of_limits
+  input: "a joint angle outside its limits"
+  args: ["inspect", "tests/data/bad/problems/start_q_out_of_limits.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/start_q_out_of_limits.yaml:12: start.q_deg.north[2]: expected finger north's joint distal within its limits [0, 135] deg, got '140'"
+- id: problem_start_q_off_surface
+  input: "joint angles that put a fingertip 8.8 mm inside the object"
+  args: ["inspect", "tests/data/bad/problems/start_q_off_surface.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/start_q_off_surface.yaml:12: start.q_deg.north: expected finger north's fingertip on the object surface (within contact_tolerance = 0.0005 m), got it 0.00879 m away (fingertip [0, 0.0187653, -0.0181853], closest surface point [0, 0.0254673, -0.0238754], object frame)"
+- id: problem_contact_unknown_frame
+  input: "a contact in an unknown frame"
+  args: ["inspect", "tests/data/bad/problems/contact_unknown_frame.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/contact_unknown_frame.yaml:11: start.grasp.east.frame: expected one of object, world, got 'palm'"
+- id: problem_goal_region_position_zero
+  input: "a goal position tolerance of 0"
+  args: ["inspect", "tests/data/bad/problems/goal_region_position_zero.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/goal_region_position_zero.yaml:17: goal.region.position: expected a positive number (m), got '0'"
+- id: problem_goal_region_orientation_negative
+  input: "a negative goal orientation tolerance"
+  args: ["inspect", "tests/data/bad/problems/goal_region_orientation_negative.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/goal_region_orientation_negative.yaml:17: goal.region.orientation_deg: expected a number in (0, 180] (deg), got '-10'"
+- id: problem_goal_region_free_axis_not_unit
+  input: "a free axis that is not unit"
+  args: ["inspect", "tests/data/bad/problems/goal_region_free_axis_not_unit.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/problems/goal_region_free_axis_not_unit.yaml:17: goal.region.free_axis: expected a unit vector (norm 1 to within 1e-6), got norm 2"
 - id: hand_missing_file
   input: "a hand file that does not exist"
   args: ["inspect", "tests/data/bad/problems/hand_missing.yaml"]

@@ -15,13 +15,7 @@ namespace {
 
 using test::SeedProblem;
 
-// A time limit for a query the test expects to solve: `seconds`, times the sanitizer
-// builds' test::TimeScale().
-Termination Limit(double seconds) {
-  Termination termination;
-  termination.time_limit = test::Scaled(seconds);
-  return termination;
-}
+using test::ScaledLimit;
 
 // The plan's steps chain: each starts where the previous one ended, the first at the
 // problem's start and the last at its goal (object pose and contacts).
@@ -65,7 +59,7 @@ void ExpectChained(const Problem& problem, const Plan& plan) {
 TEST(DmpPlannerTest, SolvesTheSphereTask) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner planner(problem, {}, 1);
-  const PlanResult result = planner.Solve(Limit(60.0));
+  const PlanResult result = planner.Solve(ScaledLimit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   ExpectChained(problem, *result.plan);
   // Start and goal share a component, so there are fewer components than nodes, and an
@@ -114,7 +108,7 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
 TEST(DmpPlannerTest, SolvesThePencilTaskWithAValidPlan) {
   const Problem problem = SeedProblem("pencil_inverting");
   DmpPlanner planner(problem, {}, 4);
-  const PlanResult result = planner.Solve(Limit(60.0));
+  const PlanResult result = planner.Solve(ScaledLimit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   ExpectChained(problem, *result.plan);
   EXPECT_GT(result.stats.regrasps, 0);
@@ -126,7 +120,7 @@ TEST(DmpPlannerTest, SolvesThePencilTaskWithAValidPlan) {
 TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner planner(problem, {}, 1, ConnectionStrategy::kTransferRegrasp);
-  const PlanResult result = planner.Solve(Limit(60.0));
+  const PlanResult result = planner.Solve(ScaledLimit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   EXPECT_EQ(result.plan->planner, "classic");
   ExpectChained(problem, *result.plan);
@@ -141,7 +135,7 @@ TEST(ClassicPlannerTest, SolvesTheSphereTaskWithAValidPlan) {
 TEST(ClassicPlannerTest, RemovedRegraspsLeaveNoJumpAtStepBoundaries) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner planner(problem, {}, 11168034603498703870u, ConnectionStrategy::kTransferRegrasp);
-  const PlanResult result = planner.Solve(Limit(60.0));
+  const PlanResult result = planner.Solve(ScaledLimit(60.0));
   ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
   EXPECT_LT(result.stats.regrasps, result.stats.regrasps_before_minimisation);
   ExpectChained(problem, *result.plan);
@@ -153,7 +147,7 @@ TEST(DmpPlannerTest, PlansOfSeveralSeedsPassTheValidator) {
   const Problem problem = SeedProblem("sphere_reorientation");
   for (std::uint64_t seed : {2, 4, 5}) {
     DmpPlanner planner(problem, {}, seed);
-    const PlanResult result = planner.Solve(Limit(60.0));
+    const PlanResult result = planner.Solve(ScaledLimit(60.0));
     ASSERT_EQ(result.status, PlannerStatus::kSolved) << "seed " << seed << ": " << result.message;
     const PlanValidationReport report = ValidatePlan(problem, *result.plan);
     EXPECT_TRUE(report.passed) << "seed " << seed << ":\n" << report.DescribeFailures();
@@ -168,7 +162,7 @@ TEST(DmpPlannerTest, BothDecompositionsSolveTheBoxTask) {
     DmpPlannerOptions options;
     options.decomposition = method;
     DmpPlanner planner(problem, options, 4);
-    const PlanResult result = planner.Solve(Limit(60.0));
+    const PlanResult result = planner.Solve(ScaledLimit(60.0));
     ASSERT_EQ(result.status, PlannerStatus::kSolved) << result.message;
     ExpectChained(problem, *result.plan);
     EXPECT_GT(result.stats.regrasps, 0);  // the contacts change, and only regrasps do that
@@ -195,12 +189,12 @@ TEST(DmpPlannerTest, SmoothingShortensTheObjectPath) {
   DmpPlannerOptions rough;
   rough.smoothing_attempts = 0;
   DmpPlanner unsmoothed(problem, rough, 1);
-  const PlanResult a = unsmoothed.Solve(Limit(60.0));
+  const PlanResult a = unsmoothed.Solve(ScaledLimit(60.0));
   ASSERT_EQ(a.status, PlannerStatus::kSolved) << a.message;
   EXPECT_EQ(a.stats.path_length, a.stats.path_length_before_smoothing);
 
   DmpPlanner smoothed(problem, {}, 1);
-  const PlanResult b = smoothed.Solve(Limit(60.0));
+  const PlanResult b = smoothed.Solve(ScaledLimit(60.0));
   ASSERT_EQ(b.status, PlannerStatus::kSolved) << b.message;
   EXPECT_NEAR(b.stats.path_length, length_of(*b.plan), 1e-9);
   EXPECT_NEAR(b.stats.path_length_before_smoothing, length_of(*a.plan), 1e-9);
@@ -214,8 +208,8 @@ TEST(DmpPlannerTest, SmoothingShortensTheObjectPath) {
 TEST(DmpPlannerTest, SameSeedSamePlan) {
   const Problem problem = SeedProblem("sphere_reorientation");
   DmpPlanner a(problem, {}, 2), b(problem, {}, 2);
-  const PlanResult ra = a.Solve(Limit(60.0));
-  const PlanResult rb = b.Solve(Limit(60.0));
+  const PlanResult ra = a.Solve(ScaledLimit(60.0));
+  const PlanResult rb = b.Solve(ScaledLimit(60.0));
   ASSERT_EQ(ra.status, PlannerStatus::kSolved) << ra.message;
   ASSERT_EQ(rb.status, PlannerStatus::kSolved) << rb.message;
   ASSERT_EQ(ra.plan->steps.size(), rb.plan->steps.size());
@@ -236,7 +230,7 @@ TEST(DmpPlannerTest, AnytimeImprovementLowersTheCostReproducibly) {
   const Problem problem = SeedProblem("sphere_reorientation");
   const DmpPlannerOptions options;
   DmpPlanner plain(problem, options, 1);
-  const PlanResult first = plain.Solve(Limit(60.0));
+  const PlanResult first = plain.Solve(ScaledLimit(60.0));
   ASSERT_EQ(first.status, PlannerStatus::kSolved) << first.message;
   const PlanStatistics& f = first.stats;
   EXPECT_EQ(f.optimise_rounds, 0);
@@ -247,7 +241,7 @@ TEST(DmpPlannerTest, AnytimeImprovementLowersTheCostReproducibly) {
                                           options.metric.length_scale));
   EXPECT_DOUBLE_EQ(f.final_cost, f.regrasps * options.regrasp_weight + f.path_length);
 
-  Termination termination = Limit(120.0);
+  Termination termination = ScaledLimit(120.0);
   termination.optimise_time = 1000.0;  // never reached: the rounds end the improvement
   termination.max_optimise_rounds = 40;
   DmpPlanner a(problem, options, 1), b(problem, options, 1);
@@ -289,7 +283,7 @@ TEST(DmpPlannerTest, AnytimeImprovementLowersTheCostReproducibly) {
 // then is returned.
 TEST(DmpPlannerTest, TimeLimitEndsTheImprovementWithThePlanFound) {
   const Problem problem = SeedProblem("sphere_reorientation");
-  Termination termination = Limit(3.0);
+  Termination termination = ScaledLimit(3.0);
   termination.optimise_time = 1000.0;
   DmpPlanner planner(problem, {}, 1);
   const PlanResult r = planner.Solve(termination);
@@ -304,14 +298,14 @@ TEST(DmpPlannerTest, InvalidStartAndGoalAreStatuses) {
   Problem problem = SeedProblem("sphere_reorientation");
   problem.X_WO_start.translation().z() += 0.05;  // out of the fingers' reach
   DmpPlanner planner(problem, {}, 1);
-  const PlanResult r = planner.Solve(Limit(5.0));
+  const PlanResult r = planner.Solve(ScaledLimit(5.0));
   EXPECT_EQ(r.status, PlannerStatus::kInvalidStart);
   EXPECT_EQ(r.message.substr(0, 18), "invalid start: ik:");
 
   Problem goal_problem = SeedProblem("sphere_reorientation");
   goal_problem.X_WO_goal.translation().z() = 0.03;  // into the palm
   DmpPlanner goal_planner(goal_problem, {}, 1);
-  const PlanResult g = goal_planner.Solve(Limit(5.0));
+  const PlanResult g = goal_planner.Solve(ScaledLimit(5.0));
   EXPECT_EQ(g.status, PlannerStatus::kInvalidGoal);
   EXPECT_EQ(g.message.substr(0, 14), "invalid goal: ");
   EXPECT_FALSE(g.plan.has_value());

@@ -263,11 +263,11 @@ TEST(PlanTest, SaveAndLoadFiles) {
   EXPECT_THROW(SavePlan(plan, Hand(), "/nonexistent-dir/plan.json"), InputError);
 }
 
-// Corrupts the JSON of MakePlan() with `edit` and expects an InputError whose message is
+// Corrupts the JSON of `plan` with `edit` and expects an InputError whose message is
 // exactly `plan.json: PATH: ...` with the given path and a text containing `what`.
 void ExpectBad(const std::function<void(Json&)>& edit, const std::string& path,
-               const std::string& what) {
-  Json json = Json::parse(PlanToJson(MakePlan(), Hand()));
+               const std::string& what, const Plan& plan = MakePlan()) {
+  Json json = Json::parse(PlanToJson(plan, Hand()));
   edit(json);
   try {
     PlanFromJson(json.dump(), Hand(), "plan.json");
@@ -458,6 +458,184 @@ TEST(PlanTest, PartialCostStatisticsAreRejected) {
         }
       },
       "statistics.first_cost", "missing key");
+}
+
+// A goal with a grasp (east and west; north and south free) and an exact region.
+PlanGoal GraspGoal() {
+  PlanGoal goal;
+  goal.X_WO = MakePose(Eigen::Vector3d(1.0 / 3.0, -0.1 - 0.2, 0.085 + 1e-17),
+                       Eigen::Vector3d(std::acos(-1.0), 0.1, -2.0 / 7.0));
+  goal.grasp.resize(Hand().num_fingers());
+  goal.grasp[Hand().FindFinger("east")] = Point(0.035 / 3.0, 1e-3 / 7.0, -0.02, 77);
+  goal.grasp[Hand().FindFinger("west")] = Point(-0.1 - 0.2, std::sqrt(2.0) * 1e-2, 0.01, -1);
+  return goal;
+}
+
+// A goal with no grasp and a region with a free axis.
+PlanGoal RegionGoal() {
+  PlanGoal goal;
+  goal.X_WO = MakePose(Eigen::Vector3d(0.0, 0.0, 0.085), Eigen::Vector3d(0.0, std::sqrt(0.5), 0.0));
+  goal.region.position_tolerance = 0.005 / 3.0;
+  goal.region.orientation_tolerance = 10.0 * std::acos(-1.0) / 180.0;
+  goal.region.free_axis = Eigen::Vector3d(1.0, 2.0, -3.0).normalized();
+  return goal;
+}
+
+void ExpectSameGoal(const PlanGoal& a, const PlanGoal& b) {
+  EXPECT_EQ(a.X_WO.matrix(), b.X_WO.matrix());
+  EXPECT_EQ(a.region.position_tolerance, b.region.position_tolerance);
+  EXPECT_EQ(a.region.orientation_tolerance, b.region.orientation_tolerance);
+  EXPECT_EQ(a.region.free_axis, b.region.free_axis);
+  ASSERT_EQ(a.grasp.size(), b.grasp.size());
+  for (std::size_t f = 0; f < a.grasp.size(); ++f) {
+    ASSERT_EQ(a.grasp[f].has_value(), b.grasp[f].has_value()) << f;
+    if (a.grasp[f]) ExpectSamePoint(*a.grasp[f], *b.grasp[f]);
+  }
+}
+
+TEST(PlanTest, GoalRoundTripIsBitExact) {
+  for (const PlanGoal& goal : {GraspGoal(), RegionGoal()}) {
+    Plan plan = MakePlan();
+    plan.goal = goal;
+    const std::string text = PlanToJson(plan, Hand());
+    const Plan back = PlanFromJson(text, Hand(), "plan.json");
+    ASSERT_TRUE(back.goal.has_value());
+    ExpectSameGoal(*back.goal, goal);
+    EXPECT_TRUE(GoalDifferences(*back.goal, goal, Hand()).empty());
+    EXPECT_EQ(PlanToJson(back, Hand()), text);
+  }
+  // The documented form: after `hand`, the pose as waypoints write it, the grasp a finger map
+  // (null for a free finger) or null for any grasp, the region always written.
+  Plan plan = MakePlan();
+  plan.goal = GraspGoal();
+  Json json = Json::parse(PlanToJson(plan, Hand()));
+  std::vector<std::string> keys;
+  for (auto it = json.begin(); it != json.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "problem", "planner", "seed",
+                                            "hand", "goal", "regrasps", "statistics", "steps"}));
+  const Json& goal = json["goal"];
+  keys.clear();
+  for (auto it = goal.begin(); it != goal.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"object_pose", "grasp", "region"}));
+  EXPECT_EQ(goal["object_pose"]["translation"][0], 1.0 / 3.0);
+  EXPECT_EQ(goal["grasp"]["east"]["face"], 77);
+  EXPECT_TRUE(goal["grasp"]["north"].is_null());
+  EXPECT_EQ(goal["region"], Json::parse(R"({"position_tolerance": 0.0,
+      "orientation_tolerance": 0.0, "free_axis": [0.0, 0.0, 0.0]})"));
+  plan.goal = RegionGoal();
+  json = Json::parse(PlanToJson(plan, Hand()));
+  EXPECT_TRUE(json["goal"]["grasp"].is_null());
+  EXPECT_EQ(json["goal"]["region"]["free_axis"][2], RegionGoal().region.free_axis.z());
+}
+
+TEST(PlanTest, APlanFromBeforeTheGoalRecordReads) {
+  const std::string text = PlanToJson(MakePlan(), Hand());
+  EXPECT_EQ(text.find("\"goal\""), std::string::npos);
+  const Plan back = PlanFromJson(text, Hand(), "old.json");
+  EXPECT_FALSE(back.goal.has_value());
+  EXPECT_EQ(back.steps.size(), 2u);
+  EXPECT_EQ(PlanToJson(back, Hand()), text);
+}
+
+// ExpectBad() with `edit` applied to the `goal` of MakePlan() with the grasp goal.
+void ExpectBadGoal(const std::function<void(Json&)>& edit, const std::string& path,
+                   const std::string& what) {
+  Plan plan = MakePlan();
+  plan.goal = GraspGoal();
+  ExpectBad([&](Json& j) { edit(j["goal"]); }, path, what, plan);
+}
+
+TEST(PlanTest, BadGoalNamesTheKey) {
+  ExpectBadGoal([](Json& g) { g = 3; }, "goal", "expected an object");
+  ExpectBadGoal([](Json& g) { g.erase("object_pose"); }, "goal.object_pose", "missing key");
+  ExpectBadGoal([](Json& g) { g.erase("region"); }, "goal.region", "missing key");
+  ExpectBadGoal([](Json& g) { g.erase("grasp"); }, "goal.grasp", "missing key");
+  ExpectBadGoal([](Json& g) { g["pose"] = g["object_pose"]; }, "goal.pose", "unknown key");
+  ExpectBadGoal([](Json& g) { g["object_pose"]["rotation"][0][0] = 2.0; },
+                "goal.object_pose.rotation", "expected a rotation matrix");
+  ExpectBadGoal([](Json& g) { g["grasp"]["thumb"] = nullptr; }, "goal.grasp.thumb",
+                "unknown finger");
+  ExpectBadGoal([](Json& g) { g["grasp"].erase("south"); }, "goal.grasp.south", "missing key");
+  ExpectBadGoal([](Json& g) { g["grasp"]["east"]["n_O"] = {0, 0, 0.5}; }, "goal.grasp.east.n_O",
+                "expected a unit vector");
+  ExpectBadGoal(
+      [](Json& g) {
+        for (auto& [finger, contact] : g["grasp"].items()) contact = nullptr;
+      },
+      "goal.grasp", "expected a contact for at least one finger");
+  ExpectBadGoal([](Json& g) { g["region"]["position_tolerance"] = -1e-3; },
+                "goal.region.position_tolerance", "expected a number >= 0 (m)");
+  ExpectBadGoal([](Json& g) { g["region"]["orientation_tolerance"] = 3.2; },
+                "goal.region.orientation_tolerance", "expected a number in [0, pi] (rad)");
+  ExpectBadGoal([](Json& g) { g["region"]["orientation_tolerance"] = "10 deg"; },
+                "goal.region.orientation_tolerance", "expected a finite number");
+  ExpectBadGoal([](Json& g) { g["region"]["free_axis"] = {0, 0, 2}; }, "goal.region.free_axis",
+                "expected [0, 0, 0] (no free axis) or a unit vector");
+  ExpectBadGoal([](Json& g) { g["region"]["free_axis"] = {0, 1}; }, "goal.region.free_axis",
+                "expected 3 numbers");
+  ExpectBadGoal([](Json& g) { g["region"]["colour"] = 1; }, "goal.region.colour", "unknown key");
+}
+
+TEST(PlanTest, GoalOfAProblem) {
+  // The seed's sphere task: a grasp of every finger, an exact region.
+  const Problem sphere = test::SeedProblem("sphere_reorientation");
+  const PlanGoal with_grasp = GoalOf(sphere);
+  EXPECT_EQ(with_grasp.X_WO.matrix(), sphere.X_WO_goal.matrix());
+  EXPECT_TRUE(with_grasp.region.exact());
+  ASSERT_EQ(with_grasp.grasp.size(), static_cast<std::size_t>(sphere.hand.num_fingers()));
+  for (const Contact& c : sphere.goal_grasp.contacts) {
+    ASSERT_TRUE(with_grasp.grasp[c.finger].has_value());
+    EXPECT_EQ(with_grasp.grasp[c.finger]->p_OS, c.point.p_OS);
+  }
+  // The goal as a person states it: no grasp, a region.
+  const Problem region = LoadProblem(std::string(DEXPLAN_SOURCE_DIR) +
+                                     "/tests/data/problems/sphere_any_grasp_goal_region.yaml");
+  const PlanGoal any_grasp = GoalOf(region);
+  EXPECT_TRUE(any_grasp.grasp.empty());
+  EXPECT_EQ(any_grasp.region.position_tolerance, 0.005);
+  EXPECT_EQ(any_grasp.region.orientation_tolerance, region.goal_region.orientation_tolerance);
+  EXPECT_GT(any_grasp.region.orientation_tolerance, 0.17);
+}
+
+TEST(PlanTest, GoalDifferencesNameWhatDiffers) {
+  const PlanGoal goal = GraspGoal();
+  EXPECT_TRUE(GoalDifferences(goal, goal, Hand()).empty());
+  // Within 1e-9 is the same goal.
+  PlanGoal close = goal;
+  close.X_WO.translation().x() += 5e-10;
+  close.grasp[Hand().FindFinger("east")]->p_OS.y() += 5e-10;
+  EXPECT_TRUE(GoalDifferences(close, goal, Hand()).empty());
+
+  PlanGoal moved = goal;
+  moved.X_WO.translation().z() += 0.003;
+  EXPECT_THAT(GoalDifferences(moved, goal, Hand()),
+              ::testing::ElementsAre(HasSubstr("object pose 0.003 m and 0 rad")));
+  PlanGoal turned = goal;
+  turned.X_WO.rotate(Eigen::AngleAxisd(2e-9, Eigen::Vector3d::UnitX()));
+  EXPECT_THAT(GoalDifferences(turned, goal, Hand()),
+              ::testing::ElementsAre(HasSubstr("and 2e-09 rad from the problem's")));
+
+  PlanGoal widened = goal;
+  widened.region.free_axis = Eigen::Vector3d::UnitZ();
+  EXPECT_THAT(GoalDifferences(widened, goal, Hand()),
+              ::testing::ElementsAre("region position_tolerance 0 m, orientation_tolerance 0 "
+                                     "rad, free_axis [0, 0, 1], the problem's exact"));
+
+  PlanGoal swapped = goal;
+  std::swap(swapped.grasp[Hand().FindFinger("east")], swapped.grasp[Hand().FindFinger("north")]);
+  EXPECT_THAT(GoalDifferences(swapped, goal, Hand()),
+              ::testing::ElementsAre(HasSubstr("east free, the problem's on [0.0116667, "),
+                                     HasSubstr("north on [0.0116667, ")));
+  EXPECT_THAT(GoalDifferences(swapped, goal, Hand())[1], HasSubstr("the problem's free"));
+
+  PlanGoal any = goal;
+  any.grasp.clear();
+  EXPECT_THAT(GoalDifferences(any, goal, Hand()),
+              ::testing::ElementsAre("any grasp, the problem's a given grasp"));
+  EXPECT_THAT(GoalDifferences(goal, any, Hand()),
+              ::testing::ElementsAre("a given grasp, the problem's any grasp"));
+  // Everything at once, in the order pose, region, grasp.
+  EXPECT_EQ(GoalDifferences(RegionGoal(), goal, Hand()).size(), 3u);
 }
 
 TEST(PlanTest, NotJsonAtAll) {

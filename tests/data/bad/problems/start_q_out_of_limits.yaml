@@ -1,0 +1,19 @@
+# Bad input (a start joint angle outside its limits); tests/errors/cases.yaml.
+name: bad
+hand: ../../../../configs/hands/four_finger_hand.yaml
+object:
+  shape: sphere
+  radius: 0.035
+  subdivisions: 3
+start:
+  object_pose: {xyz: [0, 0, 0.085]}
+  q_deg:
+    east:  [0, -24.65, 96.31]
+    north: [0, -24.65, 140]
+goal:
+  object_pose: {xyz: [0, 0, 0.085], rpy_deg: [180, 0, 0]}
+  grasp:
+    east:  {direction: [0.9397, 0, 0.3420]}
+    north: {direction: [0, -0.9397, 0.3420]}
+    west:  {direction: [-0.9397, 0, 0.3420]}
+    south: {direction: [0, 0.9397, 0.3420]}
