@@ -149,8 +149,8 @@ struct Query {
 
   void Explore() {
     const double sampling_start = now();
-    // A goal that is a region or any grasp is sampled as the graph grows: a goal_fraction
-    // of the samples are goal configurations.
+    // A goal that is a region or any grasp is sampled as the graph grows: a
+    // kGoalSampleFraction of the samples are goal configurations.
     const bool goal = sample_goals && rng.Uniform01() < kGoalSampleFraction;
     std::optional<ManipulationConfiguration> sample =
         goal ? sampler.SampleGoal(&rng) : sampler.Sample(&rng);
@@ -382,7 +382,15 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
       return finish(PlannerStatus::kInvalidGoal, "invalid goal: " + r.Describe(problem_.hand));
     }
   }
-  stats.start_goal_angle = RotationAngle(start.X_WO.linear().transpose() * goal.X_WO.linear());
+  // The least rotation any plan must make: to the goal orientation, or into the region (the
+  // turn about a free axis taken out, less the orientation tolerance).
+  const GoalRegion& region = problem_.goal_region;
+  stats.start_goal_angle =
+      region.exact()
+          ? RotationAngle(start.X_WO.linear().transpose() * goal.X_WO.linear())
+          : std::max(0.0, GoalOrientationError(region, problem_.X_WO_goal.linear(),
+                                               start.X_WO.linear()) -
+                              region.orientation_tolerance);
   stats.regrasps_lower_bound = any_goal_grasp ? 0 : RegraspLowerBound(start, goal);
   graph.AddNode(start);
   graph.AddNode(goal);

@@ -110,6 +110,9 @@ TEST(GoalRegionPlanningTest, SolvesTheSphereIntoAnOrientationRegion) {
   ASSERT_EQ(r.status, PlannerStatus::kSolved) << r.message;
   const Eigen::Isometry3d& X_end = r.plan->steps.back().waypoints.back().X_WO;
   EXPECT_TRUE(InGoalRegion(problem, X_end));
+  // The least turn into the region: pi less the tolerance.
+  EXPECT_NEAR(r.stats.start_goal_angle, M_PI - 10.0 * kDeg, 1e-9);
+  EXPECT_GE(r.stats.rotation_travelled, r.stats.start_goal_angle - 1e-9);
   const PlanValidationReport report = ValidatePlan(problem, *r.plan);
   EXPECT_TRUE(report.passed) << report.failures.front().Describe();
   const double error =
@@ -136,6 +139,8 @@ TEST(GoalRegionPlanningTest, StandsTheCanUprightAboutAFreeAxis) {
     ASSERT_EQ(r.status, PlannerStatus::kSolved) << r.message;
     const Eigen::Isometry3d& X_end = r.plan->steps.back().waypoints.back().X_WO;
     EXPECT_NEAR((X_end.linear() * Eigen::Vector3d::UnitZ()).z(), 1.0, 1e-9);
+    // Lying along x to upright: a quarter turn at least, whatever the turn about the axis.
+    EXPECT_NEAR(r.stats.start_goal_angle, M_PI / 2, 1e-9);
     EXPECT_LT((X_end.translation() - problem.X_WO_goal.translation()).norm(), 1e-9);
     const PlanValidationReport report = ValidatePlan(problem, *r.plan);
     EXPECT_TRUE(report.passed) << report.failures.front().Describe();
