@@ -195,10 +195,12 @@ std::vector<ExperimentSummary> Summarise(const std::vector<RunRecord>& records) 
         if (r->stats) {
           nodes.push_back(r->stats->nodes);
           regrasps.push_back(r->stats->regrasps);
-          rotation.push_back(r->stats->rotation_travelled * 180.0 / M_PI);
-          start_goal.push_back(r->stats->start_goal_angle * 180.0 / M_PI);
-          short_transfers.push_back(r->stats->short_transfers);
-          bound.push_back(r->stats->regrasps_lower_bound);
+          if (r->shape_recorded) {
+            rotation.push_back(r->stats->rotation_travelled * 180.0 / M_PI);
+            start_goal.push_back(r->stats->start_goal_angle * 180.0 / M_PI);
+            short_transfers.push_back(r->stats->short_transfers);
+            bound.push_back(r->stats->regrasps_lower_bound);
+          }
         }
       } else if (r->status == "timeout") {
         ++s.timeouts;

@@ -141,6 +141,7 @@ std::string ToCsvRow(const RunRecord& r) {
   // The statistics columns are empty when the run reported no statistics.
   const PlanStatistics s = r.stats.value_or(PlanStatistics());
   auto stat = [&](auto value) { return r.stats ? fmt::format("{}", value) : std::string(); };
+  auto shape = [&](auto value) { return r.shape_recorded ? stat(value) : std::string(); };
   const std::vector<std::string> fields = {
       Quote(r.experiment), Quote(r.problem), Quote(r.planner), fmt::format("{}", r.run),
       fmt::format("{}", r.seed), r.status, fmt::format("{}", r.time_s), stat(s.nodes),
@@ -148,8 +149,8 @@ std::string ToCsvRow(const RunRecord& r) {
       stat(s.regrasps_before_minimisation), stat(s.counters.ik_solves),
       stat(s.counters.fc_tests), stat(s.counters.collision_checks), stat(s.path_length),
       r.valid, Quote(r.params), stat(s.samples), stat(s.time_graph), stat(s.time_search),
-      stat(s.rotation_travelled), stat(s.start_goal_angle), stat(s.short_transfers),
-      stat(s.regrasps_lower_bound), stat(s.min_eps_l1), stat(s.min_friction),
+      shape(s.rotation_travelled), shape(s.start_goal_angle), shape(s.short_transfers),
+      shape(s.regrasps_lower_bound), stat(s.min_eps_l1), stat(s.min_friction),
       stat(s.max_approach_angle), stat(s.first_cost), stat(s.first_cost_time),
       stat(s.final_cost), stat(s.final_cost_time), stat(s.optimise_rounds),
       r.stats ? CostHistoryField(s.cost_history) : std::string(),
@@ -256,6 +257,8 @@ std::vector<RunRecord> ReadRunsCsv(const std::filesystem::path& file) {
         stats.start_goal_angle = number("start_goal_angle_rad");
         stats.short_transfers = static_cast<int>(integer("short_transfers"));
         stats.regrasps_lower_bound = static_cast<int>(integer("regrasps_lower_bound"));
+      } else {
+        r.shape_recorded = false;
       }
       if (!field("min_eps_l1").empty()) {
         stats.min_eps_l1 = number("min_eps_l1");

@@ -35,6 +35,10 @@ struct RunRecord {
   /// time_search, the plan's shape and margins, and the anytime improvement's costs, times,
   /// rounds and cost history); the others are 0.
   std::optional<PlanStatistics> stats;
+  /// False for a run read from a runs.csv older than the plan-shape columns (rotation_rad,
+  /// start_goal_angle_rad, short_transfers, regrasps_lower_bound): those statistics are 0
+  /// then, ToCsvRow() leaves their columns empty, and the report leaves them out.
+  bool shape_recorded = true;
   std::string params;           ///< parameter set
   double time_limit_s = 0.0;
   /// The experiment's anytime improvement time (s, Termination::optimise_time; 0: off).

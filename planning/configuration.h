@@ -50,6 +50,9 @@ ManipulationConfiguration MakeGoalConfiguration(const Problem& problem);
 /// benchmarks.
 struct PlanningCounters {
   std::int64_t ik_solves = 0;
+  /// Force-closure checks of grasps: one per check, however many LPs it solves (with
+  /// ValidityOptions::force_closure_margin, up to three: the nominal cone, then the reduced
+  /// friction at two cone phases).
   std::int64_t fc_tests = 0;
   std::int64_t collision_checks = 0;
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "bench/run_record.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "bench/bench_report.h"
 #include "core/errors.h"
 
 namespace dexplan {
@@ -268,6 +270,25 @@ TEST_F(RunRecordTest, ReadsARunsCsvFromBeforeThePlanShapeColumns) {
   EXPECT_EQ(back[0].valid, "true");
   EXPECT_EQ(back[0].max_rss_mb, 30.5);
   EXPECT_EQ(back[0].stats->rotation_travelled, 0.0);
+  // The shape was not recorded: written back, its columns stay empty (not 0), and the
+  // report leaves the run out of the shape rows ("–").
+  EXPECT_FALSE(back[0].shape_recorded);
+  // The row has no quoted fields: its fields are what lies between the commas.
+  std::vector<std::string> fields(1);
+  for (char c : ToCsvRow(back[0])) {
+    if (c == ',') {
+      fields.emplace_back();
+    } else if (c != '\n') {
+      fields.back() += c;
+    }
+  }
+  const std::vector<std::string>& columns = RunCsvColumns();
+  for (const char* column : {"rotation_rad", "start_goal_angle_rad", "short_transfers",
+                             "regrasps_lower_bound"}) {
+    const auto at = std::find(columns.begin(), columns.end(), column) - columns.begin();
+    EXPECT_EQ(fields.at(static_cast<std::size_t>(at)), "") << column;
+  }
+  EXPECT_THAT(SummaryMarkdown(back), HasSubstr("| object rotation (deg) | – | – | – |"));
   EXPECT_EQ(back[0].stats->regrasps_lower_bound, 0);
   // Columns in another order are not an older header.
   std::ofstream(dir_ / "swapped.csv")
