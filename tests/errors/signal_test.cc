@@ -38,13 +38,31 @@ std::string ReadFile(const std::filesystem::path& file) {
   return text.str();
 }
 
-// Starts `dexplan ARGS` with stdout and stderr into the files, sends it `signal_number`
-// after `delay` seconds and waits for it: its wait status, and the seconds from the signal
-// to its exit. Polls, so that a planner that does not stop fails the test (after 30 s)
-// instead of hanging it.
-void RunAndSignal(std::vector<std::string> args, const std::filesystem::path& out_file,
-                  const std::filesystem::path& err_file, double delay, int signal_number,
-                  int* status, double* waited) {
+// What RunAndSignal() saw: the wait status, the seconds from the signal to the exit, and
+// what the process wrote on stdout and stderr.
+struct SignalledRun {
+  int status = 0;
+  double waited = 0.0;
+  std::string out;
+  std::string err;
+};
+
+// A fresh temporary directory for one test's files.
+std::filesystem::path TestDirectory(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("{}_{}", name, ::getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Starts `dexplan ARGS` with stdout and stderr into files of `dir`, sends it
+// `signal_number` after `delay` seconds and waits for it. Polls, so that a planner that does
+// not stop fails the test (after 30 s) instead of hanging it.
+void RunAndSignal(std::vector<std::string> args, const std::filesystem::path& dir, double delay,
+                  int signal_number, SignalledRun* run) {
+  const std::filesystem::path out_file = dir / "stdout.txt";
+  const std::filesystem::path err_file = dir / "stderr.txt";
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
@@ -62,40 +80,38 @@ void RunAndSignal(std::vector<std::string> args, const std::filesystem::path& ou
   std::this_thread::sleep_for(std::chrono::duration<double>(delay));
   ASSERT_EQ(::kill(pid, signal_number), 0);
   const auto signalled = std::chrono::steady_clock::now();
-  while (::waitpid(pid, status, WNOHANG) == 0) {
-    *waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
-    if (*waited > 30.0) {
+  const auto since_signal = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  };
+  while (::waitpid(pid, &run->status, WNOHANG) == 0) {
+    if (since_signal() > 30.0) {
       ::kill(pid, SIGKILL);
-      ::waitpid(pid, status, 0);
+      ::waitpid(pid, &run->status, 0);
       FAIL() << "dexplan did not stop within 30 s of the signal";
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  *waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  run->waited = since_signal();
+  run->out = ReadFile(out_file);
+  run->err = ReadFile(err_file);
 }
 
 class SignalTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
   const int signal_number = GetParam();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      fmt::format("dexplan_signal_{}_{}", signal_number, ::getpid());
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = TestDirectory(fmt::format("dexplan_signal_{}", signal_number));
   const std::filesystem::path plan_file = dir / "plan.json";
-  const std::filesystem::path out_file = dir / "stdout.txt";
-  const std::filesystem::path err_file = dir / "stderr.txt";
-
   // Seed 22 needs about 10 s in Release: the signal, a second in, finds it building the
   // graph.
-  int status = 0;
-  double waited = 0.0;
+  SignalledRun run;
   ASSERT_NO_FATAL_FAILURE(RunAndSignal({"plan", kPencil, "--seed", "22", "--time-limit", "120",
                                         "--quiet", "--out", plan_file.string()},
-                                       out_file, err_file, 1.0, signal_number, &status,
-                                       &waited));
-  const std::string out = ReadFile(out_file);
-  const std::string err = ReadFile(err_file);
+                                       dir, 1.0, signal_number, &run));
+  const int status = run.status;
+  const double waited = run.waited;
+  const std::string& out = run.out;
+  const std::string& err = run.err;
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << err;
   EXPECT_EQ(WEXITSTATUS(status), 1) << out << err;
   EXPECT_LE(waited, 1.0) << "exit took " << waited << " s after the signal";
@@ -110,22 +126,19 @@ TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
 // During the anytime improvement a plan has been found: SIGINT ends the improvement, and the
 // best plan so far is written (exit code 0), as when the optimisation time runs out.
 TEST(SignalDuringOptimisationTest, WritesTheBestPlanFound) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / fmt::format("dexplan_signal_opt_{}", ::getpid());
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = TestDirectory("dexplan_signal_opt");
   const std::filesystem::path plan_file = dir / "plan.json";
-  const std::filesystem::path out_file = dir / "stdout.txt";
-  const std::filesystem::path err_file = dir / "stderr.txt";
   // The sphere's first plan takes well under a second in Release; the signal comes when
   // the improvement, 300 s long, has begun.
-  int status = 0;
-  double waited = 0.0;
+  SignalledRun run;
   ASSERT_NO_FATAL_FAILURE(RunAndSignal(
       {"plan", dexplan::test::SeedProblemFile("sphere_reorientation"), "--optimise-time", "300",
        "--time-limit", "600", "--quiet", "--out", plan_file.string()},
-      out_file, err_file, dexplan::test::Scaled(3.0), SIGINT, &status, &waited));
-  const std::string out = ReadFile(out_file);
-  const std::string err = ReadFile(err_file);
+      dir, dexplan::test::Scaled(3.0), SIGINT, &run));
+  const int status = run.status;
+  const double waited = run.waited;
+  const std::string& out = run.out;
+  const std::string& err = run.err;
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << err;
   EXPECT_EQ(WEXITSTATUS(status), 0) << out << err;
   EXPECT_LE(waited, dexplan::test::Scaled(1.0)) << "exit took " << waited << " s after the signal";
