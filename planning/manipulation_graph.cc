@@ -239,10 +239,15 @@ std::optional<std::vector<int>> ManipulationGraph::ShortestPathToAny(
   std::vector<char> closed(num_nodes(), 0);
   std::vector<char> is_goal(num_nodes(), 0);
   for (int goal : goals) is_goal[goal] = 1;
+  // The distance to the nearest goal, computed once per node (a node is pushed once per
+  // better path, and the goals may be many).
+  std::vector<double> h(num_nodes(), -1.0);
   auto heuristic = [&](int v) {
-    double h = kInf;
-    for (int goal : goals) h = std::min(h, metric_.PoseDistance(nodes_[v], nodes_[goal]));
-    return h;
+    if (h[v] < 0.0) {
+      h[v] = kInf;
+      for (int goal : goals) h[v] = std::min(h[v], metric_.PoseDistance(nodes_[v], nodes_[goal]));
+    }
+    return h[v];
   };
   using Entry = std::pair<double, int>;  // (f = g + h, node)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
