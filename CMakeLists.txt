@@ -8,6 +8,8 @@ set(DEXPLAN_SANITIZE "" CACHE STRING
 option(DEXPLAN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; docs/errors.md)." OFF)
 option(DEXPLAN_BUILD_TESTS "Build the GoogleTest suite." ON)
 option(DEXPLAN_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks." ON)
+option(DEXPLAN_PYTHON
+  "Build the Python module dexplan when Python 3 and pybind11 are found (docs/python.md)." ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -20,6 +22,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(cmake/DexplanOptions.cmake)
 include(cmake/DexplanDependencies.cmake)
+include(cmake/DexplanPython.cmake)
 
 configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
 
@@ -31,6 +34,9 @@ add_subdirectory(bench)
 add_subdirectory(viewer)
 add_subdirectory(apps)
 add_subdirectory(examples)
+if(DEXPLAN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h
         DESTINATION ${DEXPLAN_INSTALL_INCLUDEDIR}/core)

@@ -19,21 +19,6 @@ namespace {
 
 constexpr double kUnitNormalTolerance = 1e-3;
 
-// Key-by-key values of a contacts file, before the checks both formats share.
-struct RawContacts {
-  std::vector<Eigen::Vector3d> points;
-  std::optional<std::vector<Eigen::Vector3d>> normals;
-  std::optional<double> mu;
-  std::optional<int> edges;
-  std::optional<double> gamma;
-  std::optional<double> rho;
-  std::optional<Eigen::Vector3d> center;
-  std::optional<std::string> model;
-};
-
-// `where(key)` names a key for messages (`FILE:LINE: key` for YAML, `FILE: key` for JSON).
-using WhereFn = std::function<std::string(const std::string& key)>;
-
 Eigen::Vector3d CheckedNormal(const Eigen::Vector3d& n, const std::string& where) {
   const double norm = n.norm();
   if (!(norm > 0.0)) throw InputError(where + ": expected a unit vector, got a zero vector");
@@ -45,7 +30,9 @@ Eigen::Vector3d CheckedNormal(const Eigen::Vector3d& n, const std::string& where
   return n / norm;
 }
 
-GraspSpec FinishSpec(const RawContacts& raw, NormalSource source, const WhereFn& where) {
+}  // namespace
+
+GraspSpec MakeGraspSpec(const GraspInput& raw, NormalSource source, const GraspKeyWhere& where) {
   GraspSpec spec;
   if (raw.points.empty()) throw InputError(where("points") + ": expected at least one contact");
   if (source == NormalSource::kFile && !raw.normals) {
@@ -102,13 +89,15 @@ GraspSpec FinishSpec(const RawContacts& raw, NormalSource source, const WhereFn&
   return spec;
 }
 
+namespace {
+
 // ---- YAML ----
 
 GraspSpec LoadYaml(const std::filesystem::path& file, NormalSource source) {
   const ConfigNode root = ConfigNode::LoadFile(file);
   if (!root.IsMap()) root.Fail("a map with points, normals, ...");
   root.ExpectKeys({"points", "normals", "mu", "edges", "rho", "center", "model", "gamma"});
-  RawContacts raw;
+  GraspInput raw;
   auto read_rows = [](const ConfigNode& node) {
     std::vector<Eigen::Vector3d> rows;
     for (const ConfigNode& row : node.Elements()) rows.push_back(row.AsVector3());
@@ -122,7 +111,7 @@ GraspSpec LoadYaml(const std::filesystem::path& file, NormalSource source) {
   if (auto v = root.Find("rho")) raw.rho = v->AsDouble();
   if (auto v = root.Find("center")) raw.center = v->AsVector3();
   if (auto v = root.Find("model")) raw.model = v->AsString();
-  return FinishSpec(raw, source, [&](const std::string& key) {
+  return MakeGraspSpec(raw, source, [&](const std::string& key) {
     if (auto node = root.Find(key)) return node->WhereKey();
     return root.file() + ": " + key;
   });
@@ -185,7 +174,7 @@ GraspSpec LoadJson(const std::filesystem::path& file, NormalSource source) {
                                    where(key), key));
     }
   }
-  RawContacts raw;
+  GraspInput raw;
   if (!root.contains("points")) throw InputError(where("points") + ": missing");
   raw.points = JsonRows(root["points"], where("points"));
   if (root.contains("normals")) raw.normals = JsonRows(root["normals"], where("normals"));
@@ -207,7 +196,7 @@ GraspSpec LoadJson(const std::filesystem::path& file, NormalSource source) {
     }
     raw.model = root["model"].get<std::string>();
   }
-  return FinishSpec(raw, source, where);
+  return MakeGraspSpec(raw, source, where);
 }
 
 // ---- CSV ----
@@ -373,7 +362,7 @@ GraspCsvRow ParseGraspCsvRow(std::string_view line, int line_number, int max_con
   GraspCsvRow row;
   row.line = line_number;
   row.id = std::string(fields[0]);
-  RawContacts raw;
+  GraspInput raw;
   raw.model = std::string(fields[1]);
   raw.mu = ParseNumber(fields[2], where(2));
   const double edges = ParseNumber(fields[3], where(3));
@@ -399,13 +388,13 @@ GraspCsvRow ParseGraspCsvRow(std::string_view line, int line_number, int max_con
   }
   // gamma given as 0 with pcwf is harmless in a table with a gamma column.
   if (raw.gamma && *raw.gamma == 0.0 && *raw.model != "sfc") raw.gamma.reset();
-  // Check normals here to name their columns; FinishSpec then sees valid ones.
+  // Check normals here to name their columns; MakeGraspSpec then sees valid ones.
   for (int g = 0; g < groups; ++g) {
     normals[g] = CheckedNormal(normals[g], where(kNumFixedColumns + 6 * g + 3) + ".." +
                                                ColumnName(kNumFixedColumns + 6 * g + 5));
   }
   raw.normals = normals;
-  row.spec = FinishSpec(raw, NormalSource::kFile, [&](const std::string& key) {
+  row.spec = MakeGraspSpec(raw, NormalSource::kFile, [&](const std::string& key) {
     static const std::pair<const char*, int> kColumns[] = {
         {"model", 1}, {"mu", 2}, {"edges", 3}, {"gamma", 4}, {"rho", 5}};
     for (const auto& [name, column] : kColumns) {

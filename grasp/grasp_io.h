@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,6 +41,30 @@ enum class NormalSource {
 ContactType ParseContactModelName(std::string_view name, const std::string& where);
 /// The file name of a contact type (`pcwf`, `sfc`, `frictionless`).
 std::string_view ContactModelName(ContactType type);
+
+/// A grasp as given, key by key (a contacts file's keys, a CSV row's columns, the Python
+/// module's arguments), before the checks they share.
+struct GraspInput {
+  std::vector<Eigen::Vector3d> points;
+  std::optional<std::vector<Eigen::Vector3d>> normals;
+  std::optional<double> mu;
+  std::optional<int> edges;
+  std::optional<double> gamma;
+  std::optional<double> rho;
+  std::optional<Eigen::Vector3d> center;
+  std::optional<std::string> model;
+};
+
+/// Names a key of the input for messages (`FILE:LINE: key` for YAML, `FILE: key` for JSON).
+using GraspKeyWhere = std::function<std::string(const std::string& key)>;
+
+/// Checks a GraspInput and returns its spec; every file format's reader ends here. Throws
+/// InputError naming `where(key)`: no points, normals missing (kFile) or given (kObject),
+/// normals of another count than the points, a zero normal or one not of unit length (to
+/// 1e-3; accepted normals are renormalised), an unknown model, mu < 0, edges < 3, gamma
+/// without the sfc model or < 0, rho <= 0.
+GraspSpec MakeGraspSpec(const GraspInput& input, NormalSource normals,
+                        const GraspKeyWhere& where);
 
 /// Reads a contacts file: JSON (nlohmann-json) if its name ends in `.json`, YAML (ConfigNode)
 /// otherwise. Keys: `points` (k x 3, m), `normals` (k x 3, unit, inward; see `normals`),

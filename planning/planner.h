@@ -80,8 +80,11 @@ struct PlanResult {
 /// A planner for one problem, in the manner of OMPL's ompl::base::Planner.
 ///
 /// Solve() may be called more than once; each call is a fresh query from the problem's
-/// start to its goal with the same seed (the same result, timings aside). A planner is not
-/// thread-safe (Ipopt's solvers are not): use one per thread. Building a DMP or classic
+/// start to its goal with the same seed (the same result, timings aside). Queries must not
+/// run in two threads at once, not even with a planner per thread: Ipopt 3.11 with the
+/// sequential MUMPS keeps solver state in process-wide Fortran module variables (two
+/// concurrent projections crash in MUMPS). Run queries in parallel in processes (`dexplan
+/// bench --jobs`) or one at a time (the Python module holds a lock). Building a DMP or classic
 /// planner with DmpPlannerOptions::tune_allocator (the default) changes process-wide glibc
 /// malloc settings (TuneAllocatorForSolvers).
 class Planner {

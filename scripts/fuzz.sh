@@ -29,7 +29,7 @@ targets=("$@")
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DDEXPLAN_FUZZ=ON -DDEXPLAN_SANITIZE=address,undefined \
-  -DDEXPLAN_BUILD_TESTS=OFF -DDEXPLAN_BUILD_BENCHMARKS=OFF >/dev/null
+  -DDEXPLAN_BUILD_TESTS=OFF -DDEXPLAN_BUILD_BENCHMARKS=OFF -DDEXPLAN_PYTHON=OFF >/dev/null
 cmake --build "$build" -j2 --target "${targets[@]/%/_fuzzer}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}

@@ -17,11 +17,13 @@ jobs=${JOBS:-2}
 # No Google Benchmark micro-benchmarks (bench/micro): no test runs them, and their sanitizer
 # build is CI time for nothing. clang 14 at -O1 -g1 (line tables, enough for the reports'
 # stack traces): the sanitized build with g++ 12 at -O2 -g takes about three times as long
-# (docs/errors.md, "CI time"). CC/CXX choose another compiler.
+# (docs/errors.md, "CI time"). CC/CXX choose another compiler. No Python module either: an
+# instrumented extension loaded into Debian's uninstrumented python3 needs the ASan runtime
+# preloaded into the interpreter; the Release suite runs its tests (docs/python.md).
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXPLAN_WERROR=ON \
   -DCMAKE_C_COMPILER="${CC:-clang-14}" -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DDEXPLAN_SANITIZE=address,undefined -DDEXPLAN_BUILD_BENCHMARKS=OFF >/dev/null
+  -DDEXPLAN_SANITIZE=address,undefined -DDEXPLAN_BUILD_BENCHMARKS=OFF -DDEXPLAN_PYTHON=OFF >/dev/null
 if [[ -n ${TEST_BINARIES:-} ]]; then
   read -r -a binaries <<<"$TEST_BINARIES"
   cmake --build "$build" -j"$jobs" --target "${binaries[@]}"

@@ -29,6 +29,9 @@ packages=(
   clang libclang-rt-14-dev valgrind
   # viewer tests: headless Chromium
   chromium
+  # the Python module (python/, docs/python.md): headers, pybind11, numpy, pytest for its
+  # tests; scipy for its benchmark's linprog peer (bench/python)
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-scipy
 )
 
 if [ "$(id -u)" -eq 0 ]; then

@@ -188,3 +188,15 @@ add_test(NAME dexplan_view_missing_plan_exit_code
                  $<TARGET_FILE:dexplan> ${PROJECT_SOURCE_DIR}/tests/data/missing_plan.json
                  ${PROJECT_SOURCE_DIR}/configs/problems/sphere_reorientation.yaml
                  ${PROJECT_BINARY_DIR}/missing_plan.html)
+# The Python module's pytest suites (tests/python, docs/python.md), one CTest test per file,
+# run by Debian's python3 on the build tree's package.
+if(DEXPLAN_BUILD_PYTHON)
+  foreach(suite problem planning quality errors examples stubs)
+    add_test(NAME python_${suite}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${PROJECT_SOURCE_DIR}/tests/python/test_${suite}.py)
+    set_tests_properties(python_${suite} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DEXPLAN_CLI=$<TARGET_FILE:dexplan>;PYTHONDONTWRITEBYTECODE=1"
+      TIMEOUT 600)
+  endforeach()
+endif()
