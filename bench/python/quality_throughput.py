@@ -109,10 +109,11 @@ def main():
           f"mu {args.mu}: {int(batch['force_closure'].sum())} force closure "
           f"({100 * batch['force_closure'].mean():.1f} %)")
     print()
-    print("| method | grasps timed | median s | grasps / s | batch (1 thread) / this |")
-    print("| --- | ---: | ---: | ---: | ---: |")
+    print("| method | grasps timed | median s | grasps / s | µs per grasp | time / batch's (1 thread) |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: |")
     for name, grasps, seconds, rate in rows:
-        print(f"| {name} | {grasps} | {seconds:.4g} | {rate:,.0f} | {base / rate:.3g} |")
+        print(f"| {name} | {grasps} | {seconds:.4g} | {rate:,.0f} | {1e6 / rate:.3g} | "
+              f"{base / rate:.3g} |")
     if disagree is not None:
         print()
         print(f"scipy and dexplan disagree on {disagree} of {min(args.scipy_grasps, args.grasps)} "
