@@ -30,6 +30,12 @@ from ._core import (  # noqa: F401  (the package's API)
     validate_plan,
 )
 
+# The classes print as dexplan.X, where users find them, not as the compiled dexplan._core.X.
+for _cls in (Hand, InputError, Object, Plan, Planner, Problem, Result, ValidationFailure,
+             ValidationReport):
+    _cls.__module__ = __name__
+del _cls
+
 __all__ = [
     "Hand",
     "InputError",

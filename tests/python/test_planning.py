@@ -32,6 +32,19 @@ def test_same_seed_same_plan_and_solve_repeats(sphere):
     assert dexplan.plan(sphere, seed=6).plan.to_json(timings=False) != first
 
 
+def test_goal_region_and_any_grasp():
+    # The sphere turned by pi about x to within 10 degrees and 5 mm, in any grasp.
+    problem = dexplan.load_problem(PROBLEMS / "sphere_reorientation_region.yaml")
+    region = problem.goal_region
+    result = dexplan.plan(problem, seed=1)
+    assert result.solved and dexplan.validate_plan(problem, result.plan).passed
+    final, goal = result.plan.object_poses[-1], problem.goal_pose
+    assert np.linalg.norm(final[:3, 3] - goal[:3, 3]) <= region["position_tolerance"] + 1e-9
+    cos = (np.trace(goal[:3, :3].T @ final[:3, :3]) - 1) / 2
+    assert np.arccos(np.clip(cos, -1, 1)) <= region["orientation_tolerance"] + 1e-9
+    assert json.loads(result.plan.to_json())["goal"]["region"]
+
+
 def test_plan_arrays(sphere, sphere_plan):
     plan = sphere_plan
     N = plan.num_waypoints
@@ -132,6 +145,8 @@ def test_classic_planner(sphere):
     assert result.solved
     assert dexplan.validate_plan(box, result.plan).passed
     assert result.plan.planner == "classic"
+    assert repr(result).startswith("<dexplan.Result solved")
+    assert type(result).__module__ == "dexplan" and dexplan.Result is type(result)
 
 
 def test_options_as_keywords_and_dict(sphere):
