@@ -17,7 +17,8 @@
 namespace dexplan {
 
 /// A number as YAML that reads back to the same double: the shortest decimal that
-/// round-trips, `.inf`, `-.inf` or `.nan`.
+/// round-trips (with ".0" when integral, so that it reads as a float), `.inf`, `-.inf` or
+/// `.nan`.
 std::string FormatYamlNumber(double value);
 
 /// The one description of an options struct's fields: for each, its YAML key, the member it

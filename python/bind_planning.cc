@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Python bindings of planning: Planner, Result, Plan, validate_plan, the viewer.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -8,6 +9,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <pybind11/functional.h>
@@ -45,7 +48,7 @@ DmpPlannerOptions OptionsFrom(const py::object& options, const py::kwargs& kwarg
   }
   if (merged.empty()) return DmpPlannerOptions{};
   const std::string yaml = PythonToYaml(merged, "options");
-  return ReadDmpPlannerOptions(ConfigNode::LoadString(yaml, "options"));
+  return ReadDmpPlannerOptions(ConfigNode::LoadString(yaml, "<options>"));
 }
 
 struct PyResult {
@@ -56,27 +59,59 @@ struct PyResult {
 // Ipopt 3.11 with the sequential MUMPS is not safe to call from two threads at once, even
 // from two planners (process-wide Fortran module state; two concurrent queries crash in
 // MUMPS). Every query of the module holds this lock, so queries from several Python threads
-// run one at a time.
-std::timed_mutex& SolverLock() {
-  static std::timed_mutex lock;
-  return lock;
+// run one at a time; planners are made and freed under it too.
+//
+// While a query holds it, Python code runs on the same thread (the progress callback,
+// signal handlers): if that code frees the last reference to a planner, the planner is
+// kept in `deferred` and freed when the query lets go of the lock; if it makes or solves
+// a planner, RuntimeError (the lock is not recursive).
+struct SolverLockState {
+  std::timed_mutex mutex;
+  std::atomic<std::thread::id> owner{};
+  std::vector<std::unique_ptr<Planner>> deferred;  // guarded by `mutex`
+};
+
+SolverLockState& SolverLock() {
+  static SolverLockState state;
+  return state;
 }
 
 // How often a running query checks for Python signals (Ctrl-C): each check takes the GIL.
 constexpr std::chrono::milliseconds kSignalPollInterval{50};
 
-// SolverLock(), taken without the GIL (the thread that holds the lock may need it for its
+// SolverLock() held by this thread; frees the deferred planners, then unlocks.
+class SolverLockGuard {
+ public:
+  SolverLockGuard() = default;
+  SolverLockGuard(const SolverLockGuard&) = delete;
+  SolverLockGuard& operator=(const SolverLockGuard&) = delete;
+  ~SolverLockGuard() {
+    SolverLockState& state = SolverLock();
+    state.deferred.clear();
+    state.owner = std::thread::id{};
+    state.mutex.unlock();
+  }
+};
+
+// Takes SolverLock() without the GIL (the thread that holds the lock may need it for its
 // progress callback). While it waits, Python signals are checked as in a query: Ctrl-C
 // raises KeyboardInterrupt.
-std::unique_lock<std::timed_mutex> LockSolvers() {
-  std::unique_lock<std::timed_mutex> lock(SolverLock(), std::defer_lock);
+std::unique_ptr<SolverLockGuard> LockSolvers() {
+  SolverLockState& state = SolverLock();
+  if (state.owner == std::this_thread::get_id()) {
+    throw std::runtime_error(
+        "dexplan: a planner cannot be made or solved while this thread's query runs (from "
+        "its progress callback or a signal handler)");
+  }
   while (true) {
     {
       py::gil_scoped_release release;
-      if (lock.try_lock_for(kSignalPollInterval)) return lock;
+      if (state.mutex.try_lock_for(kSignalPollInterval)) break;
     }
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   }
+  state.owner = std::this_thread::get_id();
+  return std::make_unique<SolverLockGuard>();
 }
 
 // A planner and what it was made from; Solve() runs with the GIL released. Made, solved and
@@ -92,14 +127,20 @@ struct PyPlanner {
   PyPlanner(const PyPlanner&) = delete;
   PyPlanner& operator=(const PyPlanner&) = delete;
   ~PyPlanner() {
-    std::unique_lock<std::timed_mutex> lock(SolverLock(), std::defer_lock);
+    if (!planner) return;
+    SolverLockState& state = SolverLock();
+    if (state.owner == std::this_thread::get_id()) {
+      state.deferred.push_back(std::move(planner));  // freed when the query ends
+      return;
+    }
     if (PyGILState_Check() != 0) {
       py::gil_scoped_release release;  // a solving thread may need the GIL to finish
-      lock.lock();
+      state.mutex.lock();
     } else {
-      lock.lock();
+      state.mutex.lock();
     }
     planner.reset();
+    state.mutex.unlock();
   }
 };
 
@@ -132,22 +173,24 @@ PyResult Solve(PyPlanner& p, double time_limit, double optimise_time,
   termination.progress_interval = progress_interval;
   // Ctrl-C: Python's handler only sets a flag while C++ runs; PyErr_CheckSignals() runs it
   // (raising KeyboardInterrupt) and the query stops as interrupted.
-  bool signalled = false;
+  // The first Python exception of the query (a signal handler's or the progress
+  // callback's), fetched at once so that no Python code runs with it pending; raised when
+  // the query has stopped.
+  std::optional<py::error_already_set> error;
   auto last_poll = std::chrono::steady_clock::now();
   termination.stop_when = [&] {
-    if (signalled) return true;
+    if (error) return true;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_poll < kSignalPollInterval) return false;
     last_poll = now;
     py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) signalled = true;  // the exception stays set
-    return signalled;
+    if (PyErr_CheckSignals() != 0) error.emplace();
+    return error.has_value();
   };
-  std::optional<py::error_already_set> progress_error;
   if (!progress.is_none()) {
     termination.progress = [&](const PlannerProgress& pp) {
       py::gil_scoped_acquire gil;
-      if (progress_error) return;
+      if (error) return;
       py::dict d;
       d["elapsed"] = pp.elapsed;
       d["nodes"] = pp.nodes;
@@ -156,19 +199,17 @@ PyResult Solve(PyPlanner& p, double time_limit, double optimise_time,
       try {
         progress(d);
       } catch (py::error_already_set& e) {
-        progress_error = std::move(e);
-        signalled = true;  // stop the query; its exception is raised below
+        error = std::move(e);  // stops the query; raised below
       }
     };
   }
   PyResult out{p.problem, {}};
   {
-    const std::unique_lock<std::timed_mutex> lock = LockSolvers();
+    const std::unique_ptr<SolverLockGuard> lock = LockSolvers();
     py::gil_scoped_release release;
     out.result = p.planner->Solve(termination);
   }
-  if (progress_error) throw std::move(*progress_error);
-  if (signalled) throw py::error_already_set();
+  if (error) throw std::move(*error);
   return out;
 }
 
@@ -180,7 +221,7 @@ std::shared_ptr<PyPlanner> MakePyPlanner(std::shared_ptr<const Problem> problem,
   p->name = name;
   p->seed = seed;
   p->options = OptionsFrom(options, kwargs);
-  const std::unique_lock<std::timed_mutex> lock = LockSolvers();  // it sets up Ipopt solvers
+  const std::unique_ptr<SolverLockGuard> lock = LockSolvers();  // it sets up Ipopt solvers
   p->planner = MakePlanner(name, *p->problem, p->options, seed);
   return p;
 }
@@ -247,7 +288,7 @@ void BindPlanning(py::module_& m) {
       "query with the same seed.");
 
   planner
-      .def(py::init(&MakePyPlanner), py::arg("problem"), py::arg("planner") = "dmp",
+      .def(py::init(&MakePyPlanner), py::arg("problem").none(false), py::arg("planner") = "dmp",
            py::arg("seed") = 1, py::arg("options") = py::none(),
            "planner: 'dmp' or 'classic'; seed fixes every random choice; options (a dict) and "
            "keyword arguments are planner options (docs/bench-format.md, 'Planner options').")
@@ -303,8 +344,8 @@ void BindPlanning(py::module_& m) {
         auto p = MakePyPlanner(problem, name, seed, options, kwargs);
         return Solve(*p, time_limit, optimise_time, optimise_rounds, py::none(), 1.0);
       },
-      py::arg("problem"), py::kw_only(), py::arg("planner") = "dmp", py::arg("seed") = 1,
-      py::arg("time_limit") = 60.0, py::arg("optimise_time") = 0.0,
+      py::arg("problem").none(false), py::kw_only(), py::arg("planner") = "dmp",
+      py::arg("seed") = 1, py::arg("time_limit") = 60.0, py::arg("optimise_time") = 0.0,
       py::arg("optimise_rounds") = py::none(), py::arg("options") = py::none(),
       "Planner(problem, planner, seed, options, **kwargs).solve(time_limit, optimise_time, "
       "optimise_rounds) in one call.");
@@ -420,7 +461,7 @@ void BindPlanning(py::module_& m) {
             return std::make_shared<PyPlan>(
                 PyPlan{problem, PlanFromJson(text, problem->hand, source)});
           },
-          py::arg("text"), py::arg("problem"), py::arg("source") = "<string>",
+          py::arg("text"), py::arg("problem").none(false), py::arg("source") = "<string>",
           "Reads a plan's JSON for `problem` (its hand names the fingers). Raises InputError "
           "naming `source` and the JSON path of the first problem.")
       .def("__repr__", [](const PyPlan& p) {
@@ -434,7 +475,8 @@ void BindPlanning(py::module_& m) {
       [](const std::filesystem::path& path, std::shared_ptr<Problem> problem) {
         return std::make_shared<PyPlan>(PyPlan{problem, LoadPlan(path, problem->hand)});
       },
-      py::arg("path"), py::arg("problem"), "Reads a plan file written for `problem`.");
+      py::arg("path"), py::arg("problem").none(false),
+      "Reads a plan file written for `problem`.");
 
   py::class_<PlanValidationFailure>(m, "ValidationFailure", "One failed check of validate_plan.")
       .def_readonly("step", &PlanValidationFailure::step, "Step index, -1 for the whole plan.")
@@ -470,7 +512,7 @@ void BindPlanning(py::module_& m) {
         py::gil_scoped_release release;
         return ValidatePlan(*problem, plan.plan);
       },
-      py::arg("problem"), py::arg("plan"),
+      py::arg("problem").none(false), py::arg("plan").none(false),
       "Re-checks a plan against a problem, independently of the planner (as `dexplan "
       "validate`): every failure found, not only the first.");
 
@@ -492,7 +534,8 @@ void BindPlanning(py::module_& m) {
         }
         return html;
       },
-      py::arg("problem"), py::arg("plan"), py::arg("path") = py::none(), py::kw_only(),
+      py::arg("problem").none(false), py::arg("plan").none(false), py::arg("path") = py::none(),
+      py::kw_only(),
       py::arg("max_frames") = 2000, py::arg("frame_rate") = 30.0,
       "The plan viewer (docs/viewer.md): one self-contained HTML page, returned and, with "
       "path, written there.");

@@ -131,7 +131,7 @@ void BindProblem(py::module_& m) {
       "naming the file, line and key of the first problem.");
 
   problem.def_property_readonly("name", [](const Problem& p) { return p.name; })
-      .def_property_readonly("source", [](const Problem& p) { return p.source; },
+      .def_property_readonly("source", [](const Problem& p) { return p.source.string(); },
                              "The YAML file it came from.")
       .def_property_readonly("hand",
                              [](const std::shared_ptr<Problem>& p) { return HandView{p}; })

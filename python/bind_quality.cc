@@ -146,9 +146,9 @@ py::dict QualityOne(py::handle points_arg, py::handle normals_arg, const ModelAr
   {
     py::gil_scoped_release release;
     const auto [spec, scale] = SpecOf(points.data(), normals.data(),
-                                      static_cast<int>(points.shape(0)), args, "grasp");
+                                      static_cast<int>(points.shape(0)), args, "the grasp");
     ForceClosureWorkspace workspace;
-    q = Evaluate(spec, scale, measures, &workspace, "grasp");
+    q = Evaluate(spec, scale, measures, &workspace, "the grasp");
   }
   py::dict d;
   d["force_closure"] = q.force_closure;
@@ -207,7 +207,12 @@ py::dict QualityBatch(py::handle points_arg, py::handle normals_arg, const Model
       }
     };
     std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < num_threads; ++t) pool.emplace_back(work, t);
+    try {
+      for (std::size_t t = 1; t < num_threads; ++t) pool.emplace_back(work, t);
+    } catch (...) {  // a thread could not start: let the started ones finish first
+      for (std::thread& th : pool) th.join();
+      throw;
+    }
     work(0);
     for (std::thread& th : pool) th.join();
     for (const std::exception_ptr& e : errors) {
@@ -252,8 +257,8 @@ py::array_t<double> PrimitiveWrenches(py::handle points_arg, py::handle normals_
                                       Shape(points), Shape(normals)));
   }
   const auto [spec, scale] = SpecOf(points.data(), normals.data(),
-                                    static_cast<int>(points.shape(0)), args, "grasp");
-  const WrenchMatrix W = GraspWrenchMatrix(spec.contacts, spec.model, scale, "grasp");
+                                    static_cast<int>(points.shape(0)), args, "the grasp");
+  const WrenchMatrix W = GraspWrenchMatrix(spec.contacts, spec.model, scale, "the grasp");
   py::array_t<double> a({py::ssize_t{6}, static_cast<py::ssize_t>(W.cols())});
   auto r = a.mutable_unchecked<2>();
   for (int i = 0; i < 6; ++i) {

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/errors.h"
+#include "core/option_table.h"
 #include "python/bindings.h"
 
 namespace dexplan::python {
@@ -42,6 +43,12 @@ bool LooksLikeKey(std::string_view text) {
   return true;
 }
 
+// Messages name sources that are not files in angle brackets (`<string>`, `<options>`) and
+// may start with a context of several words (`grasp 6: normals[1]: ...`).
+bool IsSyntheticSource(std::string_view text) {
+  return text.size() >= 2 && text.front() == '<' && text.back() == '>';
+}
+
 MessageParts ParseMessage(std::string_view message) {
   MessageParts parts;
   std::size_t head_end = message.find(": ");
@@ -51,9 +58,13 @@ MessageParts ParseMessage(std::string_view message) {
   const std::size_t colon = head.rfind(':');
   const bool has_line = colon != std::string_view::npos && colon + 1 < head.size() &&
                         head.find_first_not_of("0123456789", colon + 1) == std::string_view::npos;
-  if (has_line) {
+  if (has_line && IsSyntheticSource(head.substr(0, colon))) {
+    // A line of generated text (e.g. the YAML of keyword options): neither a file nor a line.
+  } else if (has_line) {
     parts.file = std::string(head.substr(0, colon));
     parts.line = std::stoi(std::string(head.substr(colon + 1)));
+  } else if (IsSyntheticSource(head) || head.find(' ') != std::string_view::npos) {
+    // Not a file; the key may follow.
   } else if (LooksLikePath(head)) {
     parts.file = std::string(head);
   } else if (LooksLikeKey(head)) {
@@ -76,25 +87,27 @@ py::object Optional(const std::optional<std::string>& s) {
   return s ? py::object(py::str(*s)) : py::object(py::none());
 }
 
-YAML::Node ToYamlNode(py::handle value, const std::string& where) {
-  if (py::isinstance<py::bool_>(value) ||
-      py::isinstance(value, py::module_::import("numpy").attr("bool_"))) {
-    return YAML::Node(value.cast<bool>() ? "true" : "false");
+// The integer an exact-integer Python value stands for (int, numpy integer; not bool, float
+// or a float array), via the index protocol; nullopt otherwise.
+std::optional<py::int_> AsIndex(py::handle value) {
+  if (py::isinstance<py::bool_>(value) || py::isinstance<py::float_>(value)) return std::nullopt;
+  PyObject* index = PyNumber_Index(value.ptr());
+  if (index == nullptr) {
+    PyErr_Clear();
+    return std::nullopt;
   }
-  if (py::isinstance<py::int_>(value) ||
-      (!py::isinstance<py::float_>(value) && py::hasattr(value, "__index__"))) {
-    return YAML::Node(py::str(py::int_(py::reinterpret_borrow<py::object>(value)))
-                          .cast<std::string>());
+  return py::reinterpret_steal<py::int_>(index);
+}
+
+YAML::Node ToYamlNode(py::handle value_in, const std::string& where) {
+  py::object value = py::reinterpret_borrow<py::object>(value_in);
+  // numpy: a 0-d array or scalar is its Python value, an array its nested list.
+  if (py::hasattr(value, "dtype") && py::hasattr(value, "tolist")) value = value.attr("tolist")();
+  if (py::isinstance<py::bool_>(value)) return YAML::Node(value.cast<bool>() ? "true" : "false");
+  if (const std::optional<py::int_> index = AsIndex(value)) {
+    return YAML::Node(py::str(py::handle(*index)).cast<std::string>());
   }
-  if (py::isinstance<py::float_>(value) || py::hasattr(value, "__float__")) {
-    const double x = value.cast<double>();
-    if (std::isnan(x)) return YAML::Node(".nan");
-    if (std::isinf(x)) return YAML::Node(x > 0 ? ".inf" : "-.inf");
-    // Shortest round-trip decimal; always with a '.' or exponent so that YAML reads a float.
-    std::string text = fmt::format("{}", x);
-    if (text.find_first_of(".eE") == std::string::npos) text += ".0";
-    return YAML::Node(text);
-  }
+  if (py::isinstance<py::float_>(value)) return YAML::Node(FormatYamlNumber(value.cast<double>()));
   if (py::isinstance<py::str>(value)) return YAML::Node(value.cast<std::string>());
   if (py::isinstance<py::dict>(value)) {
     YAML::Node map(YAML::NodeType::Map);
@@ -184,10 +197,9 @@ int FingerIndex(const HandModel& hand, py::handle finger) {
     }
     return index;
   }
-  if (py::isinstance<py::bool_>(finger) || !py::hasattr(finger, "__index__")) {
-    throw py::type_error("finger: expected a finger index (int) or name (str)");
-  }
-  const long index = py::int_(py::reinterpret_borrow<py::object>(finger)).cast<long>();
+  const std::optional<py::int_> exact = AsIndex(finger);
+  if (!exact) throw py::type_error("finger: expected a finger index (int) or name (str)");
+  const long index = exact->cast<long>();
   if (index < 0 || index >= hand.num_fingers()) {
     throw py::index_error(fmt::format("finger {} out of range: hand {} has {} fingers ({})",
                                       index, hand.name(), hand.num_fingers(), names));

@@ -100,6 +100,11 @@ TEST(OptionTableTest, FormatYamlNumberRoundTripsExactly) {
   }
   EXPECT_EQ(FormatYamlNumber(kInf), ".inf");
   EXPECT_EQ(FormatYamlNumber(-kInf), "-.inf");
+  // Integral values keep a '.0', so readers that type scalars by spelling see a float.
+  EXPECT_EQ(FormatYamlNumber(1.0), "1.0");
+  EXPECT_EQ(FormatYamlNumber(-3.0), "-3.0");
+  EXPECT_EQ(FormatYamlNumber(0.25), "0.25");
+  EXPECT_EQ(FormatYamlNumber(1e300), "1e+300");
   EXPECT_EQ(ConfigNode::LoadString("v: .inf", "t").Child("v").AsDoubleOrInfinity(), kInf);
   EXPECT_EQ(ConfigNode::LoadString("v: -.inf", "t").Child("v").AsDoubleOrInfinity(), -kInf);
 }

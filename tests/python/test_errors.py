@@ -30,6 +30,9 @@ def test_bad_plan_json(sphere):
         dexplan.Plan.from_json("{", sphere, source="mine.json")
     assert e.value.file == "mine.json"
     with pytest.raises(dexplan.InputError, match="missing key") as e:
+        dexplan.Plan.from_json('{"problem": "x"}', sphere)  # source "<string>": not a file
+    assert e.value.file is None and e.value.key == "format"
+    with pytest.raises(dexplan.InputError, match="missing key") as e:
         dexplan.Plan.from_json('{"problem": "x"}', sphere, source="mine.json")
     assert e.value.file == "mine.json" and e.value.key == "format"
 

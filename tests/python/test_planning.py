@@ -157,9 +157,22 @@ def test_options_as_keywords_and_dict(sphere):
     assert planner.options["validity"]["contact"]["mu"] == 0.6
     assert planner.options["max_nodes"] == 5000
     assert dexplan.default_options(max_nodes=5000)["max_nodes"] == 5000
+    # Floats stay floats, ints ints, whatever their value; numpy scalars and 0-d arrays
+    # are their values.
+    assert isinstance(defaults["regrasp_weight"], float) and defaults["regrasp_weight"] == 1.0
+    assert isinstance(defaults["max_nodes"], int) and not isinstance(defaults["max_nodes"], bool)
+    assert dexplan.default_options(max_nodes=np.int64(7))["max_nodes"] == 7
+    assert dexplan.default_options(alpha_start=np.array(0.25))["alpha_start"] == 0.25
+    assert dexplan.default_options(regrasp_weight=2)["regrasp_weight"] == 2.0
+    with pytest.raises(dexplan.InputError, match="max_nodes"):
+        dexplan.default_options(max_nodes=np.array(2.9))
     with pytest.raises(dexplan.InputError, match="unknown key 'no_such_option'") as e:
         dexplan.Planner(sphere, no_such_option=1)
     assert e.value.key == "no_such_option"
+    assert e.value.file is None and e.value.line is None  # keywords are not a file
+    with pytest.raises(dexplan.InputError) as e:
+        dexplan.Planner(sphere, validity={"contact": {"mu": -1.0}})
+    assert e.value.key == "validity.contact.mu"
     with pytest.raises(dexplan.InputError, match="both"):
         dexplan.Planner(sphere, options={"max_nodes": 10}, max_nodes=20)
     with pytest.raises(TypeError):
@@ -287,3 +300,30 @@ def test_queries_from_threads_take_turns(sphere):
         t.join()
     assert {seed: results[seed] for seed in (1, 2, 3)} == alone
     assert results["shared0"] == results["shared1"] == alone[1]
+
+
+def test_python_inside_a_query_cannot_deadlock_it(sphere):
+    # The progress callback runs while the query holds the solver lock: freeing a planner
+    # there defers its destruction, and making or solving one raises instead of waiting.
+    spare = [dexplan.Planner(sphere, seed=2)]
+    result = dexplan.Planner(sphere, seed=1).solve(progress=lambda _: spare.clear(),
+                                                   progress_interval=1e-3)
+    assert result.solved and spare == []
+
+    def make(_):
+        dexplan.Planner(sphere, seed=3)
+
+    with pytest.raises(RuntimeError, match="while this thread's query runs"):
+        dexplan.Planner(sphere, seed=1).solve(progress=make, progress_interval=1e-3)
+    assert dexplan.Planner(sphere, seed=1).solve().solved  # the lock was let go
+
+
+def test_none_is_not_a_problem(sphere, sphere_plan):
+    for call in (lambda: dexplan.Planner(None), lambda: dexplan.plan(None),
+                 lambda: dexplan.validate_plan(None, sphere_plan),
+                 lambda: dexplan.validate_plan(sphere, None),
+                 lambda: dexplan.Plan.from_json("{}", None),
+                 lambda: dexplan.load_plan("plan.json", None),
+                 lambda: dexplan.plan_to_html(None, sphere_plan)):
+        with pytest.raises(TypeError):
+            call()

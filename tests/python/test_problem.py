@@ -11,6 +11,7 @@ from conftest import PROBLEMS, SOURCE_DIR
 
 def test_sphere_problem_parts(sphere):
     assert sphere.name == "sphere_reorientation"
+    assert isinstance(sphere.source, str) and sphere.source.endswith("sphere_reorientation.yaml")
     assert sphere.hand.num_fingers == 4
     assert sphere.hand.finger_names == ["east", "north", "west", "south"]
     assert sorted(sphere.start_grasp) == sorted(sphere.hand.finger_names)
@@ -115,6 +116,9 @@ def test_finger_arguments(sphere):
         hand.num_joints(7)
     with pytest.raises(TypeError):
         hand.num_joints(1.5)
+    with pytest.raises(TypeError):
+        hand.num_joints(np.array(1.7))
+    assert hand.num_joints(np.int32(1)) == hand.num_joints(1)
     with pytest.raises(ValueError, match=r"expected shape \(3,\) or \(B, 3\)"):
         hand.forward_kinematics(0, [0.0, 0.1])
     with pytest.raises(ValueError, match="finite"):

@@ -131,8 +131,9 @@ def test_contact_models():
 def test_bad_grasps_raise_before_any_work():
     points, normals = random_sphere_grasps(10, 3, seed=4)
     normals[6, 1] *= 2.0
-    with pytest.raises(dexplan.InputError, match=r"grasp 6: normals\[1\]: expected a unit vector"):
+    with pytest.raises(dexplan.InputError, match=r"grasp 6: normals\[1\]: expected a unit vector") as e:
         dexplan.quality_batch(points, normals)
+    assert e.value.key == "normals[1]" and e.value.file is None
     points[2, 0, 0] = np.nan
     with pytest.raises(dexplan.InputError, match="grasp 2: contact 0: expected finite"):
         dexplan.quality_batch(points, normals)
