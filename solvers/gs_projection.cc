@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <coin/IpSolveStatistics.hpp>
 #include <fmt/format.h>
 
@@ -268,6 +269,18 @@ double GsProjectionNlp::DistanceToSample(const Eigen::VectorXd& x) const {
   return f;
 }
 
+Eigen::VectorXd GsProjectionNlp::ObjectiveHessianDiagonal() const {
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(num_variables_);
+  h.head<3>().setConstant(2.0 * translation_scale_);
+  h.segment<4>(3).setConstant(8.0 * options_.rotation_weight);
+  for (const ContactChart& chart : contacts_) {
+    h.segment<2>(chart.offset).setConstant(2.0 * contact_scale_);
+    h.segment(chart.offset + kChartVariables, chart.num_joints)
+        .setConstant(2.0 * options_.joint_weight);
+  }
+  return h;
+}
+
 Eigen::Isometry3d GsProjectionNlp::Pose(const Eigen::VectorXd& x) const {
   const Eigen::Quaterniond quat(x[3], x[4], x[5], x[6]);
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
@@ -438,7 +451,6 @@ GsProjector::~GsProjector() = default;
 
 GsProjectionResult GsProjector::Project(const GsSample& sample) {
   GsProjectionNlp nlp(*hand_, *object_, sample, options_);
-  const int num_contacts = nlp.num_contacts();
   // Joints from the fast IK of the sampled contacts (the closest configuration when a
   // contact is out of reach).
   std::vector<FingerJointVector> q0;
@@ -463,22 +475,34 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
     result.residual = sample_residual;
     return result;
   }
+  const Eigen::VectorXd x0 = nlp.SamplePoint(q0);
+  int newton_iterations = 0;
+  if (options_.method == ProjectionMethod::kNewton) {
+    std::optional<GsProjectionResult> newton = ProjectNewton(nlp, sample, x0);
+    if (newton && newton->status == SolverStatus::kSuccess) return *newton;
+    if (newton) newton_iterations = newton->newton_iterations;
+  }
   Ipopt::SmartPtr<internal::IpoptBridge> bridge = new internal::IpoptBridge(&nlp);
-  bridge->set_starting_point(nlp.SamplePoint(q0));
+  bridge->set_starting_point(x0);
   nlp.set_stop(&stop_);
   const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(bridge);
-
-  GsProjectionResult result;
+  GsProjectionResult result = ResultAt(nlp, sample, bridge->x());
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
   result.iterations = IsValid(stats) ? stats->IterationCount() : 0;
   result.converged = internal::ToSolverStatus(status) == SolverStatus::kSuccess;
-  // The sample point if Ipopt stopped before returning one.
-  const Eigen::VectorXd x = bridge->x();
+  result.status = internal::ResidualStatus(status, result.residual, options_.tolerance);
+  result.newton_iterations = newton_iterations;
+  return result;
+}
+
+GsProjectionResult GsProjector::ResultAt(GsProjectionNlp& nlp, const GsSample& sample,
+                                         const Eigen::VectorXd& x) const {
+  GsProjectionResult result;
   result.X_WO = nlp.Pose(x);
   result.distance = nlp.DistanceToSample(x);
   result.residual = 0.0;
   bool on_surface = true;
-  for (int j = 0; j < num_contacts; ++j) {
+  for (int j = 0; j < nlp.num_contacts(); ++j) {
     const int finger = sample.grasp.contacts[j].finger;
     const int offset = nlp.contact_offset(j);
     FingerJointVector q = x.segment(offset + 2, hand_->num_joints(finger));
@@ -501,7 +525,107 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
   if (!on_surface || !std::isfinite(result.residual)) {
     result.residual = std::numeric_limits<double>::infinity();
   }
-  result.status = internal::ResidualStatus(status, result.residual, options_.tolerance);
+  result.status = result.residual <= options_.tolerance ? SolverStatus::kSuccess
+                                                        : SolverStatus::kInfeasible;
+  return result;
+}
+
+// Newton on the KKT conditions of min f(x) s.t. g(x) = b with f's (constant, diagonal)
+// Hessian H and g's Jacobian J: the step solves
+//   H dx + Jᵀ λ = −∇f,  J dx = b − g,
+// by its Schur complement (J H⁻¹ Jᵀ) λ = (g − b) − J H⁻¹ ∇f, dx = −H⁻¹ (∇f + Jᵀ λ), over
+// the free variables (those not fixed at a bound). Steps are clamped to the bounds (the
+// variables they clamp are fixed from then on) and halved, at most 8 times, until the
+// merit f + ν |g − b|₁ decreases (ν above the multipliers, so that the merit's minimum is
+// the KKT point); a step that leaves a chart is halved too. Last, minimum-norm steps
+// (∇f left out) restore feasibility to the target.
+std::optional<GsProjectionResult> GsProjector::ProjectNewton(GsProjectionNlp& nlp,
+                                                             const GsSample& sample,
+                                                             const Eigen::VectorXd& x0) const {
+  const int n = nlp.num_variables();
+  const int m = nlp.num_constraints();
+  Eigen::VectorXd lower, upper, g_lower, g_upper;
+  nlp.Bounds(&lower, &upper, &g_lower, &g_upper);
+  const Eigen::VectorXd h_inv = nlp.ObjectiveHessianDiagonal().cwiseInverse();
+  // The target of the violation: a tenth of the tolerance, so that the clamped joints and
+  // the renormalised quaternion of the result still meet it.
+  const double target = 0.1 * options_.tolerance;
+  constexpr double kStepTolerance = 1e-10;
+  constexpr int kMaxHalvings = 8;
+  constexpr int kRestorationSteps = 5;
+
+  Eigen::VectorXd x = x0.cwiseMax(lower).cwiseMin(upper);
+  std::vector<bool> fixed(n, false);
+  Eigen::VectorXd g(m), gradient(n), dx(n), x_new(n), g_new(m);
+  Eigen::MatrixXd J(m, n);
+  if (!nlp.Constraints(x, &g)) return std::nullopt;
+  double f = 0.0;
+  if (!nlp.Objective(x, &f)) return std::nullopt;
+  double nu = 0.0;
+  // The free variables' H⁻¹, the Schur complement's factorisation and the multipliers of
+  // the last step (with or without ∇f).
+  Eigen::VectorXd h_free(n);
+  auto newton_step = [&](bool with_gradient) {
+    if (!nlp.ConstraintJacobian(x, &J)) return false;
+    if (with_gradient && !nlp.ObjectiveGradient(x, &gradient)) return false;
+    for (int i = 0; i < n; ++i) h_free[i] = fixed[i] ? 0.0 : h_inv[i];
+    const Eigen::MatrixXd JH = J * h_free.asDiagonal();
+    Eigen::MatrixXd S = JH * J.transpose();
+    S.diagonal().array() += 1e-14 * std::max(1.0, S.diagonal().maxCoeff());
+    const Eigen::LDLT<Eigen::MatrixXd> schur(S);
+    if (schur.info() != Eigen::Success) return false;
+    Eigen::VectorXd rhs = g - g_lower;
+    if (with_gradient) rhs -= JH * gradient;
+    const Eigen::VectorXd lambda = schur.solve(rhs);
+    dx = with_gradient ? Eigen::VectorXd(-h_free.cwiseProduct(gradient + J.transpose() * lambda))
+                       : Eigen::VectorXd(-h_free.cwiseProduct(J.transpose() * lambda));
+    if (with_gradient) nu = std::max(nu, 2.0 * lambda.lpNorm<Eigen::Infinity>() + 1e-6);
+    return dx.allFinite();
+  };
+  auto fix_clamped = [&] {
+    for (int i = 0; i < n; ++i) {
+      if (x[i] <= lower[i] || x[i] >= upper[i]) fixed[i] = true;
+    }
+  };
+  int iteration = 0;
+  bool converged = false;
+  for (; iteration < options_.newton_max_iterations; ++iteration) {
+    if (!newton_step(true)) break;
+    const double violation = (g - g_lower).lpNorm<1>();
+    if ((g - g_lower).lpNorm<Eigen::Infinity>() <= target &&
+        dx.lpNorm<Eigen::Infinity>() <= kStepTolerance) {
+      converged = true;
+      break;
+    }
+    const double merit = f + nu * violation;
+    double alpha = 1.0;
+    bool accepted = false;
+    double f_new = 0.0;
+    for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, alpha *= 0.5) {
+      x_new = (x + alpha * dx).cwiseMax(lower).cwiseMin(upper);
+      if (!nlp.Constraints(x_new, &g_new) || !nlp.Objective(x_new, &f_new)) continue;
+      accepted = f_new + nu * (g_new - g_lower).lpNorm<1>() < merit;
+    }
+    if (!accepted) break;
+    x = x_new;
+    g = g_new;
+    f = f_new;
+    fix_clamped();
+  }
+  for (int step = 0; step < kRestorationSteps &&
+                     (g - g_lower).lpNorm<Eigen::Infinity>() > target;
+       ++step) {
+    if (!newton_step(false)) break;
+    x_new = (x + dx).cwiseMax(lower).cwiseMin(upper);
+    if (!nlp.Constraints(x_new, &g_new)) break;
+    x = x_new;
+    g = g_new;
+    fix_clamped();
+  }
+  GsProjectionResult result = ResultAt(nlp, sample, x);
+  result.newton = result.status == SolverStatus::kSuccess;
+  result.converged = converged;
+  result.newton_iterations = iteration;
   return result;
 }
 

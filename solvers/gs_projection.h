@@ -36,6 +36,18 @@ enum class SurfaceChart {
   kTangentPlane,
 };
 
+/// How GsProjector finds the projection.
+enum class ProjectionMethod {
+  /// Ipopt solves GsProjectionNlp (DESIGN.md §3), exact Hessian, MUMPS.
+  kIpopt,
+  /// Newton steps on the NLP's KKT conditions with the objective's Hessian and the
+  /// constraints' Jacobian (Gauss–Newton: no constraint curvature), bounds held by clamping,
+  /// a variable that reaches its bound fixed there; Ipopt from the sample when it does not
+  /// reach `tolerance`. A fixed point of the iteration satisfies the KKT conditions of the
+  /// NLP on the free variables; without MUMPS a step costs microseconds.
+  kNewton,
+};
+
 /// Options of the GS_k^I sample projection.
 struct GsProjectionOptions {
   /// Weight of |p_WO − p_WO_sample|² / rho² in the distance to the sample.
@@ -57,6 +69,9 @@ struct GsProjectionOptions {
   double tolerance = 1e-8;
   /// Iteration limit of one Ipopt solve.
   int max_iterations = 200;
+  ProjectionMethod method = ProjectionMethod::kIpopt;
+  /// Iteration limit of the Newton projection (kNewton) before it hands over to Ipopt.
+  int newton_max_iterations = 30;
   /// A sample that already satisfies the constraints (the fast IK that seeds Ipopt reaches
   /// every sampled contact within `tolerance`) is its own projection, at distance 0: return
   /// it without running Ipopt. Many of the planner's samples are such, and each would
@@ -100,6 +115,10 @@ struct GsProjectionResult {
   /// Weighted distance to the sample (the NLP objective without the joint term).
   double distance = 0.0;
   int iterations = 0;  ///< Ipopt iterations (0: the sample was feasible, Ipopt did not run)
+  /// The Newton projection's iterations (kNewton), and whether its point is the result
+  /// (false: the sample was feasible, or Ipopt took over).
+  int newton_iterations = 0;
+  bool newton = false;
 };
 
 /// The sample-projection NLP of DESIGN.md §3 for one sample, with exact first and second
@@ -152,6 +171,9 @@ class GsProjectionNlp final : public DenseNlp {
   double DistanceToSample(const Eigen::VectorXd& x) const;
   /// Object pose of x (quaternion normalised).
   Eigen::Isometry3d Pose(const Eigen::VectorXd& x) const;
+  /// The objective's Hessian: constant and diagonal (every term is a weighted square of one
+  /// variable's offset).
+  Eigen::VectorXd ObjectiveHessianDiagonal() const;
 
   /// If set, polled at every Ipopt iteration: returning true stops the solve (Ipopt's
   /// User_Requested_Stop). `stop` must outlive the NLP.
@@ -228,6 +250,14 @@ class GsProjector {
 
  private:
   struct Impl;
+  // The result at x of the NLP (pose, contacts on the surface, joints clamped to their
+  // limits, residual, status from Ipopt's `ipopt_status` or, for the Newton point, from the
+  // residual alone).
+  GsProjectionResult ResultAt(GsProjectionNlp& nlp, const GsSample& sample,
+                              const Eigen::VectorXd& x) const;
+  // The Newton projection from x0 (kNewton); nullopt when it does not reach the tolerance.
+  std::optional<GsProjectionResult> ProjectNewton(GsProjectionNlp& nlp, const GsSample& sample,
+                                                  const Eigen::VectorXd& x0) const;
   const HandModel* hand_;
   const ObjectModel* object_;
   GsProjectionOptions options_;

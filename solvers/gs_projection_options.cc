@@ -23,6 +23,9 @@ const OptionTable<GsProjectionOptions>& GsProjectionOptionsTable() {
                    {"tangent_plane", SurfaceChart::kTangentPlane}})
           .Number("tolerance", &O::tolerance, Positive())
           .Integer("max_iterations", &O::max_iterations, AtLeast(1))
+          .Choice("method", &O::method,
+                  {{"ipopt", ProjectionMethod::kIpopt}, {"newton", ProjectionMethod::kNewton}})
+          .Integer("newton_max_iterations", &O::newton_max_iterations, AtLeast(1))
           .Flag("return_feasible_samples", &O::return_feasible_samples);
   return table;
 }

@@ -341,22 +341,27 @@ std::vector<GsSample> Gs4Samples(bool facing, int count) {
   return samples;
 }
 
+// Arg 0: the sample distribution (above); arg 1: the method, 0 Ipopt, 1 Newton (Ipopt when
+// it fails). Both methods see the same samples, so their success rates, times and mean
+// distances to the samples compare directly.
 void BM_ProjectGs4(benchmark::State& state) {
   const bool facing = state.range(0) == 1;
   const Problem& problem = SphereProblem();
   const int count = 200;
   const std::vector<GsSample> samples = Gs4Samples(facing, count);
-  GsProjector projector(problem.hand, problem.object);
+  GsProjectionOptions options;
+  options.method = state.range(1) == 1 ? ProjectionMethod::kNewton : ProjectionMethod::kIpopt;
+  GsProjector projector(problem.hand, problem.object, options);
   ForceClosureWorkspace workspace;
   const ContactModelOptions model;
   const WrenchScale scale = WrenchScale::FromObject(problem.object);
   std::vector<double> times_ms;
-  int successes = 0, force_closure = 0;
-  double total_s = 0.0, iterations = 0.0;
+  int successes = 0, force_closure = 0, newton = 0;
+  double total_s = 0.0, iterations = 0.0, distance = 0.0;
   for (auto _ : state) {
     times_ms.clear();
-    successes = force_closure = 0;
-    total_s = iterations = 0.0;
+    successes = force_closure = newton = 0;
+    total_s = iterations = distance = 0.0;
     for (const GsSample& sample : samples) {
       const double start = ThreadCpuSeconds();
       const GsProjectionResult result = projector.Project(sample);
@@ -372,7 +377,11 @@ void BM_ProjectGs4(benchmark::State& state) {
       times_ms.push_back(1e3 * seconds);
       total_s += seconds;
       iterations += result.iterations;
-      if (result.status == SolverStatus::kSuccess) ++successes;
+      if (result.status == SolverStatus::kSuccess) {
+        ++successes;
+        distance += result.distance;
+      }
+      if (result.newton) ++newton;
       if (valid) ++force_closure;
     }
   }
@@ -382,8 +391,16 @@ void BM_ProjectGs4(benchmark::State& state) {
   state.counters["force_closure_rate"] = static_cast<double>(force_closure) / count;
   state.counters["fc_samples_per_cpu_s"] = force_closure / total_s;
   state.counters["mean_iterations"] = iterations / count;
+  state.counters["newton_rate"] = static_cast<double>(newton) / count;
+  state.counters["mean_distance"] = successes > 0 ? distance / successes : 0.0;
 }
-BENCHMARK(BM_ProjectGs4)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ProjectGs4)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace dexplan

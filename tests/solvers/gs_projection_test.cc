@@ -379,3 +379,69 @@ TEST(GsProjectorTest, FeasibleSamplesAreReturnedWithoutIpopt) {
 
 }  // namespace
 }  // namespace dexplan
+
+namespace dexplan {
+namespace {
+
+// The Newton projection and Ipopt on the same samples (two implementations of one
+// projection): the Newton point is a valid configuration wherever it succeeds, it succeeds
+// on most samples Ipopt projects, its distance to the sample is Ipopt's where both converge
+// (the same KKT point), and where it fails Ipopt takes over with Ipopt's own result.
+void CompareNewtonWithIpopt(const std::string& problem_name, SurfaceChart chart,
+                            double max_translation, double max_angle, double contact_angle,
+                            std::uint64_t seed) {
+  const Problem problem = SeedProblem(problem_name);
+  GsProjectionOptions ipopt_options;
+  ipopt_options.return_feasible_samples = false;
+  ipopt_options.chart = chart;
+  GsProjectionOptions newton_options = ipopt_options;
+  newton_options.method = ProjectionMethod::kNewton;
+  GsProjector ipopt(problem.hand, problem.object, ipopt_options);
+  GsProjector newton(problem.hand, problem.object, newton_options);
+  RandomGenerator rng(seed);
+  int ipopt_successes = 0, newton_points = 0, both_converged = 0, fallbacks = 0;
+  const int trials = 40;
+  for (int i = 0; i < trials; ++i) {
+    const GsSample sample =
+        PerturbedSample(problem, {0, 1, 2, 3}, max_translation, max_angle, contact_angle, &rng);
+    const GsProjectionResult a = ipopt.Project(sample);
+    const GsProjectionResult b = newton.Project(sample);
+    if (a.status == SolverStatus::kSuccess) ++ipopt_successes;
+    if (b.newton) {
+      ++newton_points;
+      EXPECT_EQ(b.status, SolverStatus::kSuccess);
+      EXPECT_EQ(b.iterations, 0);  // no Ipopt
+      EXPECT_LE(b.residual, newton_options.tolerance);
+      ExpectValidConfiguration(problem, sample, b);
+      if (a.converged && b.converged) {
+        ++both_converged;
+        EXPECT_NEAR(b.distance, a.distance, 1e-5 * (1.0 + a.distance)) << "sample " << i;
+      }
+    } else {
+      ++fallbacks;
+      // Ipopt from the same start: the result Ipopt alone gives.
+      EXPECT_EQ(b.status, a.status);
+      EXPECT_EQ(b.iterations, a.iterations);
+      EXPECT_EQ(b.distance, a.distance);
+    }
+  }
+  EXPECT_GE(ipopt_successes, trials * 3 / 4);
+  EXPECT_GE(newton_points, ipopt_successes * 9 / 10) << fallbacks << " fallbacks";
+  EXPECT_GE(both_converged, newton_points / 2);
+}
+
+TEST(GsProjectorNewtonTest, AgreesWithIpoptOnTheSphere) {
+  CompareNewtonWithIpopt("sphere_reorientation", SurfaceChart::kAuto, 0.015, 0.4, 0.3, 7001);
+}
+
+TEST(GsProjectorNewtonTest, AgreesWithIpoptOnTheBoxTangentPlaneChart) {
+  CompareNewtonWithIpopt("box_reorientation", SurfaceChart::kTangentPlane, 0.003, 0.05, 0.05,
+                         7002);
+}
+
+TEST(GsProjectorNewtonTest, AgreesWithIpoptOnThePencil) {
+  CompareNewtonWithIpopt("pencil_inverting", SurfaceChart::kAuto, 0.005, 0.2, 0.1, 7003);
+}
+
+}  // namespace
+}  // namespace dexplan
