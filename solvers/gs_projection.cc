@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -530,15 +531,18 @@ GsProjectionResult GsProjector::ResultAt(GsProjectionNlp& nlp, const GsSample& s
   return result;
 }
 
-// Newton on the KKT conditions of min f(x) s.t. g(x) = b with f's (constant, diagonal)
-// Hessian H and g's Jacobian J: the step solves
-//   H dx + Jᵀ λ = −∇f,  J dx = b − g,
+// Newton on the KKT conditions of min f(x) s.t. g(x) = b (ProjectionMethod::kNewton). With
+// f's constant diagonal Hessian H and g's Jacobian J, the Gauss–Newton step solves
+//   H dx + Jᵀ λ = −∇f,  J dx = b − g
 // by its Schur complement (J H⁻¹ Jᵀ) λ = (g − b) − J H⁻¹ ∇f, dx = −H⁻¹ (∇f + Jᵀ λ), over
-// the free variables (those not fixed at a bound). Steps are clamped to the bounds (the
-// variables they clamp are fixed from then on) and halved, at most 8 times, until the
-// merit f + ν |g − b|₁ decreases (ν above the multipliers, so that the merit's minimum is
-// the KKT point); a step that leaves a chart is halved too. Last, minimum-norm steps
-// (∇f left out) restore feasibility to the target.
+// the free variables (those not fixed at a bound); its λ estimates the multipliers. The SQP
+// step solves the same system with the Lagrangian's exact Hessian at the last multipliers
+// in place of H (a dense LU of the free variables and constraints). Each iteration tries the
+// SQP step, then the Gauss–Newton one, clamped to the bounds and halved, at most 8 times,
+// until the merit f + ν |g − b|₁ decreases (ν above the multipliers, so that the merit's
+// minimum is the KKT point); a step that leaves a chart is halved too. Variables a step
+// clamps are fixed; a fixed one is freed when the Lagrangian's gradient points into the box.
+// Last, minimum-norm steps (∇f left out) restore feasibility to the target.
 std::optional<GsProjectionResult> GsProjector::ProjectNewton(GsProjectionNlp& nlp,
                                                              const GsSample& sample,
                                                              const Eigen::VectorXd& x0) const {
@@ -564,8 +568,10 @@ std::optional<GsProjectionResult> GsProjector::ProjectNewton(GsProjectionNlp& nl
   double nu = 0.0;
   // The free variables' H⁻¹, the Schur complement's factorisation and the multipliers of
   // the last step (with or without ∇f).
-  Eigen::VectorXd h_free(n);
-  auto newton_step = [&](bool with_gradient) {
+  Eigen::VectorXd h_free(n), last_lambda, sqp_dx(n), sqp_lambda(m);
+  Eigen::MatrixXd HL(n, n);
+  bool release = true;
+  std::function<bool(bool)> newton_step = [&](bool with_gradient) -> bool {
     if (!nlp.ConstraintJacobian(x, &J)) return false;
     if (with_gradient && !nlp.ObjectiveGradient(x, &gradient)) return false;
     for (int i = 0; i < n; ++i) h_free[i] = fixed[i] ? 0.0 : h_inv[i];
@@ -577,10 +583,57 @@ std::optional<GsProjectionResult> GsProjector::ProjectNewton(GsProjectionNlp& nl
     Eigen::VectorXd rhs = g - g_lower;
     if (with_gradient) rhs -= JH * gradient;
     const Eigen::VectorXd lambda = schur.solve(rhs);
+    if (with_gradient && release) {
+      // A variable fixed at a bound is freed when the Lagrangian's gradient points into
+      // the box (its bound multiplier would be negative): the step then recomputes.
+      const Eigen::VectorXd r = gradient + J.transpose() * lambda;
+      bool released = false;
+      for (int i = 0; i < n; ++i) {
+        if (fixed[i] && ((x[i] <= lower[i] && r[i] < 0.0) || (x[i] >= upper[i] && r[i] > 0.0))) {
+          fixed[i] = false;
+          released = true;
+        }
+      }
+      if (released) {
+        release = false;
+        const bool ok = newton_step(true);
+        release = true;
+        return ok;
+      }
+    }
     dx = with_gradient ? Eigen::VectorXd(-h_free.cwiseProduct(gradient + J.transpose() * lambda))
                        : Eigen::VectorXd(-h_free.cwiseProduct(J.transpose() * lambda));
-    if (with_gradient) nu = std::max(nu, 2.0 * lambda.lpNorm<Eigen::Infinity>() + 1e-6);
+    if (with_gradient) {
+      nu = std::max(nu, 2.0 * lambda.lpNorm<Eigen::Infinity>() + 1e-6);
+      last_lambda = lambda;
+    }
     return dx.allFinite();
+  };
+  // The SQP step with the Lagrangian's exact Hessian at the last multipliers, over the free
+  // variables: quadratic convergence near the KKT point, where the Gauss–Newton step
+  // converges only linearly.
+  auto sqp_step = [&] {
+    if (last_lambda.size() != m || !nlp.LagrangianHessian(x, 1.0, last_lambda, &HL)) return false;
+    std::vector<int> free;
+    for (int i = 0; i < n; ++i) {
+      if (!fixed[i]) free.push_back(i);
+    }
+    const int nf = static_cast<int>(free.size());
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nf + m, nf + m);
+    Eigen::VectorXd rhs(nf + m);
+    for (int a = 0; a < nf; ++a) {
+      for (int b = 0; b < nf; ++b) K(a, b) = HL(free[a], free[b]);
+      for (int r = 0; r < m; ++r) K(nf + r, a) = K(a, nf + r) = J(r, free[a]);
+      rhs[a] = -gradient[free[a]];
+    }
+    rhs.tail(m) = -(g - g_lower);
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(K);
+    const Eigen::VectorXd sol = lu.solve(rhs);
+    if (!sol.allFinite()) return false;
+    sqp_dx.setZero(n);
+    for (int a = 0; a < nf; ++a) sqp_dx[free[a]] = sol[a];
+    sqp_lambda = sol.tail(m);
+    return true;
   };
   auto fix_clamped = [&] {
     for (int i = 0; i < n; ++i) {
@@ -598,13 +651,23 @@ std::optional<GsProjectionResult> GsProjector::ProjectNewton(GsProjectionNlp& nl
       break;
     }
     const double merit = f + nu * violation;
-    double alpha = 1.0;
-    bool accepted = false;
     double f_new = 0.0;
-    for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, alpha *= 0.5) {
-      x_new = (x + alpha * dx).cwiseMax(lower).cwiseMin(upper);
-      if (!nlp.Constraints(x_new, &g_new) || !nlp.Objective(x_new, &f_new)) continue;
-      accepted = f_new + nu * (g_new - g_lower).lpNorm<1>() < merit;
+    auto line_search = [&](const Eigen::VectorXd& step) {
+      double alpha = 1.0;
+      for (int halving = 0; halving <= kMaxHalvings; ++halving, alpha *= 0.5) {
+        x_new = (x + alpha * step).cwiseMax(lower).cwiseMin(upper);
+        if (!nlp.Constraints(x_new, &g_new) || !nlp.Objective(x_new, &f_new)) continue;
+        if (f_new + nu * (g_new - g_lower).lpNorm<1>() < merit) return true;
+      }
+      return false;
+    };
+    // The exact-Hessian step first (the Gauss–Newton one above set the multipliers), the
+    // Gauss–Newton step where it does not lower the merit.
+    bool accepted = sqp_step() && line_search(sqp_dx);
+    if (accepted) {
+      last_lambda = sqp_lambda;
+    } else {
+      accepted = line_search(dx);
     }
     if (!accepted) break;
     x = x_new;

@@ -40,11 +40,14 @@ enum class SurfaceChart {
 enum class ProjectionMethod {
   /// Ipopt solves GsProjectionNlp (DESIGN.md §3), exact Hessian, MUMPS.
   kIpopt,
-  /// Newton steps on the NLP's KKT conditions with the objective's Hessian and the
-  /// constraints' Jacobian (Gauss–Newton: no constraint curvature), bounds held by clamping,
-  /// a variable that reaches its bound fixed there; Ipopt from the sample when it does not
-  /// reach `tolerance`. A fixed point of the iteration satisfies the KKT conditions of the
-  /// NLP on the free variables; without MUMPS a step costs microseconds.
+  /// Newton steps on the NLP's KKT conditions: each iteration computes the step with the
+  /// objective's Hessian alone (constant, diagonal: a Schur complement over the
+  /// constraints), which gives the multipliers, then tries the step with the Lagrangian's
+  /// exact Hessian at those multipliers (quadratic convergence near the KKT point),
+  /// keeping whichever lowers the merit f + nu |g - b|_1. Bounds are held by clamping; a
+  /// variable that reaches its bound is fixed there until its bound multiplier turns
+  /// negative. Ipopt from the sample when the steps do not reach `tolerance`. Without
+  /// MUMPS an iteration costs microseconds.
   kNewton,
 };
 

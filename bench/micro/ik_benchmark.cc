@@ -356,12 +356,12 @@ void BM_ProjectGs4(benchmark::State& state) {
   const ContactModelOptions model;
   const WrenchScale scale = WrenchScale::FromObject(problem.object);
   std::vector<double> times_ms;
-  int successes = 0, force_closure = 0, newton = 0;
-  double total_s = 0.0, iterations = 0.0, distance = 0.0;
+  int successes = 0, force_closure = 0, newton = 0, newton_converged = 0;
+  double total_s = 0.0, iterations = 0.0, distance = 0.0, newton_iterations = 0.0;
   for (auto _ : state) {
     times_ms.clear();
-    successes = force_closure = newton = 0;
-    total_s = iterations = distance = 0.0;
+    successes = force_closure = newton = newton_converged = 0;
+    total_s = iterations = distance = newton_iterations = 0.0;
     for (const GsSample& sample : samples) {
       const double start = ThreadCpuSeconds();
       const GsProjectionResult result = projector.Project(sample);
@@ -381,7 +381,11 @@ void BM_ProjectGs4(benchmark::State& state) {
         ++successes;
         distance += result.distance;
       }
-      if (result.newton) ++newton;
+      if (result.newton) {
+        ++newton;
+        newton_iterations += result.newton_iterations;
+        if (result.converged) ++newton_converged;
+      }
       if (valid) ++force_closure;
     }
   }
@@ -392,6 +396,8 @@ void BM_ProjectGs4(benchmark::State& state) {
   state.counters["fc_samples_per_cpu_s"] = force_closure / total_s;
   state.counters["mean_iterations"] = iterations / count;
   state.counters["newton_rate"] = static_cast<double>(newton) / count;
+  state.counters["newton_converged"] = newton > 0 ? static_cast<double>(newton_converged) / newton : 0.0;
+  state.counters["newton_iterations"] = newton > 0 ? newton_iterations / newton : 0.0;
   state.counters["mean_distance"] = successes > 0 ? distance / successes : 0.0;
 }
 BENCHMARK(BM_ProjectGs4)
