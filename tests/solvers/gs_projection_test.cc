@@ -385,8 +385,8 @@ namespace {
 
 // The Newton projection and Ipopt on the same samples (two implementations of one
 // projection): the Newton point is a valid configuration wherever it succeeds, it succeeds
-// on most samples Ipopt projects, its distance to the sample is Ipopt's where both converge
-// (the same KKT point), and where it fails Ipopt takes over with Ipopt's own result.
+// on most samples Ipopt projects, its distance to the sample is no more than Ipopt's where
+// both converge, and where it fails Ipopt takes over with Ipopt's own result.
 void CompareNewtonWithIpopt(const std::string& problem_name, SurfaceChart chart,
                             double max_translation, double max_angle, double contact_angle,
                             std::uint64_t seed) {
@@ -414,8 +414,12 @@ void CompareNewtonWithIpopt(const std::string& problem_name, SurfaceChart chart,
       EXPECT_LE(b.residual, newton_options.tolerance);
       ExpectValidConfiguration(problem, sample, b);
       if (a.converged && b.converged) {
+        // Both stopped at a KKT point of the same objective: Newton's is no farther from
+        // the sample than Ipopt's (which stops at its own tolerance, so it may be a little
+        // farther; near-feasible samples have distances of 1e-5) and the two are close.
         ++both_converged;
-        EXPECT_NEAR(b.distance, a.distance, 1e-5 * (1.0 + a.distance)) << "sample " << i;
+        EXPECT_LE(b.distance, a.distance + 1e-6 * (1.0 + a.distance)) << "sample " << i;
+        EXPECT_NEAR(b.distance, a.distance, 1e-4 * (1.0 + a.distance)) << "sample " << i;
       }
     } else {
       ++fallbacks;
