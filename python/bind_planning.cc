@@ -227,24 +227,17 @@ std::shared_ptr<PyPlanner> MakePyPlanner(std::shared_ptr<const Problem> problem,
 }
 
 py::dict StepDict(const HandModel& hand, const PlanStep& step) {
-  auto contact = [](const SurfacePoint& s) {
-    py::dict d;
-    d["point"] = VectorToArray(s.p_OS);
-    d["normal"] = VectorToArray(s.n_O);
-    d["face"] = s.face;
-    return d;
-  };
   py::dict d;
   d["type"] = std::string(ToString(step.type));
   py::dict contacts;
   for (std::size_t f = 0; f < step.contacts.size(); ++f) {
-    if (step.contacts[f]) contacts[py::str(hand.finger(static_cast<int>(f)).name)] = contact(*step.contacts[f]);
+    if (step.contacts[f]) contacts[py::str(hand.finger(static_cast<int>(f)).name)] = ContactDict(*step.contacts[f]);
   }
   d["contacts"] = contacts;
   if (step.type == PlanStep::Type::kRegrasp) {
     d["finger"] = hand.finger(step.finger).name;
-    d["from"] = contact(step.from);
-    d["to"] = contact(step.to);
+    d["from"] = ContactDict(step.from);
+    d["to"] = ContactDict(step.to);
   } else {
     d["finger"] = py::none();
   }

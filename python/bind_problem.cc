@@ -27,14 +27,6 @@ struct ObjectView {
   const ObjectModel& object() const { return problem->object; }
 };
 
-py::dict ContactDict(const SurfacePoint& s) {
-  py::dict d;
-  d["point"] = VectorToArray(s.p_OS);
-  d["normal"] = VectorToArray(s.n_O);  // outward
-  d["face"] = s.face;
-  return d;
-}
-
 // {finger name: {"point", "normal", "face"}} of a grasp (object frame).
 py::dict GraspDict(const HandModel& hand, const Grasp& grasp) {
   py::dict d;

@@ -29,6 +29,9 @@ py::array_t<double> PoseToArray(const Eigen::Isometry3d& X);
 /// A float64 array of shape (n,) from a vector.
 py::array_t<double> VectorToArray(const Eigen::Ref<const Eigen::VectorXd>& v);
 
+/// A surface point as {"point", "normal" (outward, unit), "face"}, object frame.
+py::dict ContactDict(const SurfacePoint& s);
+
 /// The JSON text parsed by Python's json module (dicts, lists, floats, ints, None).
 py::object JsonToPython(const std::string& json);
 

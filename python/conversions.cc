@@ -173,6 +173,14 @@ py::array_t<double> VectorToArray(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return a;
 }
 
+py::dict ContactDict(const SurfacePoint& s) {
+  py::dict d;
+  d["point"] = VectorToArray(s.p_OS);
+  d["normal"] = VectorToArray(s.n_O);
+  d["face"] = s.face;
+  return d;
+}
+
 py::object JsonToPython(const std::string& json) {
   return py::module_::import("json").attr("loads")(json);
 }

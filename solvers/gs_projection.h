@@ -46,8 +46,8 @@ enum class ProjectionMethod {
   /// exact Hessian at those multipliers (quadratic convergence near the KKT point),
   /// keeping whichever lowers the merit f + nu |g - b|_1. Bounds are held by clamping; a
   /// variable that reaches its bound is fixed there until its bound multiplier turns
-  /// negative. Ipopt from the sample when the steps do not reach `tolerance`. Without
-  /// MUMPS an iteration costs microseconds.
+  /// negative. Ipopt from the sample when the steps do not reach `tolerance`. It never
+  /// calls MUMPS: each step is a small dense solve.
   kNewton,
 };
 
