@@ -60,9 +60,17 @@ void PrintHand(const HandModel& hand, std::ostream& out) {
                                      joint.upper * kRadToDeg),
                          link_length);
     }
-    out << fmt::format("    fingertip {} in the last link frame, tip length {:.4g} m, "
-                       "{} collision capsules\n",
-                       Vec(finger.p_LT), finger.tip_length, finger.capsules.size());
+    if (finger.tip_radius > 0.0) {
+      out << fmt::format("    fingertip sphere of radius {:.4g} m centred at {} in the last link "
+                         "frame, tip length {:.4g} m, {} collision capsules (the last is the "
+                         "fingertip sphere)\n",
+                         finger.tip_radius, Vec(finger.p_LT), finger.tip_length,
+                         finger.capsules.size());
+    } else {
+      out << fmt::format("    fingertip {} in the last link frame, tip length {:.4g} m, "
+                         "{} collision capsules\n",
+                         Vec(finger.p_LT), finger.tip_length, finger.capsules.size());
+    }
   }
 }
 

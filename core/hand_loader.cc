@@ -114,9 +114,10 @@ FingerModel ReadFinger(const ConfigNode& node) {
     finger.joints.push_back(ReadJoint(joint_nodes[k], static_cast<int>(k), &finger.capsules));
   }
   const ConfigNode tip = node.Child("tip");
-  tip.ExpectKeys({"point", "length"});
+  tip.ExpectKeys({"point", "length", "radius"});
   finger.p_LT = tip.GetVector3("point");
   finger.tip_length = ReadNonNegative(tip, "length", 0.0);
+  finger.tip_radius = ReadNonNegative(tip, "radius", 0.0);
   return finger;
 }
 
@@ -349,7 +350,39 @@ class UrdfHandBuilder {
                                 root.name, spec.tip_link));
     }
     finger.p_LT = X_PC * spec.tip_offset;
+    finger.tip_radius = spec.tip_radius;
+    if (spec.tip_from_sphere) TipFromSphere(i, *chain.back(), X_PC, &finger);
     return finger;
+  }
+
+  // `tip_radius: sphere`: the one sphere among the tip link's collision elements is the
+  // fingertip (its centre the tip point, its radius the tip radius).
+  void TipFromSphere(int i, const urdf::Link& link, const Eigen::Isometry3d& X_PC,
+                     FingerModel* finger) const {
+    const urdf::Sphere* found = nullptr;
+    Eigen::Isometry3d X_PG = Eigen::Isometry3d::Identity();
+    for (const urdf::CollisionSharedPtr& collision : Collisions(link)) {
+      if (!collision->geometry || collision->geometry->type != urdf::Geometry::SPHERE) continue;
+      if (found != nullptr) {
+        FingerFail(i, fmt::format("tip_radius: sphere: tip link '{}' has more than one sphere "
+                                  "collision element; give tip_offset and tip_radius instead",
+                                  link.name));
+      }
+      found = static_cast<const urdf::Sphere*>(collision->geometry.get());
+      X_PG = X_PC * ToIsometry(collision->origin);
+    }
+    if (found == nullptr) {
+      FingerFail(i, fmt::format("tip_radius: sphere: tip link '{}' has no sphere collision "
+                                "element",
+                                link.name));
+    }
+    finger->p_LT = X_PG.translation();
+    finger->tip_radius = found->radius;
+    // HandModel adds the tip sphere back as the finger's tip capsule.
+    std::erase_if(finger->capsules, [&](const Capsule& c) {
+      return c.link == finger->num_joints() - 1 && c.p_La == finger->p_LT &&
+             c.p_Lb == finger->p_LT && c.radius == found->radius;
+    });
   }
 
   JointModel MakeJoint(int i, const urdf::Joint& joint, bool first, const Eigen::Isometry3d& X_PJ,
@@ -442,7 +475,7 @@ HandModel LoadUrdfReferenceHand(const ConfigNode& node) {
     request.palm_override = ReadPalmBox(palm->Child("box"));
   }
   request.fingers = ReadFingerList<UrdfFingerSpec>(node, [&](const ConfigNode& finger) {
-    finger.ExpectKeys({"name", "tip_link", "tip_offset", "tip_length"});
+    finger.ExpectKeys({"name", "tip_link", "tip_offset", "tip_length", "tip_radius"});
     UrdfFingerSpec spec;
     const ConfigNode name = finger.Child("name");
     spec.name = name.AsString();
@@ -451,6 +484,17 @@ HandModel LoadUrdfReferenceHand(const ConfigNode& node) {
     spec.tip_link = tip_link.AsString();
     spec.tip_offset = finger.GetVector3("tip_offset", Eigen::Vector3d::Zero());
     spec.tip_length = ReadNonNegative(finger, "tip_length", 0.0);
+    if (const auto radius = finger.Find("tip_radius")) {
+      if (radius->AsString() == "sphere") {
+        if (finger.Has("tip_offset")) {
+          radius->Fail("a number: with `tip_radius: sphere` the tip link's sphere is the tip, so "
+                       "`tip_offset` must not be given");
+        }
+        spec.tip_from_sphere = true;
+      } else {
+        spec.tip_radius = ReadNonNegative(finger, "tip_radius", 0.0);
+      }
+    }
     request.finger_prefix.push_back(
         fmt::format("{}: in {}", tip_link.Where(), request.urdf_file.string()));
     return spec;

@@ -28,6 +28,11 @@ struct UrdfFingerSpec {
   std::string tip_link;
   Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();
   double tip_length = 0.0;
+  /// Fingertip sphere radius (m, FingerModel::tip_radius); the tip offset is its centre.
+  double tip_radius = 0.0;
+  /// Take the tip point and radius from the tip link's one sphere collision element
+  /// (`tip_radius: sphere`) instead of tip_offset and tip_radius.
+  bool tip_from_sphere = false;
 };
 
 /// Loads a hand from a URDF file. `fingers` gives, per finger, its name, the URDF link that

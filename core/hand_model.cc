@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -64,6 +65,10 @@ void ValidateFinger(FingerModel* finger, int index, const std::string& source) {
     throw InputError(fmt::format("{}: tip length: expected a finite number >= 0, got {}", where,
                                  finger->tip_length));
   }
+  if (!std::isfinite(finger->tip_radius) || finger->tip_radius < 0.0) {
+    throw InputError(fmt::format("{}: tip radius: expected a finite number >= 0, got {}", where,
+                                 finger->tip_radius));
+  }
 }
 
 }  // namespace
@@ -84,6 +89,14 @@ HandModel::HandModel(std::string name, Eigen::Isometry3d X_WH, PalmModel palm,
   std::set<std::string> names;
   for (int i = 0; i < num_fingers(); ++i) {
     ValidateFinger(&fingers_[i], i, source);
+    // The fingertip sphere joins the collision geometry (replacing one a copied finger
+    // already carries).
+    std::vector<Capsule>& capsules = fingers_[i].capsules;
+    std::erase_if(capsules, [](const Capsule& c) { return c.is_tip; });
+    if (fingers_[i].tip_radius > 0.0) {
+      capsules.push_back({fingers_[i].num_joints() - 1, fingers_[i].p_LT, fingers_[i].p_LT,
+                          fingers_[i].tip_radius, /*is_tip=*/true});
+    }
     if (!names.insert(fingers_[i].name).second) {
       throw InputError(fmt::format("{}: finger name '{}' is used twice", source, fingers_[i].name));
     }

@@ -36,22 +36,40 @@ struct Capsule {
   Eigen::Vector3d p_La = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_Lb = Eigen::Vector3d::Zero();
   double radius = 0.0;
+  /// The fingertip sphere (FingerModel::tip_radius > 0), which HandModel appends as the last
+  /// capsule of its finger: a point capsule at the tip point. Collision checks treat it as
+  /// the surface that touches the object at the contact (CollisionWorld).
+  bool is_tip = false;
 };
 
-/// A serial chain of revolute joints ending in a sharp fingertip point.
+/// A serial chain of revolute joints ending in a fingertip: a sphere of radius `tip_radius`
+/// centred at the tip point, or a sharp point (radius 0).
 struct FingerModel {
   std::string name;
   /// Finger base frame B in the palm frame H.
   Eigen::Isometry3d X_HB = Eigen::Isometry3d::Identity();
   std::vector<JointModel> joints;  ///< 1..kMaxFingerJoints, base to tip
-  std::vector<Capsule> capsules;   ///< collision geometry of the links
-  /// Fingertip point in the last link's frame.
+  /// Collision geometry of the links; with tip_radius > 0 the last one is the fingertip
+  /// sphere (Capsule::is_tip), added by HandModel.
+  std::vector<Capsule> capsules;
+  /// Fingertip point in the last link's frame: the centre of the fingertip sphere. Forward
+  /// kinematics, the IK target and the fingertip Jacobian all refer to this point.
   Eigen::Vector3d p_LT = Eigen::Vector3d::Zero();
+  /// Radius (m) of the fingertip sphere; 0 is a sharp point. A contact at surface point p
+  /// with outward unit normal n puts the tip point at p + tip_radius n (TipCentreAt).
+  double tip_radius = 0.0;
   /// Length (m) of the distal stretch ending at the tip that may touch the object when the
   /// finger grasps; collision checks exclude only this stretch of the distal link.
   double tip_length = 0.0;
 
   int num_joints() const { return static_cast<int>(joints.size()); }
+
+  /// Where the tip point must be for the fingertip to touch a surface at `p` with outward
+  /// unit normal `n` (both in one frame): p + tip_radius n, the sphere's centre; p itself
+  /// for a sharp tip. The contact then lies on the sphere, opposite n from its centre.
+  Eigen::Vector3d TipCentreAt(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
+    return p + tip_radius * n;
+  }
 };
 
 /// The palm: a box, motionless, in the palm frame H.

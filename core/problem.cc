@@ -206,17 +206,22 @@ void ReadStartJoints(const ConfigNode& node, bool degrees, Problem* problem) {
     const FingerJointVector q = ReadFingerJoints(q_node, hand.finger(finger),
                                                  degrees ? kDegToRad : 1.0,
                                                  degrees ? "deg" : "rad");
+    // A round tip touches the surface where its centre is tip_radius from it.
+    const double radius = hand.finger(finger).tip_radius;
     const Eigen::Vector3d p_OT = X_OW * FingertipPosition(hand, finger, q);
     const ClosestPoint closest = problem->object.FindClosestPoint(p_OT);
-    if (closest.distance > problem->contact_tolerance) {
+    const double gap = std::abs(closest.distance - radius);
+    if (gap > problem->contact_tolerance ||
+        (radius > 0.0 && problem->object.Contains(p_OT))) {
       throw InputError(fmt::format(
           "{}: expected finger {}'s fingertip on the object surface (within "
-          "contact_tolerance = {:g} m), got it {:.3g} m away (fingertip {}, closest surface "
+          "contact_tolerance = {:g} m), got it {:.3g} m away (fingertip {}{}, closest surface "
           "point {}, object frame)",
-          q_node.Where(), finger_name, problem->contact_tolerance, closest.distance, Vec(p_OT),
+          q_node.Where(), finger_name, problem->contact_tolerance, gap, Vec(p_OT),
+          radius > 0.0 ? fmt::format(" = the centre of its {:g} m sphere", radius) : "",
           Vec(closest.point.p_OS)));
     }
-    problem->start_grasp.contacts.push_back({finger, closest.point, closest.distance});
+    problem->start_grasp.contacts.push_back({finger, closest.point, gap});
     problem->start_q[finger] = q;
   }
   SortByFinger(&problem->start_grasp);

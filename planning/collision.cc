@@ -48,7 +48,9 @@ std::string DescribeBody(const HandModel& hand, const BodyId& body) {
       break;
   }
   const FingerModel& finger = hand.finger(body.finger);
-  return fmt::format("{} link {}", finger.name, finger.capsules.at(body.capsule).link);
+  const Capsule& capsule = finger.capsules.at(body.capsule);
+  if (capsule.is_tip) return fmt::format("{} tip", finger.name);
+  return fmt::format("{} link {}", finger.name, capsule.link);
 }
 
 struct CollisionWorld::Impl {
@@ -180,7 +182,17 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
       body.id = {BodyId::Type::kLink, f, c};
       body.object = std::make_unique<fcl::CollisionObjectd>(
           MakeCapsule(capsule.p_La, capsule.p_Lb, capsule.radius, &body.X_LG));
-      if (capsule.link == finger.num_joints() - 1) {
+      if (capsule.is_tip) {
+        // While grasping, the fingertip sphere touches the object at its contact (its centre
+        // is tip_radius from the contact's face): only a sphere kTipContactAllowance smaller,
+        // without the margin, is checked against the object, so that the tip may touch it
+        // there but not penetrate it elsewhere.
+        body.is_distal = true;
+        body.object_short = std::make_unique<fcl::CollisionObjectd>(
+            MakeCapsule(capsule.p_La, capsule.p_Lb,
+                        std::max(0.0, finger.tip_radius - kTipContactAllowance),
+                        &body.X_LG_short));
+      } else if (capsule.link == finger.num_joints() - 1) {
         body.is_distal = true;
         // Shorten the segment so that the capsule (segment + radius) ends tip_length before
         // the fingertip's projection on the capsule axis.

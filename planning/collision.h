@@ -61,7 +61,10 @@ struct CollisionStats {
 /// finger marked grasping, only the stretch of its distal link within `tip_length` of the
 /// fingertip (FingerModel::tip_length, measured along the capsule axis, plus the capsule
 /// radius) is excluded from the object check; the rest of that finger is checked as usual.
-/// Links of one finger are not checked against each other.
+/// Links of one finger are not checked against each other. A round fingertip (a tip sphere,
+/// Capsule::is_tip) of a grasping finger is checked against the object shrunk by
+/// kTipContactAllowance and without the margin: it touches the object at its contact, and
+/// must not penetrate it anywhere else (a concave region, an edge next to the contact).
 ///
 /// Every link capsule is inflated by `link_margin` (m). The planner checks paths at discrete
 /// configurations (2 mm / 2 degrees apart by default, PathResolution and
@@ -77,6 +80,10 @@ class CollisionWorld {
   /// Default margin: 0.25 mm, far below the links' radii and the seed grasps' clearances
   /// (3 mm or more).
   static constexpr double kDefaultLinkMargin = 2.5e-4;
+  /// How far (m) a grasping finger's tip sphere may reach into the object: 0.1 mm, far below
+  /// fingertip radii, so a sphere resting on its contact (at distance 0, up to the IK
+  /// tolerance) does not count as colliding.
+  static constexpr double kTipContactAllowance = 1e-4;
   CollisionWorld(const HandModel& hand, const ObjectModel& object,
                  double link_margin = kDefaultLinkMargin);
   ~CollisionWorld();

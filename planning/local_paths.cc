@@ -283,9 +283,11 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   if (!result.reason.valid()) return finish("the other fingers are not force closure");
 
   const SurfacePoint& old_contact = *a.contacts[finger];
-  const Eigen::Vector3d p_from = a.X_WO * old_contact.p_OS;
+  // Fingertip (tip point) positions at the two contacts: the tip sphere's centre.
+  const FingerModel& model = checker_->hand().finger(finger);
+  const Eigen::Vector3d p_from = a.X_WO * model.TipCentreAt(old_contact.p_OS, old_contact.n_O);
   const Eigen::Vector3d n_from = a.X_WO.linear() * old_contact.n_O;
-  const Eigen::Vector3d p_to = a.X_WO * new_contact.p_OS;
+  const Eigen::Vector3d p_to = a.X_WO * model.TipCentreAt(new_contact.p_OS, new_contact.n_O);
   const Eigen::Vector3d n_to = a.X_WO.linear() * new_contact.n_O;
 
   // A straight fingertip line off a contact: the lift-off, and, computed backwards from the

@@ -104,6 +104,8 @@ bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config) 
       if (r.valid()) {
         reached = true;
       } else if (r.failure == ValidityFailure::kIk) {
+        // The closest surface point to the fingertip (for a round tip, to its centre: the
+        // point it touches when lowered onto the surface).
         const Eigen::Vector3d p_OT =
             config->X_WO.inverse() * FingertipPosition(hand, f, config->q[f]);
         config->contacts[f] = checker->object().FindClosestPoint(p_OT).point;

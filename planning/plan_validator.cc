@@ -441,8 +441,8 @@ class Validator {
       const Eigen::Vector3d p_first = FingertipPosition(hand_, step.finger, w0.q[step.finger]);
       const Eigen::Vector3d p_last =
           FingertipPosition(hand_, step.finger, step.waypoints.back().q[step.finger]);
-      const double d_from = (p_first - w0.X_WO * step.from.p_OS).norm();
-      const double d_to = (p_last - step.waypoints.back().X_WO * step.to.p_OS).norm();
+      const double d_from = TipGap(step.finger, p_first, w0.X_WO * step.from.p_OS);
+      const double d_to = TipGap(step.finger, p_last, step.waypoints.back().X_WO * step.to.p_OS);
       if (d_from > options_.waypoint_contact_tolerance) {
         Fail(step_, "regrasp_ends", "from",
              fmt::format("{}'s fingertip starts {:.3g} mm from its `from` contact",
@@ -521,26 +521,44 @@ class Validator {
     for (int f = 0; f < nf; ++f) {
       if (!step.contacts[f]) continue;
       ++report_.contact_checks;
-      const double d = (data_.fingers[f].p_WT - w.X_WO * step.contacts[f]->p_OS).norm();
+      const double d = TipGap(f, data_.fingers[f].p_WT, w.X_WO * step.contacts[f]->p_OS);
       if (d > tolerance) {
         fail("contact", Name(f),
              fmt::format("{}'s fingertip is {:.3g} mm off its contact (tolerance {:.3g} mm)",
                          Name(f), d * kMm, tolerance * kMm),
              d);
       }
+      // A round tip on its contact touches the object there and nowhere deeper: its centre
+      // is no nearer the surface than its radius (so the contact is the closest point).
+      if (hand_.finger(f).tip_radius > 0.0) CheckTipOutside(f, tolerance, fail);
     }
-    // The regrasping fingertip never inside the object.
-    if (regrasp) {
-      const double d = object_.SignedDistance(data_.fingers[step.finger].p_WT);
-      // The same allowance as for the holding fingertips: interpolated joints drift.
-      if (d < -tolerance) {
-        fail("penetration", Name(step.finger),
-             fmt::format("{}'s fingertip is {:.3g} mm inside the object", Name(step.finger),
-                         -d * kMm),
-             -d);
-      }
-    }
+    // The regrasping fingertip never inside the object (the tip sphere, for a round tip).
+    // The same allowance as for the holding fingertips: interpolated joints drift.
+    if (regrasp) CheckTipOutside(step.finger, tolerance, fail);
     CheckCollisions(step, fail);
+  }
+
+  // How far the fingertip of finger f at tip point p_WT is from touching the surface at p_W:
+  // for a sharp tip |p_WT - p_W|, for a round tip of radius r the gap between the sphere and
+  // the point, | |p_WT - p_W| - r |.
+  double TipGap(int f, const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_W) const {
+    return std::abs((p_WT - p_W).norm() - hand_.finger(f).tip_radius);
+  }
+
+  // Fails if finger f's fingertip (its tip point, or the tip sphere) reaches more than
+  // `tolerance` into the object.
+  template <typename FailFn>
+  void CheckTipOutside(int f, double tolerance, const FailFn& fail) {
+    const double r = hand_.finger(f).tip_radius;
+    const double d = object_.SignedDistance(data_.fingers[f].p_WT) - r;
+    if (d < -tolerance) {
+      fail("penetration", Name(f),
+           r > 0.0 ? fmt::format("{}'s fingertip sphere reaches {:.3g} mm into the object",
+                                 Name(f), -d * kMm)
+                   : fmt::format("{}'s fingertip is {:.3g} mm inside the object", Name(f),
+                                 -d * kMm),
+           -d);
+    }
   }
 
   template <typename FailFn>
@@ -548,7 +566,9 @@ class Validator {
     const int nf = hand_.num_fingers();
     const double margin = options_.collision_margin;
     auto link = [&](int f, int c) {
-      return fmt::format("{} link {}", Name(f), hand_.finger(f).capsules[c].link);
+      const Capsule& capsule = hand_.finger(f).capsules[c];
+      return capsule.is_tip ? fmt::format("{} tip", Name(f))
+                            : fmt::format("{} link {}", Name(f), capsule.link);
     };
     for (int f = 0; f < nf; ++f) {
       const FingerModel& finger = hand_.finger(f);

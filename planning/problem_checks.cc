@@ -61,8 +61,9 @@ ConfigurationCheckReport CheckAll(ValidityChecker* checker, ManipulationConfigur
   for (int f = 0; f < n; ++f) {
     if (config->grasping(f)) {
       const ValidityReport ik = checker->SolveFinger(config, f);
+      const SurfacePoint& contact = *config->contacts[f];
       report.reach[f] = (FingertipPosition(hand, f, config->q[f]) -
-                         config->X_WO * config->contacts[f]->p_OS)
+                         config->X_WO * hand.finger(f).TipCentreAt(contact.p_OS, contact.n_O))
                             .norm();
       if (!ik.valid()) report.failures.push_back(ik);
     } else if (!hand.WithinLimits(f, config->q[f], 1e-9)) {

@@ -215,7 +215,8 @@ ValidityReport ValidityChecker::SolveFingertip(ManipulationConfiguration* config
 ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, int finger) {
   DEXPLAN_DEMAND(config->contacts[finger].has_value());
   const SurfacePoint& contact = *config->contacts[finger];
-  ValidityReport report = SolveFingertip(config, finger, config->X_WO * contact.p_OS);
+  ValidityReport report = SolveFingertip(
+      config, finger, config->X_WO * hand_->finger(finger).TipCentreAt(contact.p_OS, contact.n_O));
   if (!report.valid()) return report;
   if (options_.max_approach_angle < std::numbers::pi) {
     FingerData& data = data_.fingers[finger];

@@ -131,6 +131,7 @@ GsProjectionNlp::GsProjectionNlp(const HandModel& hand, const ObjectModel& objec
     chart.offset = offset;
     chart.num_joints = hand.num_joints(contact.finger);
     chart.q_mid = hand.MidConfiguration(contact.finger);
+    chart.tip_radius = hand.finger(contact.finger).tip_radius;
     if (chart_ == SurfaceChart::kRadial) {
       chart.origin_O = object.reference_point();
       const Eigen::Vector3d d = contact.point.p_OS - chart.origin_O;
@@ -201,7 +202,7 @@ bool GsProjectionNlp::EvaluateChart(const ContactChart& chart, const Eigen::Vect
     if (!(h > 0.0) || !(s > 0.0)) return false;
     *point = *hit;
     if (eval != nullptr) {
-      eval->c_O = hit->p_OS;
+      eval->c_O = hit->p_OS + chart.tip_radius * n;
       for (int a = 0; a < 2; ++a) {
         eval->dc_du.col(a) = (h / s) * (e[a] - v * (n.dot(e[a]) / s));
       }
@@ -232,7 +233,7 @@ bool GsProjectionNlp::EvaluateChart(const ContactChart& chart, const Eigen::Vect
   point->n_O = n;
   point->face = best_face;
   if (eval != nullptr) {
-    eval->c_O = point->p_OS;
+    eval->c_O = point->p_OS + chart.tip_radius * n;
     for (int a = 0; a < 2; ++a) eval->dc_du.col(a) = e[a] - d * (n.dot(e[a]) / nd);
     for (Eigen::Vector3d& d2 : eval->d2c) d2.setZero();  // c is affine in u on a face
   }
@@ -457,7 +458,9 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
   std::vector<FingerJointVector> q0;
   double sample_residual = 0.0;
   for (const Contact& contact : sample.grasp.contacts) {
-    const Eigen::Vector3d p_WC = sample.X_WO * contact.point.p_OS;
+    const Eigen::Vector3d p_WC =
+        sample.X_WO *
+        hand_->finger(contact.finger).TipCentreAt(contact.point.p_OS, contact.point.n_O);
     const FingerIkResult ik =
         ik_[contact.finger]->Solve(p_WC, hand_->MidConfiguration(contact.finger));
     q0.push_back(ik.q);
@@ -515,7 +518,9 @@ GsProjectionResult GsProjector::ResultAt(GsProjectionNlp& nlp, const GsSample& s
     if (point.has_value()) {
       contact.point = *point;
       const double distance =
-          (FingertipPosition(*hand_, finger, q) - result.X_WO * point->p_OS).norm();
+          (FingertipPosition(*hand_, finger, q) -
+           result.X_WO * hand_->finger(finger).TipCentreAt(point->p_OS, point->n_O))
+              .norm();
       result.residual = std::max(result.residual, distance);
     } else {
       contact.point = sample.grasp.contacts[j].point;

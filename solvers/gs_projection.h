@@ -128,7 +128,9 @@ struct GsProjectionResult {
 /// derivatives. Variables x = [p_WO (3), quat_WO (4: w, x, y, z), then per contact j: u_j (2),
 /// q_j (the finger's joints)]. Constraints: |quat|² = 1, then per contact
 /// fk_j(q_j) − p_WO − R(quat) c_j(u_j) = 0 (3 rows; R(quat) is the homogeneous quadratic
-/// rotation form, equal to the rotation matrix at unit norm). Bounds: joint limits and the
+/// rotation form, equal to the rotation matrix at unit norm; c_j(u_j) is the tip point's
+/// target, the contact point plus the finger's tip radius times its face normal,
+/// FingerModel::TipCentreAt). Bounds: joint limits and the
 /// chart radius. GsProjector hands this to Ipopt through the DenseNlp bridge (sparse
 /// structure: JacobianStructure(), HessianStructure()); it is public for derivative tests.
 /// The hand and object must outlive it.
@@ -193,9 +195,12 @@ class GsProjectionNlp final : public DenseNlp {
     Eigen::Vector3d normal_O;   // radial: sampled direction d; tangent plane: face normal
     Eigen::Vector3d t1_O, t2_O;
     FingerJointVector q_mid;
+    double tip_radius = 0.0;    // the finger's fingertip sphere radius
   };
   struct ContactEval {
-    Eigen::Vector3d c_O;                  // contact point
+    // The tip point's target: the contact point plus tip_radius times its face normal (the
+    // normal is constant on a face, so the derivatives are the contact point's).
+    Eigen::Vector3d c_O;
     Eigen::Matrix<double, 3, 2> dc_du;    // ∂c/∂u
     std::array<Eigen::Vector3d, 3> d2c;   // ∂²c/∂u₁², ∂²c/∂u₁∂u₂, ∂²c/∂u₂²
     FingerData kinematics;

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -115,6 +116,32 @@ TEST(HandLoaderTest, NativeDefaults) {
   EXPECT_EQ(bare.name(), "bare_hand");
   EXPECT_EQ(bare.palm().size, Eigen::Vector3d::Zero());
   EXPECT_EQ(bare.finger(0).tip_length, 0.0);
+}
+
+TEST(HandLoaderTest, RoundFingertips) {
+  // `tip.radius` makes the fingertip a sphere centred at the tip point; HandModel adds it to
+  // the finger's collision geometry as its last capsule. Without it the tip is sharp.
+  EXPECT_EQ(LoadText(kOneFinger).finger(0).tip_radius, 0.0);
+  const HandModel hand = LoadText(Replaced(kOneFinger, ", length: 0.01", ", length: 0.01, radius: 0.006"));
+  const FingerModel& finger = hand.finger(0);
+  EXPECT_EQ(finger.tip_radius, 0.006);
+  ASSERT_FALSE(finger.capsules.empty());
+  const Capsule& tip = finger.capsules.back();
+  EXPECT_TRUE(tip.is_tip);
+  EXPECT_EQ(tip.link, finger.num_joints() - 1);
+  EXPECT_EQ(tip.p_La, finger.p_LT);
+  EXPECT_EQ(tip.p_Lb, finger.p_LT);
+  EXPECT_EQ(tip.radius, 0.006);
+  // A hand built again from its own fingers keeps one tip sphere per finger.
+  const HandModel copy("copy", hand.X_WH(), hand.palm(), hand.fingers());
+  EXPECT_EQ(copy.finger(0).capsules.size(), finger.capsules.size());
+  // The contact's tip point: the centre, one radius out along the outward normal.
+  EXPECT_LT((finger.TipCentreAt({0.1, 0, 0}, {0, 0, 1}) - Eigen::Vector3d(0.1, 0, 0.006)).norm(),
+            1e-15);
+  EXPECT_THAT(InputErrorMessage([&] {
+                LoadText(Replaced(kOneFinger, ", length: 0.01", ", length: 0.01, radius: -0.001"));
+              }),
+              HasSubstr("tip.radius: expected a finite number >= 0"));
 }
 
 TEST(HandLoaderTest, NativeErrorsNameFileKeyAndLine) {
@@ -404,6 +431,41 @@ TEST(UrdfHandTest, ErrorsNameTheFiles) {
   EXPECT_THAT(load("  - {name: a}\n"), HasSubstr("fingers[0].tip_link: missing required key"));
   EXPECT_THAT(load("  - {name: a, tip_link: a_tip}\n", "palm: {pose: {}}\n"),
               HasSubstr("palm.pose: unknown key 'pose'"));
+}
+
+TEST(UrdfHandTest, RoundFingertips) {
+  const std::string yaml = kHandsDir + "inline.yaml";
+  const auto load = [&](const std::string& finger_a) {
+    return LoadText("urdf: two_finger_hand.urdf\nfingers:\n" + finger_a +
+                        "  - {name: b, tip_link: b_tip}\n",
+                    yaml);
+  };
+  // A radius for the tip offset's point.
+  const HandModel given = load("  - {name: a, tip_link: a_tip, tip_offset: [0, 0, -0.002], tip_radius: 0.004}\n");
+  EXPECT_EQ(given.finger(0).tip_radius, 0.004);
+  EXPECT_LT((given.finger(0).p_LT - Eigen::Vector3d(0, 0, 0.028)).norm(), 1e-15);
+  EXPECT_EQ(given.finger(1).tip_radius, 0.0);
+  // `sphere`: the tip link's sphere (6 mm, at the tip link's origin, 3 cm up the distal link)
+  // is the fingertip, and replaces the capsule it would otherwise have become.
+  const HandModel sharp = load("  - {name: a, tip_link: a_tip}\n");
+  const HandModel round = load("  - {name: a, tip_link: a_tip, tip_radius: sphere}\n");
+  const FingerModel& a = round.finger(0);
+  EXPECT_EQ(a.tip_radius, 0.006);
+  EXPECT_LT((a.p_LT - Eigen::Vector3d(0, 0, 0.03)).norm(), 1e-15);
+  ASSERT_EQ(a.capsules.size(), sharp.finger(0).capsules.size());
+  EXPECT_TRUE(a.capsules.back().is_tip);
+  EXPECT_EQ(std::count_if(a.capsules.begin(), a.capsules.end(),
+                          [](const Capsule& c) { return c.p_La == c.p_Lb && c.radius == 0.006; }),
+            1);
+  const auto error = [&](const std::string& finger_a) {
+    return InputErrorMessage([&] { load(finger_a); });
+  };
+  EXPECT_THAT(error("  - {name: a, tip_link: a_distal_link, tip_radius: sphere}\n"),
+              HasSubstr("tip link 'a_distal_link' has no sphere collision element"));
+  EXPECT_THAT(error("  - {name: a, tip_link: a_tip, tip_offset: [0, 0, 0], tip_radius: sphere}\n"),
+              HasSubstr("fingers[0].tip_radius: expected a number"));
+  EXPECT_THAT(error("  - {name: a, tip_link: a_tip, tip_radius: -1}\n"),
+              HasSubstr("fingers[0].tip_radius: expected a finite number >= 0"));
 }
 
 TEST(UrdfHandTest, UnsupportedJointType) {

@@ -188,6 +188,11 @@
   args: ["inspect", "tests/data/bad/problems/hand_tip_length_nan.yaml"]
   exit: 2
   stderr: "dexplan: error: tests/data/bad/hands/tip_length_nan.yaml:33: fingers[0].tip.length: expected a finite number, got '.nan'"
+- id: hand_tip_radius_negative
+  input: "a negative fingertip radius"
+  args: ["inspect", "tests/data/bad/problems/hand_tip_radius_negative.yaml"]
+  exit: 2
+  stderr: "dexplan: error: tests/data/bad/hands/tip_radius_negative.yaml:34: fingers[0].tip.radius: expected a finite number >= 0, got '-0.008'"
 - id: urdf_missing
   input: "a URDF file that does not exist"
   args: ["inspect", "tests/data/bad/problems/hand_missing_urdf.yaml"]

@@ -6,6 +6,7 @@
 #include "core/problem.h"
 #include "core/random.h"
 #include "core/se3.h"
+#include "solvers/finger_ik.h"
 #include "tests/test_utils.h"
 
 namespace dexplan {
@@ -173,6 +174,60 @@ TEST_F(CollisionTest, FingerObjectDistanceExcludesTheTipWhenGrasping) {
   EXPECT_GT(grasping.distance, 0.004);
   SphereStartGrasp(/*grasping=*/false);
   EXPECT_LT(world_.FingerObjectDistance(east).distance, 1e-3);
+}
+
+// The round-tipped seed hand on the sphere: each fingertip sphere resting on its start
+// contact (IK to the sphere's centre, one radius out along the contact normal).
+class RoundTipCollisionTest : public ::testing::Test {
+ protected:
+  RoundTipCollisionTest()
+      : problem_(LoadProblem(DEXPLAN_SOURCE_DIR
+                             "/tests/data/problems/sphere_reorientation_round_tips.yaml")),
+        world_(problem_.hand, problem_.object),
+        data_(problem_.hand) {}
+
+  // Places the object at X_WO and every finger on its start contact (at the start pose).
+  void Place(const Eigen::Isometry3d& X_WO, bool grasping) {
+    world_.SetObjectPose(X_WO);
+    for (const Contact& c : problem_.start_grasp.contacts) {
+      FastFingerIk ik(problem_.hand, c.finger);
+      const Eigen::Vector3d target =
+          problem_.X_WO_start * problem_.hand.finger(c.finger).TipCentreAt(c.point.p_OS, c.point.n_O);
+      const FingerIkResult r = ik.Solve(target, problem_.hand.MidConfiguration(c.finger));
+      ASSERT_EQ(r.status, SolverStatus::kSuccess);
+      UpdateFingerKinematics(problem_.hand, c.finger, r.q, &data_.fingers[c.finger]);
+      world_.SetFinger(c.finger, data_.fingers[c.finger], grasping);
+    }
+  }
+
+  Problem problem_;
+  CollisionWorld world_;
+  HandData data_;
+};
+
+TEST_F(RoundTipCollisionTest, TipSphereTouchesItsContactButMayNotPenetrate) {
+  ASSERT_GT(problem_.hand.finger(0).tip_radius, 0.0);
+  Place(problem_.X_WO_start, /*grasping=*/true);
+  EXPECT_FALSE(world_.CheckCollision().in_collision);
+  // Not grasping, the same tips touch the ball.
+  Place(problem_.X_WO_start, /*grasping=*/false);
+  EXPECT_TRUE(world_.CheckCollision().in_collision);
+  // The ball moved 1 mm towards the east fingertip: the tip sphere reaches 1 mm into it.
+  const int east = problem_.hand.FindFinger("east");
+  const Contact& contact = problem_.start_grasp.contacts[east];
+  Eigen::Isometry3d X_WO = problem_.X_WO_start;
+  X_WO.translation() += 1e-3 * (problem_.X_WO_start.linear() * contact.point.n_O);
+  Place(X_WO, /*grasping=*/true);
+  world_.SetObjectPose(X_WO);
+  const CollisionReport report = world_.CheckFinger(east);
+  ASSERT_TRUE(report.in_collision);
+  EXPECT_EQ(DescribeBody(problem_.hand, report.a), "east tip");
+  EXPECT_EQ(report.b.type, BodyId::Type::kObject);
+  // 0.05 mm is within the contact allowance.
+  X_WO = problem_.X_WO_start;
+  X_WO.translation() += 5e-5 * (problem_.X_WO_start.linear() * contact.point.n_O);
+  world_.SetObjectPose(X_WO);
+  EXPECT_FALSE(world_.CheckFinger(east).in_collision);
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 #include "planning/dmp_planner.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -33,13 +37,14 @@ void ExpectChained(const Problem& problem, const Plan& plan) {
   }
   for (const PlanStep& step : plan.steps) {
     if (step.type == PlanStep::Type::kTransfer) {
-      // Contacts fixed in the object frame: every grasping fingertip on its contact.
+      // Contacts fixed in the object frame: every grasping fingertip on its contact (a
+      // round tip one radius from it).
       for (const PlanWaypoint& w : step.waypoints) {
         for (int f = 0; f < problem.hand.num_fingers(); ++f) {
           if (!step.contacts[f]) continue;
-          EXPECT_LT((FingertipPosition(problem.hand, f, w.q[f]) - w.X_WO * step.contacts[f]->p_OS)
-                        .norm(),
-                    1e-6);
+          const double gap =
+              (FingertipPosition(problem.hand, f, w.q[f]) - w.X_WO * step.contacts[f]->p_OS).norm();
+          EXPECT_NEAR(gap, problem.hand.finger(f).tip_radius, 1e-6);
         }
       }
     } else {
@@ -339,6 +344,65 @@ TEST(DmpPlannerOptionsTest, RejectsNonsense) {
   options = {};
   options.max_nodes = 1;
   EXPECT_THROW(options.Validate(), InputError);
+}
+
+// The seed's sphere and box tasks with round fingertips (8 mm spheres): solved, and every
+// plan passes the validator, which checks the tip spheres on their contacts and outside the
+// object.
+TEST(DmpPlannerTest, SolvesSeedTasksWithRoundFingertips) {
+  for (const char* name : {"sphere_reorientation", "box_reorientation"}) {
+    const Problem problem = LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/tests/data/problems/") +
+                                        name + "_round_tips.yaml");
+    ASSERT_GT(problem.hand.finger(0).tip_radius, 0.0);
+    DmpPlanner planner(problem, {}, 2);
+    const PlanResult result = planner.Solve(ScaledLimit(60.0));
+    ASSERT_EQ(result.status, PlannerStatus::kSolved) << name << ": " << result.message;
+    ExpectChained(problem, *result.plan);
+    const PlanValidationReport report = ValidatePlan(problem, *result.plan);
+    EXPECT_TRUE(report.passed) << name << ": " << report.DescribeFailures();
+  }
+}
+
+// `tip.radius: 0` is the sharp tip: the box task plans byte-identically with and without it.
+TEST(DmpPlannerTest, ZeroTipRadiusPlansAsTheSharpTip) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "dexplan_dmp_planner_test_zero_radius";
+  std::filesystem::create_directories(dir / "hands");
+  std::filesystem::create_directories(dir / "problems");
+  std::string hand;
+  {
+    std::ifstream in(DEXPLAN_SOURCE_DIR "/configs/hands/four_finger_hand.yaml");
+    hand.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // Every finger's `tip` map (one in block style, three in flow style) gets `radius: 0`.
+  int replaced = 0;
+  const auto add_radius = [&](const std::string& from, const std::string& to) {
+    for (std::size_t at = hand.find(from); at != std::string::npos;
+         at = hand.find(from, at + to.size())) {
+      hand.replace(at, from.size(), to);
+      ++replaced;
+    }
+  };
+  add_radius("      length: 0.015 ", "      radius: 0\n      length: 0.015 ");
+  add_radius("length: 0.015}", "length: 0.015, radius: 0}");
+  ASSERT_EQ(replaced, 4);
+  std::ofstream(dir / "hands" / "four_finger_hand.yaml") << hand;
+  std::filesystem::copy_file(test::SeedProblemFile("box_reorientation"),
+                             dir / "problems" / "box_reorientation.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  const Problem sharp = SeedProblem("box_reorientation");
+  const Problem zero = LoadProblem(dir / "problems" / "box_reorientation.yaml");
+  ASSERT_EQ(zero.hand.finger(0).tip_radius, 0.0);
+  ASSERT_EQ(zero.hand.finger(0).capsules.size(), sharp.hand.finger(0).capsules.size());
+  const auto plan = [](const Problem& problem) {
+    DmpPlanner planner(problem, {}, 3);
+    const PlanResult result = planner.Solve(ScaledLimit(60.0));
+    EXPECT_EQ(result.status, PlannerStatus::kSolved) << result.message;
+    return result.plan ? PlanToJson(*result.plan, problem.hand, {.timings = false}) : "";
+  };
+  const std::string a = plan(sharp);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, plan(zero));
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <memory>
 #include <vector>
 #include <optional>
+#include <set>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -33,9 +35,9 @@ struct SpherePlan {
   Plan plan;
 };
 
-SpherePlan MakeSpherePlan() {
+SpherePlan MakeSpherePlan(const std::string& problem_file) {
   SpherePlan out;
-  out.problem = test::SeedProblem("sphere_reorientation");
+  out.problem = LoadProblem(problem_file);
   const Problem& problem = out.problem;
   ValidityChecker checker(problem.hand, problem.object);
   SurfacePathFactory paths(problem.object);
@@ -90,7 +92,10 @@ SpherePlan MakeSpherePlan() {
 
 class PlanValidatorTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { sphere_ = std::make_unique<SpherePlan>(MakeSpherePlan()); }
+  static void SetUpTestSuite() {
+    sphere_ = std::make_unique<SpherePlan>(
+        MakeSpherePlan(test::SeedProblemFile("sphere_reorientation")));
+  }
   static void TearDownTestSuite() { sphere_.reset(); }
 
   const Problem& problem() const { return sphere_->problem; }
@@ -465,6 +470,39 @@ TEST_F(CoarseTorusTest, ValidPlanPasses) {
 TEST_F(CoarseTorusTest, CollisionVerdictsAgreeWithFcl) {
   ExpectCollisionVerdictsAgreeWithFcl(*problem_, plan_->steps[0].waypoints[0].q,
                                       plan_->steps[0].contacts);
+}
+
+// The same plan with the round-tipped seed hand (8 mm fingertip spheres).
+TEST(RoundTipPlanValidatorTest, PlanWithRoundTipsPassesAndWrongRadiiFail) {
+  const SpherePlan round = MakeSpherePlan(
+      DEXPLAN_SOURCE_DIR "/tests/data/problems/sphere_reorientation_round_tips.yaml");
+  ASSERT_GT(round.problem.hand.finger(0).tip_radius, 0.0);
+  const PlanValidationReport passed = ValidatePlan(round.problem, round.plan);
+  EXPECT_TRUE(passed.passed) << passed.DescribeFailures();
+  const auto checks = [](const PlanValidationReport& report) {
+    std::set<std::string> names;
+    for (const PlanValidationFailure& f : report.failures) names.insert(f.check);
+    return names;
+  };
+  // Each tip 0.5 mm larger: every tip sphere reaches 0.5 mm into the ball at its contact.
+  // Tip points and joints are unchanged, so this is only the radius the validator uses.
+  const auto with_radius = [&](double radius) {
+    Problem problem = round.problem;
+    std::vector<FingerModel> fingers = problem.hand.fingers();
+    for (FingerModel& finger : fingers) finger.tip_radius = radius;
+    problem.hand = HandModel(problem.hand.name(), problem.hand.X_WH(), problem.hand.palm(),
+                             fingers, "test");
+    return problem;
+  };
+  const PlanValidationReport larger = ValidatePlan(with_radius(0.0085), round.plan);
+  EXPECT_FALSE(larger.passed);
+  EXPECT_TRUE(checks(larger).contains("contact"));
+  EXPECT_TRUE(checks(larger).contains("penetration"));
+  // Sharp tips at the spheres' centres: 8 mm off every contact.
+  const PlanValidationReport sharp = ValidatePlan(with_radius(0.0), round.plan);
+  EXPECT_FALSE(sharp.passed);
+  EXPECT_TRUE(checks(sharp).contains("contact"));
+  EXPECT_FALSE(checks(sharp).contains("penetration"));
 }
 
 TEST(PlanValidationOptionsTest, RejectsNonsense) {

@@ -58,9 +58,15 @@ void ExpectValidConfiguration(const Problem& problem, const GsSample& sample,
     const Contact& contact = result.grasp.contacts[j];
     EXPECT_EQ(contact.finger, sample.grasp.contacts[j].finger);
     EXPECT_TRUE(hand.WithinLimits(contact.finger, result.q[j]));
-    // Fingertip on the contact point in world coordinates.
+    // Fingertip on the contact point in world coordinates; a round tip's centre is one
+    // radius out along the contact normal, and its sphere touches the object there: the
+    // centre is one radius from the surface, and the contact is its closest point.
+    const double r = hand.finger(contact.finger).tip_radius;
     const Eigen::Vector3d p_WT = FingertipPosition(hand, contact.finger, result.q[j]);
-    EXPECT_LT((p_WT - result.X_WO * contact.point.p_OS).norm(), 1e-6);
+    EXPECT_LT((p_WT - result.X_WO * (contact.point.p_OS + r * contact.point.n_O)).norm(), 1e-6);
+    const ClosestPoint closest = problem.object.FindClosestPoint(result.X_WO.inverse() * p_WT);
+    EXPECT_NEAR(closest.distance, r, 1e-6);
+    EXPECT_LT((closest.point.p_OS - contact.point.p_OS).norm(), 1e-5);
     // Contact on the surface, with its face's normal.
     EXPECT_LT(problem.object.FindClosestPoint(contact.point.p_OS).distance, 1e-9);
     ASSERT_GE(contact.point.face, 0);
@@ -120,6 +126,12 @@ TEST(GsProjectionNlpTest, MalformedSamplesAreInputErrors) {
               HasSubstr("finger 7"));
 }
 
+// The seed's sphere and box tasks with the round-tipped seed hand.
+constexpr const char* kRoundTipSphere =
+    DEXPLAN_SOURCE_DIR "/tests/data/problems/sphere_reorientation_round_tips.yaml";
+constexpr const char* kRoundTipBox =
+    DEXPLAN_SOURCE_DIR "/tests/data/problems/box_reorientation_round_tips.yaml";
+
 struct DerivativeCase {
   const char* problem;
   SurfaceChart chart;
@@ -134,7 +146,9 @@ class GsProjectionNlpDerivativesTest : public ::testing::TestWithParam<Derivativ
 // Gradient, Jacobian and Lagrangian Hessian against central differences at random points
 // near the sample, and every nonzero inside the declared sparsity structure.
 TEST_P(GsProjectionNlpDerivativesTest, MatchCentralDifferences) {
-  const Problem problem = SeedProblem(GetParam().problem);
+  const std::string name = GetParam().problem;
+  const Problem problem = name.find('/') == std::string::npos ? SeedProblem(name)
+                                                              : LoadProblem(name);
   GsProjectionOptions options;
   options.chart = GetParam().chart;
   RandomGenerator rng(6001);
@@ -208,7 +222,34 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(DerivativeCase{"sphere_reorientation", SurfaceChart::kRadial},
                       DerivativeCase{"box_reorientation", SurfaceChart::kRadial},
                       DerivativeCase{"sphere_reorientation", SurfaceChart::kTangentPlane},
-                      DerivativeCase{"box_reorientation", SurfaceChart::kTangentPlane}));
+                      DerivativeCase{"box_reorientation", SurfaceChart::kTangentPlane},
+                      DerivativeCase{kRoundTipSphere, SurfaceChart::kRadial},
+                      DerivativeCase{kRoundTipBox, SurfaceChart::kTangentPlane}));
+
+// Round fingertips (8 mm spheres), Ipopt and Newton: every result puts each tip sphere on
+// its contact (ExpectValidConfiguration), and most samples project.
+TEST(GsProjectorTest, ProjectsWithRoundFingertips) {
+  for (const char* file : {kRoundTipSphere, kRoundTipBox}) {
+    const Problem problem = LoadProblem(file);
+    for (ProjectionMethod method : {ProjectionMethod::kIpopt, ProjectionMethod::kNewton}) {
+      GsProjectionOptions options;
+      options.return_feasible_samples = false;
+      options.method = method;
+      GsProjector projector(problem.hand, problem.object, options);
+      RandomGenerator rng(6012);
+      int successes = 0;
+      const int trials = 10;
+      for (int i = 0; i < trials; ++i) {
+        const GsSample sample = PerturbedSample(problem, {0, 1, 2, 3}, 0.01, 0.3, 0.2, &rng);
+        const GsProjectionResult result = projector.Project(sample);
+        if (result.status != SolverStatus::kSuccess) continue;
+        ++successes;
+        ExpectValidConfiguration(problem, sample, result);
+      }
+      EXPECT_GE(successes, trials - 2) << file;
+    }
+  }
+}
 
 // Random samples near the sphere's start configuration, for I = all four fingers and for
 // every three-finger subset: each successful result satisfies the GS constraints, and most
