@@ -45,20 +45,30 @@ void PrintHand(const HandModel& hand, std::ostream& out) {
     out << "  palm box      none\n";
   }
   for (const FingerModel& finger : hand.fingers()) {
-    out << fmt::format("  finger {}: {} joints, base {} (palm frame)\n", finger.name,
-                       finger.num_joints(), Pose(finger.X_HB));
+    const int coupled = finger.num_links() - finger.num_joints();
+    out << fmt::format("  finger {}: {} joints{}, base {} (palm frame)\n", finger.name,
+                       finger.num_links(),
+                       coupled > 0 ? fmt::format(" ({} coupled: {} in the joint vector)", coupled,
+                                                 finger.num_joints())
+                                   : "",
+                       Pose(finger.X_HB));
     out << fmt::format("    {:<3} {:<16} {:<22} {:<22} {}\n", "#", "joint", "axis",
                        "limits (deg)", "link length (m)");
-    for (int k = 0; k < finger.num_joints(); ++k) {
+    for (int k = 0; k < finger.num_links(); ++k) {
       const JointModel& joint = finger.joints[k];
-      const double link_length = k + 1 < finger.num_joints()
+      const double link_length = k + 1 < finger.num_links()
                                      ? finger.joints[k + 1].X_PJ.translation().norm()
                                      : finger.p_LT.norm();
-      out << fmt::format("    {:<3} {:<16} {:<22} {:<22} {:.4g}\n", k, joint.name,
+      out << fmt::format("    {:<3} {:<16} {:<22} {:<22} {:.4g}{}\n", k, joint.name,
                          Vec(joint.axis_J),
                          fmt::format("[{:.1f}, {:.1f}]", joint.lower * kRadToDeg,
                                      joint.upper * kRadToDeg),
-                         link_length);
+                         link_length,
+                         joint.coupled()
+                             ? fmt::format("  = {:g} x {} + {:g} deg", joint.mimic_multiplier,
+                                           finger.joints[joint.mimic].name,
+                                           joint.mimic_offset * kRadToDeg)
+                             : "");
     }
     if (finger.tip_radius > 0.0) {
       out << fmt::format("    fingertip sphere of radius {:.4g} m centred at {} in the last link "

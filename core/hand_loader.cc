@@ -75,7 +75,7 @@ Capsule ReadCapsule(const ConfigNode& node, int link_index) {
 }
 
 JointModel ReadJoint(const ConfigNode& node, int link_index, std::vector<Capsule>* capsules) {
-  node.ExpectKeys({"name", "origin", "axis", "limits", "limits_deg", "capsule"});
+  node.ExpectKeys({"name", "origin", "axis", "limits", "limits_deg", "capsule", "mimic"});
   JointModel joint;
   joint.name = node.GetString("name");
   if (const auto origin = node.Find("origin")) joint.X_PJ = ReadPose(*origin);
@@ -112,6 +112,30 @@ FingerModel ReadFinger(const ConfigNode& node) {
   }
   for (std::size_t k = 0; k < joint_nodes.size(); ++k) {
     finger.joints.push_back(ReadJoint(joint_nodes[k], static_cast<int>(k), &finger.capsules));
+  }
+  // `mimic: {joint, multiplier, offset}`: a coupled joint, following another joint of this
+  // finger (JointModel::mimic).
+  for (std::size_t k = 0; k < joint_nodes.size(); ++k) {
+    const auto mimic = joint_nodes[k].Find("mimic");
+    if (!mimic) continue;
+    mimic->ExpectKeys({"joint", "multiplier", "offset", "offset_deg"});
+    const ConfigNode source = mimic->Child("joint");
+    const std::string source_name = source.AsString();
+    JointModel& joint = finger.joints[k];
+    for (std::size_t s = 0; s < finger.joints.size(); ++s) {
+      if (finger.joints[s].name == source_name && s != k) joint.mimic = static_cast<int>(s);
+    }
+    if (joint.mimic < 0 || joint_nodes[joint.mimic].Has("mimic")) {
+      source.Fail("the name of another joint of this finger that is not coupled itself");
+    }
+    joint.mimic_multiplier = mimic->GetDouble("multiplier", 1.0);
+    if (joint.mimic_multiplier == 0.0) mimic->Child("multiplier").Fail("a nonzero number");
+    if (mimic->Has("offset") && mimic->Has("offset_deg")) {
+      mimic->Child("offset_deg").Fail("one of offset (rad) and offset_deg, not both");
+    }
+    joint.mimic_offset = mimic->Has("offset_deg")
+                             ? mimic->GetDouble("offset_deg", 0.0) * std::numbers::pi / 180.0
+                             : mimic->GetDouble("offset", 0.0);
   }
   const ConfigNode tip = node.Child("tip");
   tip.ExpectKeys({"point", "length", "radius"});
@@ -349,10 +373,36 @@ class UrdfHandBuilder {
                                 "tip link '{}'",
                                 root.name, spec.tip_link));
     }
+    ResolveMimics(i, &finger);
     finger.p_LT = X_PC * spec.tip_offset;
     finger.tip_radius = spec.tip_radius;
     if (spec.tip_from_sphere) TipFromSphere(i, *chain.back(), X_PC, &finger);
     return finger;
+  }
+
+  // The chain's <mimic> joints (collected by MakeJoint) become coupled joints; each must
+  // follow a joint of the same finger.
+  void ResolveMimics(int i, FingerModel* finger) {
+    for (const Mimic& m : mimics_) {
+      auto find = [&](const std::string& name) {
+        for (int k = 0; k < finger->num_links(); ++k) {
+          if (finger->joints[k].name == name) return k;
+        }
+        return -1;
+      };
+      const int k = find(m.joint), source = find(m.source);
+      if (source < 0) {
+        FingerFail(i, fmt::format("joint '{}' mimics joint '{}', which is not a movable joint of "
+                                  "the same finger (coupled joints must follow a joint of their "
+                                  "own finger)",
+                                  m.joint, m.source));
+      }
+      JointModel& joint = finger->joints[k];
+      joint.mimic = source;
+      joint.mimic_multiplier = m.multiplier;
+      joint.mimic_offset = m.offset;
+    }
+    mimics_.clear();
   }
 
   // `tip_radius: sphere`: the one sphere among the tip link's collision elements is the
@@ -380,7 +430,7 @@ class UrdfHandBuilder {
     finger->tip_radius = found->radius;
     // HandModel adds the tip sphere back as the finger's tip capsule.
     std::erase_if(finger->capsules, [&](const Capsule& c) {
-      return c.link == finger->num_joints() - 1 && c.p_La == finger->p_LT &&
+      return c.link == finger->num_links() - 1 && c.p_La == finger->p_LT &&
              c.p_Lb == finger->p_LT && c.radius == found->radius;
     });
   }
@@ -388,8 +438,8 @@ class UrdfHandBuilder {
   JointModel MakeJoint(int i, const urdf::Joint& joint, bool first, const Eigen::Isometry3d& X_PJ,
                        Eigen::Isometry3d* X_HB) {
     if (joint.mimic) {
-      FingerFail(i, fmt::format("joint '{}' mimics joint '{}': mimic joints are not supported",
-                                joint.name, joint.mimic->joint_name));
+      mimics_.push_back({joint.name, joint.mimic->joint_name, joint.mimic->multiplier,
+                         joint.mimic->offset});
     }
     if (!used_joints_.insert(joint.name).second) {
       FingerFail(i, fmt::format("joint '{}' is also in the chain of another finger: fingers "
@@ -459,6 +509,12 @@ class UrdfHandBuilder {
   const std::string file_;
   urdf::ModelInterfaceSharedPtr model_;
   std::set<std::string> used_joints_;
+  // <mimic> elements of the finger being built.
+  struct Mimic {
+    std::string joint, source;
+    double multiplier = 1.0, offset = 0.0;
+  };
+  std::vector<Mimic> mimics_;
 };
 
 HandModel LoadUrdfReferenceHand(const ConfigNode& node) {

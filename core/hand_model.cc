@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "core/hand_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <utility>
@@ -15,15 +16,67 @@ namespace {
 
 bool IsFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 
+// Checks the coupled joints and fills the finger's coordinate maps and coordinate limits.
+void ResolveCoupling(FingerModel* finger, const std::string& where) {
+  const int n = finger->num_links();
+  finger->coordinate_joints.clear();
+  finger->joint_coordinates.assign(n, -1);
+  for (int k = 0; k < n; ++k) {
+    if (finger->joints[k].coupled()) continue;
+    finger->joint_coordinates[k] = static_cast<int>(finger->coordinate_joints.size());
+    finger->coordinate_joints.push_back(k);
+  }
+  finger->coordinate_lower.clear();
+  finger->coordinate_upper.clear();
+  for (int k : finger->coordinate_joints) {
+    finger->coordinate_lower.push_back(finger->joints[k].lower);
+    finger->coordinate_upper.push_back(finger->joints[k].upper);
+  }
+  for (int k = 0; k < n; ++k) {
+    const JointModel& joint = finger->joints[k];
+    if (!joint.coupled()) continue;
+    const std::string joint_where = fmt::format("{}: joint '{}'", where, joint.name);
+    if (joint.mimic >= n || joint.mimic == k || finger->joints[joint.mimic].coupled()) {
+      throw InputError(fmt::format(
+          "{}: mimic: expected another joint of the same finger that is not coupled itself",
+          joint_where));
+    }
+    const double a = joint.mimic_multiplier, b = joint.mimic_offset;
+    if (!std::isfinite(a) || a == 0.0 || !std::isfinite(b)) {
+      throw InputError(fmt::format(
+          "{}: mimic: expected a finite nonzero multiplier and a finite offset, got {} and {}",
+          joint_where, a, b));
+    }
+    const int c = finger->joint_coordinates[joint.mimic];
+    finger->joint_coordinates[k] = c;
+    // a q + b within [lower, upper]: q within [(lower - b) / a, (upper - b) / a], reversed for
+    // a < 0.
+    const double q1 = (joint.lower - b) / a, q2 = (joint.upper - b) / a;
+    double& lo = finger->coordinate_lower[c];
+    double& hi = finger->coordinate_upper[c];
+    lo = std::max(lo, std::min(q1, q2));
+    hi = std::min(hi, std::max(q1, q2));
+    if (lo > hi) {
+      throw InputError(fmt::format(
+          "{}: its limits [{}, {}] and joint '{}''s limits leave no angle for joint '{}' (rad)",
+          joint_where, joint.lower, joint.upper, finger->joints[joint.mimic].name,
+          finger->joints[joint.mimic].name));
+    }
+  }
+}
+
 void ValidateFinger(FingerModel* finger, int index, const std::string& source) {
   const std::string where = fmt::format("{}: finger {} ('{}')", source, index, finger->name);
   if (finger->name.empty()) {
     throw InputError(fmt::format("{}: finger {}: expected a non-empty name", source, index));
   }
-  const int n = finger->num_joints();
+  const int n = finger->num_links();
   if (n < 1 || n > kMaxFingerJoints) {
     throw InputError(
         fmt::format("{}: expected 1 to {} joints, got {}", where, kMaxFingerJoints, n));
+  }
+  if (finger->num_joints() < 1) {
+    throw InputError(fmt::format("{}: expected at least one joint that is not coupled", where));
   }
   if (!IsFinite(finger->X_HB)) {
     throw InputError(fmt::format("{}: base pose: expected finite numbers", where));
@@ -44,6 +97,7 @@ void ValidateFinger(FingerModel* finger, int index, const std::string& source) {
           joint_where, joint.lower, joint.upper));
     }
   }
+  ResolveCoupling(finger, where);
   for (std::size_t c = 0; c < finger->capsules.size(); ++c) {
     const Capsule& capsule = finger->capsules[c];
     if (capsule.link < 0 || capsule.link >= n) {
@@ -94,7 +148,7 @@ HandModel::HandModel(std::string name, Eigen::Isometry3d X_WH, PalmModel palm,
     std::vector<Capsule>& capsules = fingers_[i].capsules;
     std::erase_if(capsules, [](const Capsule& c) { return c.is_tip; });
     if (fingers_[i].tip_radius > 0.0) {
-      capsules.push_back({fingers_[i].num_joints() - 1, fingers_[i].p_LT, fingers_[i].p_LT,
+      capsules.push_back({fingers_[i].num_links() - 1, fingers_[i].p_LT, fingers_[i].p_LT,
                           fingers_[i].tip_radius, /*is_tip=*/true});
     }
     if (!names.insert(fingers_[i].name).second) {
@@ -119,22 +173,22 @@ int HandModel::FindFinger(std::string_view name) const {
 FingerJointVector HandModel::LowerLimits(int finger) const {
   const FingerModel& f = fingers_.at(finger);
   FingerJointVector q(f.num_joints());
-  for (int k = 0; k < f.num_joints(); ++k) q[k] = f.joints[k].lower;
+  for (int k = 0; k < q.size(); ++k) q[k] = f.coordinate_lower[k];
   return q;
 }
 
 FingerJointVector HandModel::UpperLimits(int finger) const {
   const FingerModel& f = fingers_.at(finger);
   FingerJointVector q(f.num_joints());
-  for (int k = 0; k < f.num_joints(); ++k) q[k] = f.joints[k].upper;
+  for (int k = 0; k < q.size(); ++k) q[k] = f.coordinate_upper[k];
   return q;
 }
 
 FingerJointVector HandModel::MidConfiguration(int finger) const {
   const FingerModel& f = fingers_.at(finger);
   FingerJointVector q(f.num_joints());
-  for (int k = 0; k < f.num_joints(); ++k) {
-    q[k] = 0.5 * (f.joints[k].lower + f.joints[k].upper);
+  for (int k = 0; k < q.size(); ++k) {
+    q[k] = 0.5 * (f.coordinate_lower[k] + f.coordinate_upper[k]);
   }
   return q;
 }
@@ -143,11 +197,32 @@ bool HandModel::WithinLimits(int finger, const Eigen::Ref<const Eigen::VectorXd>
                              double tol) const {
   const FingerModel& f = fingers_.at(finger);
   DEXPLAN_DEMAND(q.size() == f.num_joints());
-  for (int k = 0; k < f.num_joints(); ++k) {
+  for (int k = 0; k < q.size(); ++k) {
     // Written so that NaN is outside the limits.
-    if (!(q[k] >= f.joints[k].lower - tol && q[k] <= f.joints[k].upper + tol)) return false;
+    if (!(q[k] >= f.coordinate_lower[k] - tol && q[k] <= f.coordinate_upper[k] + tol)) {
+      return false;
+    }
   }
   return true;
+}
+
+namespace {
+
+// Angle of chain joint k at joint vector q.
+double JointAngle(const FingerModel& f, int k, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const JointModel& joint = f.joints[k];
+  if (!joint.coupled()) return q[f.joint_coordinates[k]];
+  return joint.mimic_multiplier * q[f.joint_coordinates[k]] + joint.mimic_offset;
+}
+
+}  // namespace
+
+FingerJointVector FingerModel::JointAngles(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  DEXPLAN_DEMAND(q.size() == num_joints());
+  DEXPLAN_DEMAND(static_cast<int>(joint_coordinates.size()) == num_links());
+  FingerJointVector angles(num_links());
+  for (int k = 0; k < num_links(); ++k) angles[k] = JointAngle(*this, k, q);
+  return angles;
 }
 
 void UpdateFingerKinematics(const HandModel& model, int finger,
@@ -155,16 +230,19 @@ void UpdateFingerKinematics(const HandModel& model, int finger,
   DEXPLAN_DEMAND(data != nullptr);
   DEXPLAN_DEMAND(finger >= 0 && finger < model.num_fingers());
   const FingerModel& f = model.finger(finger);
-  const int n = f.num_joints();
-  DEXPLAN_DEMAND(q.size() == n);
+  const int n = f.num_links();
+  DEXPLAN_DEMAND(q.size() == f.num_joints());
   data->num_joints = n;
+  data->num_coordinates = static_cast<int>(q.size());
   Eigen::Isometry3d X_WP = model.X_WH() * f.X_HB;
   for (int k = 0; k < n; ++k) {
     const JointModel& joint = f.joints[k];
     const Eigen::Isometry3d X_WJ = X_WP * joint.X_PJ;
     data->p_WJ[k] = X_WJ.translation();
     data->axis_W[k] = X_WJ.linear() * joint.axis_J;
-    data->X_WL[k] = X_WJ * Eigen::AngleAxisd(q[k], joint.axis_J);
+    data->X_WL[k] = X_WJ * Eigen::AngleAxisd(JointAngle(f, k, q), joint.axis_J);
+    data->coordinate[k] = f.joint_coordinates[k];
+    data->scale[k] = joint.coupled() ? joint.mimic_multiplier : 1.0;
     X_WP = data->X_WL[k];
   }
   data->p_WT = data->X_WL[n - 1] * f.p_LT;
@@ -174,11 +252,11 @@ Eigen::Vector3d FingertipPosition(const HandModel& model, int finger,
                                   const Eigen::Ref<const Eigen::VectorXd>& q) {
   DEXPLAN_DEMAND(finger >= 0 && finger < model.num_fingers());
   const FingerModel& f = model.finger(finger);
-  const int n = f.num_joints();
-  DEXPLAN_DEMAND(q.size() == n);
+  const int n = f.num_links();
+  DEXPLAN_DEMAND(q.size() == f.num_joints());
   Eigen::Isometry3d X_WL = model.X_WH() * f.X_HB;
   for (int k = 0; k < n; ++k) {
-    X_WL = X_WL * f.joints[k].X_PJ * Eigen::AngleAxisd(q[k], f.joints[k].axis_J);
+    X_WL = X_WL * f.joints[k].X_PJ * Eigen::AngleAxisd(JointAngle(f, k, q), f.joints[k].axis_J);
   }
   return X_WL * f.p_LT;
 }
@@ -186,9 +264,35 @@ Eigen::Vector3d FingertipPosition(const HandModel& model, int finger,
 void FingertipJacobian(const FingerData& data, FingerJacobian* J_WT) {
   DEXPLAN_DEMAND(J_WT != nullptr);
   DEXPLAN_DEMAND(data.num_joints >= 1 && data.num_joints <= kMaxFingerJoints);
-  J_WT->resize(3, data.num_joints);
+  DEXPLAN_DEMAND(data.num_coordinates >= 1 && data.num_coordinates <= data.num_joints);
+  if (data.num_coordinates == data.num_joints) {
+    // No coupled joints: column k is joint k's.
+    J_WT->resize(3, data.num_joints);
+    for (int k = 0; k < data.num_joints; ++k) {
+      J_WT->col(k) = data.axis_W[k].cross(data.p_WT - data.p_WJ[k]);
+    }
+    return;
+  }
+  J_WT->setZero(3, data.num_coordinates);
   for (int k = 0; k < data.num_joints; ++k) {
-    J_WT->col(k) = data.axis_W[k].cross(data.p_WT - data.p_WJ[k]);
+    J_WT->col(data.coordinate[k]) += data.scale[k] * data.axis_W[k].cross(data.p_WT - data.p_WJ[k]);
+  }
+}
+
+void FingertipHessian(const FingerData& data, const Eigen::Vector3d& mu, FingerHessian* H) {
+  DEXPLAN_DEMAND(H != nullptr);
+  DEXPLAN_DEMAND(data.num_coordinates >= 1 && data.num_coordinates <= data.num_joints);
+  H->setZero(data.num_coordinates, data.num_coordinates);
+  // d²p / dθ_k dθ_l = a_k × (a_l × (p − o_l)) for k <= l (the chain's order).
+  for (int l = 0; l < data.num_joints; ++l) {
+    const Eigen::Vector3d a_l_cross_r = data.axis_W[l].cross(data.p_WT - data.p_WJ[l]);
+    for (int k = 0; k <= l; ++k) {
+      const double value = mu.dot(data.axis_W[k].cross(a_l_cross_r));
+      const int i = data.coordinate[k], j = data.coordinate[l];
+      const double scaled = data.scale[k] * data.scale[l] * value;
+      (*H)(i, j) += scaled;
+      if (k != l) (*H)(j, i) += scaled;
+    }
   }
 }
 

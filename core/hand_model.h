@@ -27,6 +27,15 @@ struct JointModel {
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  ///< unit axis in J
   double lower = 0.0;  ///< rad
   double upper = 0.0;  ///< rad, >= lower
+  /// A coupled joint (URDF `<mimic>`): its angle is mimic_multiplier q_s + mimic_offset,
+  /// where q_s is the angle of joint `mimic` of the same finger (an index into
+  /// FingerModel::joints, of a joint that is not coupled itself). -1: an independent joint.
+  /// A coupled joint is not a coordinate of the finger's joint vector.
+  int mimic = -1;
+  double mimic_multiplier = 1.0;
+  double mimic_offset = 0.0;
+
+  bool coupled() const { return mimic >= 0; }
 };
 
 /// A capsule of collision geometry attached to link frame `link` (the child link of joint
@@ -44,6 +53,10 @@ struct Capsule {
 
 /// A serial chain of revolute joints ending in a fingertip: a sphere of radius `tip_radius`
 /// centred at the tip point, or a sharp point (radius 0).
+///
+/// The finger's joint vector q (what IK solves for, plans store and every `q` in the API
+/// means) holds its independent joints, in chain order; coupled joints (JointModel::mimic)
+/// follow from them. Without coupled joints q is every joint's angle.
 struct FingerModel {
   std::string name;
   /// Finger base frame B in the palm frame H.
@@ -62,7 +75,26 @@ struct FingerModel {
   /// finger grasps; collision checks exclude only this stretch of the distal link.
   double tip_length = 0.0;
 
-  int num_joints() const { return static_cast<int>(joints.size()); }
+  /// Length of the joint vector: the independent joints.
+  int num_joints() const {
+    int n = 0;
+    for (const JointModel& joint : joints) n += joint.coupled() ? 0 : 1;
+    return n;
+  }
+  /// Number of joints in the chain, coupled ones included (and of link frames: the child
+  /// link of joint k is link k, Capsule::link).
+  int num_links() const { return static_cast<int>(joints.size()); }
+  /// Index into `joints` of joint-vector coordinate `k` (filled by HandModel).
+  std::vector<int> coordinate_joints;
+  /// Per joint of the chain, the joint-vector coordinate it is or follows (filled by
+  /// HandModel).
+  std::vector<int> joint_coordinates;
+  /// Limits of the joint-vector coordinates: an independent joint's own limits narrowed so
+  /// that every joint coupled to it stays within its limits too (filled by HandModel).
+  std::vector<double> coordinate_lower, coordinate_upper;
+
+  /// Angles of every joint of the chain (size num_links()) at joint vector `q`.
+  FingerJointVector JointAngles(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
   /// Where the tip point must be for the fingertip to touch a surface at `p` with outward
   /// unit normal `n` (both in one frame): p + tip_radius n, the sphere's centre; p itself
@@ -120,9 +152,13 @@ class HandModel {
 };
 
 /// Workspace of one finger's kinematics: all world-frame quantities of the last
-/// UpdateFingerKinematics() call.
+/// UpdateFingerKinematics() call. Indexed by the chain's joints (coupled ones included);
+/// `coordinate` and `scale` map each to the joint-vector coordinate it moves with.
 struct FingerData {
-  int num_joints = 0;
+  int num_joints = 0;       ///< joints in the chain, coupled ones included
+  int num_coordinates = 0;  ///< length of the joint vector
+  std::array<int, kMaxFingerJoints> coordinate{};  ///< joint-vector coordinate of joint k
+  std::array<double, kMaxFingerJoints> scale{};    ///< d(angle k) / d(its coordinate)
   std::array<Eigen::Isometry3d, kMaxFingerJoints> X_WL;  ///< link frames in W
   std::array<Eigen::Vector3d, kMaxFingerJoints> axis_W;  ///< joint axes in W
   std::array<Eigen::Vector3d, kMaxFingerJoints> p_WJ;    ///< joint origins in W
@@ -144,9 +180,18 @@ void UpdateFingerKinematics(const HandModel& model, int finger,
 Eigen::Vector3d FingertipPosition(const HandModel& model, int finger,
                                   const Eigen::Ref<const Eigen::VectorXd>& q);
 
-/// Fingertip position Jacobian d p_WT / d q (3 x joint count) from kinematics already
-/// computed in `data`: column k = axis_W[k] x (p_WT - p_WJ[k]). Allocation-free.
+/// Fingertip position Jacobian d p_WT / d q (3 x joint-vector length) from kinematics
+/// already computed in `data`: joint k contributes scale_k axis_W[k] x (p_WT - p_WJ[k]) to
+/// the column of its coordinate. Allocation-free.
 void FingertipJacobian(const FingerData& data, FingerJacobian* J_WT);
+
+/// n x n matrix (n = joint-vector length) of one finger's fingertip Hessian contracted with
+/// `mu`: H(i, j) = mu · d²p_WT / dq_i dq_j, from kinematics already computed in `data`.
+/// Per pair of chain joints k <= l, mu · axis_k x (axis_l x (p_WT - p_WJ[l])), scaled and
+/// summed into their coordinates. Allocation-free.
+using FingerHessian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFingerJoints,
+                                    kMaxFingerJoints>;
+void FingertipHessian(const FingerData& data, const Eigen::Vector3d& mu, FingerHessian* H);
 
 
 }  // namespace dexplan

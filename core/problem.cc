@@ -166,8 +166,8 @@ FingerJointVector ReadFingerJoints(const ConfigNode& node, const FingerModel& fi
                                    double unit, const char* unit_name) {
   const int n = finger.num_joints();
   std::string joint_names;
-  for (const JointModel& joint : finger.joints) {
-    joint_names += (joint_names.empty() ? "" : ", ") + joint.name;
+  for (int k : finger.coordinate_joints) {
+    joint_names += (joint_names.empty() ? "" : ", ") + finger.joints[k].name;
   }
   const std::string expected = fmt::format("{} joint angles in {} for finger {} ({})", n,
                                            unit_name, finger.name, joint_names);
@@ -180,12 +180,13 @@ FingerJointVector ReadFingerJoints(const ConfigNode& node, const FingerModel& fi
   constexpr double kLimitSlack = 1e-9;  // rad: a limit written in degrees, rounded
   FingerJointVector q(n);
   for (int k = 0; k < n; ++k) {
-    const JointModel& joint = finger.joints[k];
+    const JointModel& joint = finger.joints[finger.coordinate_joints[k]];
+    const double lower = finger.coordinate_lower[k], upper = finger.coordinate_upper[k];
     q[k] = elements[k].AsDouble() * unit;
-    if (q[k] < joint.lower - kLimitSlack || q[k] > joint.upper + kLimitSlack) {
+    if (q[k] < lower - kLimitSlack || q[k] > upper + kLimitSlack) {
       elements[k].Fail(fmt::format("finger {}'s joint {} within its limits [{:g}, {:g}] {}",
-                                   finger.name, joint.name, joint.lower / unit,
-                                   joint.upper / unit, unit_name));
+                                   finger.name, joint.name, lower / unit, upper / unit,
+                                   unit_name));
     }
   }
   return q;

@@ -192,7 +192,7 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
             MakeCapsule(capsule.p_La, capsule.p_Lb,
                         std::max(0.0, finger.tip_radius - kTipContactAllowance),
                         &body.X_LG_short));
-      } else if (capsule.link == finger.num_joints() - 1) {
+      } else if (capsule.link == finger.num_links() - 1) {
         body.is_distal = true;
         // Shorten the segment so that the capsule (segment + radius) ends tip_length before
         // the fingertip's projection on the capsule axis.

@@ -114,9 +114,10 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
   ob::RealVectorBounds bounds(n);
+  const FingerJointVector lower = hand.LowerLimits(finger), upper = hand.UpperLimits(finger);
   for (int k = 0; k < n; ++k) {
-    bounds.setLow(k, hand.finger(finger).joints[k].lower);
-    bounds.setHigh(k, hand.finger(finger).joints[k].upper);
+    bounds.setLow(k, lower[k]);
+    bounds.setHigh(k, upper[k]);
     // A joint without range would make OMPL reject the bounds; give it a sliver.
     if (bounds.high[k] <= bounds.low[k]) bounds.high[k] = bounds.low[k] + 1e-9;
   }

@@ -122,7 +122,7 @@ class Validator {
       const FingerModel& finger = hand_.finger(f);
       for (const Capsule& c : finger.capsules) {
         Segment s{c.p_La, c.p_Lb, false};
-        if (c.link == finger.num_joints() - 1) {
+        if (c.link == finger.num_links() - 1) {
           const Eigen::Vector3d ab = c.p_Lb - c.p_La;
           const double len = ab.norm();
           const Eigen::Vector3d u =
@@ -500,11 +500,14 @@ class Validator {
                     double severity) {
       Fail(step_, check, subject, message, waypoint, segment, s, severity);
     };
-    // Joint limits.
+    // Joint limits, of every joint of the chain (a coupled joint at the angle its coupling
+    // gives it).
     for (int f = 0; f < nf; ++f) {
-      for (int j = 0; j < hand_.num_joints(f); ++j) {
-        const JointModel& joint = hand_.finger(f).joints[j];
-        const double q = w.q[f][j];
+      const FingerModel& finger = hand_.finger(f);
+      const FingerJointVector angles = finger.JointAngles(w.q[f]);
+      for (int j = 0; j < finger.num_links(); ++j) {
+        const JointModel& joint = finger.joints[j];
+        const double q = angles[j];
         if (q < joint.lower - options_.limit_tolerance ||
             q > joint.upper + options_.limit_tolerance) {
           fail("joint_limits", fmt::format("{} {}", Name(f), j),

@@ -191,12 +191,12 @@ void BindProblem(py::module_& m) {
           "joint_names",
           [](const HandView& h, py::handle finger) {
             std::vector<std::string> names;
-            for (const JointModel& j : h.hand().finger(FingerIndex(h.hand(), finger)).joints) {
-              names.push_back(j.name);
-            }
+            const FingerModel& f = h.hand().finger(FingerIndex(h.hand(), finger));
+            for (int k : f.coordinate_joints) names.push_back(f.joints[k].name);
             return names;
           },
-          py::arg("finger"))
+          py::arg("finger"), "Names of a finger's joint-vector coordinates (coupled joints "
+          "follow them and are not listed).")
       .def(
           "lower_limits",
           [](const HandView& h, py::handle finger) {

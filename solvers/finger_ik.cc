@@ -173,7 +173,9 @@ FastFingerIk::FastFingerIk(const HandModel& hand, int finger, const FingerIkOpti
   const FingerModel& model = hand.finger(finger);
   p_WJ0_ = (hand.X_WH() * model.X_HB * model.joints[0].X_PJ).translation();
   max_reach_ = model.p_LT.norm();
-  for (int k = 1; k < n; ++k) max_reach_ += model.joints[k].X_PJ.translation().norm();
+  for (int k = 1; k < model.num_links(); ++k) {
+    max_reach_ += model.joints[k].X_PJ.translation().norm();
+  }
   restart_seeds_.reserve(options_.max_restarts);
   for (int s = 1; s <= options_.max_restarts; ++s) {
     FingerJointVector seed(n);

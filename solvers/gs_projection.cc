@@ -374,17 +374,12 @@ bool GsProjectionNlp::LagrangianHessian(const Eigen::VectorXd& x, double sigma,
     (*H)(u, u + 1) += uu[1];
     (*H)(u + 1, u) += uu[1];
     (*H)(u + 1, u + 1) += uu[2] + 2.0 * sigma * contact_scale_;
-    // μ·fk(q): ∂²p/∂q_i∂q_k = a_i × (a_k × (p − o_k)) for i ≤ k.
-    const FingerData& data = eval.kinematics;
-    for (int k = 0; k < chart.num_joints; ++k) {
-      const Eigen::Vector3d a_k_cross_r = data.axis_W[k].cross(data.p_WT - data.p_WJ[k]);
-      for (int i = 0; i <= k; ++i) {
-        const double value = mu.dot(data.axis_W[i].cross(a_k_cross_r));
-        (*H)(q + i, q + k) += value;
-        if (i != k) (*H)(q + k, q + i) += value;
-      }
-      (*H)(q + k, q + k) += 2.0 * sigma * options_.joint_weight;
-    }
+    // μ·fk(q).
+    FingerHessian H_fk;
+    FingertipHessian(eval.kinematics, mu, &H_fk);
+    const int n = chart.num_joints;
+    H->block(q, q, n, n) += H_fk;
+    for (int k = 0; k < n; ++k) (*H)(q + k, q + k) += 2.0 * sigma * options_.joint_weight;
   }
   return H->allFinite();
 }

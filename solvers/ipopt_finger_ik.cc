@@ -40,15 +40,10 @@ void FingerIkNlp::LagrangianHessian(const Eigen::Ref<const Eigen::VectorXd>& q, 
                                     Eigen::Ref<Eigen::MatrixXd> H) {
   UpdateFingerKinematics(*hand_, finger_, q, &data_);
   const int n = num_joints_;
-  for (int j = 0; j < n; ++j) {
-    const Eigen::Vector3d a_j_cross_r = data_.axis_W[j].cross(data_.p_WT - data_.p_WJ[j]);
-    for (int i = 0; i <= j; ++i) {
-      const double value = lambda.dot(data_.axis_W[i].cross(a_j_cross_r));
-      H(i, j) = value;
-      H(j, i) = value;
-    }
-    H(j, j) += 2.0 * sigma;
-  }
+  FingerHessian H_fk;
+  FingertipHessian(data_, lambda, &H_fk);
+  H.topLeftCorner(n, n) = H_fk;
+  for (int j = 0; j < n; ++j) H(j, j) += 2.0 * sigma;
 }
 
 namespace {

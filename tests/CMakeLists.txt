@@ -16,6 +16,7 @@ endfunction()
 dexplan_add_tests(dexplan_core_tests
   SOURCES
     core/config_node_test.cc
+    core/coupled_joints_test.cc
     core/hand_loader_test.cc
     core/hand_model_test.cc
     core/object_model_test.cc

@@ -267,7 +267,7 @@ PlanScene BuildPlanScene(const Problem& problem, const Plan& plan, const ViewerO
     for (int f = 0; f < num_fingers; ++f) {
       const FingerJointVector q = (1.0 - s) * a.q[f] + s * b.q[f];
       UpdateFingerKinematics(hand, f, q, &data);
-      frame.X_WL[f].assign(data.X_WL.begin(), data.X_WL.begin() + hand.num_joints(f));
+      frame.X_WL[f].assign(data.X_WL.begin(), data.X_WL.begin() + hand.finger(f).num_links());
       frame.p_WT[f] = data.p_WT;
     }
     for (int f = 0; f < num_fingers; ++f) {
@@ -331,7 +331,7 @@ std::string PlanSceneToJson(const Problem& problem, const PlanScene& scene) {
           {{"link", c.link}, {"a", Vec(c.p_La)}, {"b", Vec(c.p_Lb)}, {"radius", Round6(c.radius)}});
     }
     fingers.push_back({{"name", finger.name},
-                       {"joints", finger.num_joints()},
+                       {"joints", finger.num_links()},
                        {"p_LT", Vec(finger.p_LT)},
                        {"capsules", std::move(capsules)}});
   }

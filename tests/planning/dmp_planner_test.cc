@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -346,13 +347,15 @@ TEST(DmpPlannerOptionsTest, RejectsNonsense) {
   EXPECT_THROW(options.Validate(), InputError);
 }
 
-// The seed's sphere and box tasks with round fingertips (8 mm spheres): solved, and every
-// plan passes the validator, which checks the tip spheres on their contacts and outside the
-// object.
-TEST(DmpPlannerTest, SolvesSeedTasksWithRoundFingertips) {
-  for (const char* name : {"sphere_reorientation", "box_reorientation"}) {
+// The seed's sphere and box tasks with round fingertips (8 mm spheres), and with coupled
+// joints as well (four_finger_coupled.yaml): solved, and every plan passes the validator,
+// which checks the tip spheres on their contacts and outside the object, and every joint
+// of the chain, coupled ones included, within its limits.
+TEST(DmpPlannerTest, SolvesSeedTasksWithRoundFingertipsAndCoupledJoints) {
+  for (const char* name : {"sphere_reorientation_round_tips", "box_reorientation_round_tips",
+                           "sphere_reorientation_coupled", "box_reorientation_coupled"}) {
     const Problem problem = LoadProblem(std::string(DEXPLAN_SOURCE_DIR "/tests/data/problems/") +
-                                        name + "_round_tips.yaml");
+                                        name + ".yaml");
     ASSERT_GT(problem.hand.finger(0).tip_radius, 0.0);
     DmpPlanner planner(problem, {}, 2);
     const PlanResult result = planner.Solve(ScaledLimit(60.0));
@@ -360,6 +363,21 @@ TEST(DmpPlannerTest, SolvesSeedTasksWithRoundFingertips) {
     ExpectChained(problem, *result.plan);
     const PlanValidationReport report = ValidatePlan(problem, *result.plan);
     EXPECT_TRUE(report.passed) << name << ": " << report.DescribeFailures();
+    const FingerModel& east = problem.hand.finger(0);
+    if (east.num_links() == east.num_joints()) continue;
+    // A middle joint bent past its limit bends the distal joint coupled to it past its own:
+    // the validator names both.
+    Plan bent = *result.plan;
+    bent.steps[0].waypoints[0].q[0][2] = east.joints[2].upper + 0.1;
+    const PlanValidationReport failed = ValidatePlan(problem, bent);
+    std::vector<std::string> joints;
+    for (const PlanValidationFailure& f : failed.failures) {
+      if (f.check != "joint_limits") continue;
+      for (const char* joint : {"(middle)", "(distal)"}) {
+        if (f.message.find(joint) != std::string::npos) joints.push_back(joint);
+      }
+    }
+    EXPECT_EQ(joints, (std::vector<std::string>{"(middle)", "(distal)"})) << name;
   }
 }
 

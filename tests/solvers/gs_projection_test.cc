@@ -132,6 +132,10 @@ constexpr const char* kRoundTipSphere =
 constexpr const char* kRoundTipBox =
     DEXPLAN_SOURCE_DIR "/tests/data/problems/box_reorientation_round_tips.yaml";
 
+// The seed's sphere task with coupled joints (four_finger_coupled.yaml).
+constexpr const char* kCoupledSphere =
+    DEXPLAN_SOURCE_DIR "/tests/data/problems/sphere_reorientation_coupled.yaml";
+
 struct DerivativeCase {
   const char* problem;
   SurfaceChart chart;
@@ -224,7 +228,8 @@ INSTANTIATE_TEST_SUITE_P(
                       DerivativeCase{"sphere_reorientation", SurfaceChart::kTangentPlane},
                       DerivativeCase{"box_reorientation", SurfaceChart::kTangentPlane},
                       DerivativeCase{kRoundTipSphere, SurfaceChart::kRadial},
-                      DerivativeCase{kRoundTipBox, SurfaceChart::kTangentPlane}));
+                      DerivativeCase{kRoundTipBox, SurfaceChart::kTangentPlane},
+                      DerivativeCase{kCoupledSphere, SurfaceChart::kRadial}));
 
 // Round fingertips (8 mm spheres), Ipopt and Newton: every result puts each tip sphere on
 // its contact (ExpectValidConfiguration), and most samples project.
