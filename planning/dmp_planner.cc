@@ -591,6 +591,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.min_friction =
       PlanCriticalFriction(best.steps, problem_.object, options_.validity.contact);
   stats.max_approach_angle = PlanMaxApproachAngle(best.steps, problem_.hand);
+  stats.max_tip_slide = PlanMaxTipSlide(best.steps, problem_.hand);
   stats.min_eps_l1 = best.min_eps_l1;
 
   Plan plan;

@@ -328,6 +328,8 @@ Json StatisticsJson(const PlanStatistics& stats, bool timings) {
   json["min_eps_l1"] = stats.min_eps_l1;
   json["min_friction"] = stats.min_friction;
   json["max_approach_angle"] = stats.max_approach_angle;
+  // Round fingertips only, so that plans with sharp tips read and write as before.
+  if (stats.max_tip_slide > 0.0) json["max_tip_slide"] = stats.max_tip_slide;
   // The anytime improvement; its clock readings only with the other times.
   json["first_cost"] = stats.first_cost;
   if (timings) json["first_cost_time"] = stats.first_cost_time;
@@ -618,7 +620,7 @@ PlanStatistics ParseStatistics(const Node& node) {
                   "regrasps_before_minimisation", "path_length",
                   "path_length_before_smoothing", "rotation_travelled", "start_goal_angle",
                   "short_transfers", "regrasps_lower_bound", "min_eps_l1", "min_friction",
-                  "max_approach_angle", "first_cost", "first_cost_time", "final_cost",
+                  "max_approach_angle", "max_tip_slide", "first_cost", "first_cost_time", "final_cost",
                   "final_cost_time", "optimise_rounds", "cost_history"});
   PlanStatistics stats;
   // The times are all there or all left out (a plan written without timings).
@@ -675,6 +677,7 @@ PlanStatistics ParseStatistics(const Node& node) {
                                                 : min_friction.Number();
     stats.max_approach_angle = node.Key("max_approach_angle").Number();
   }
+  if (node.Has("max_tip_slide")) stats.max_tip_slide = node.Key("max_tip_slide").Number();
   ParseCosts(node, times_given != 0, &stats);
   return stats;
 }

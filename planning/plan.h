@@ -94,6 +94,9 @@ struct PlanStatistics {
   /// The steepest fingertip approach along the plan (rad): the largest angle between a
   /// grasping finger's distal link and the inward surface normal (PlanMaxApproachAngle).
   double max_approach_angle = 0.0;
+  /// The farthest a contact slides over a round fingertip in one transfer (m,
+  /// PlanMaxTipSlide); 0 with sharp tips.
+  double max_tip_slide = 0.0;
   /// Anytime improvement (Termination::optimise_time). The cost (PlanCost) of the first
   /// plan found and the query's clock when it was found (s, its final check included) ...
   double first_cost = 0.0;

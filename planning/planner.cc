@@ -38,6 +38,11 @@ std::string PlanResult::BriefReport() const {
         "margins     smallest eps_L1 {:.3g}; every grasp holds down to mu = {:.3g}; steepest "
         "fingertip approach {:.1f} deg from the normal\n",
         s.min_eps_l1, s.min_friction, s.max_approach_angle * 180.0 / M_PI);
+    if (s.max_tip_slide > 0.0) {
+      out += fmt::format(
+          "fingertips  contacts slide up to {:.2f} mm over a round fingertip in one transfer\n",
+          s.max_tip_slide * 1e3);
+    }
     out += fmt::format(
         "cost        {:.3f} (regrasps x weight + object path), first plan {:.3f} at {:.3f} s; "
         "{} rounds of improvement, {} better plans\n",

@@ -61,6 +61,33 @@ double ApproachAngle(const HandModel& hand, int finger, const FingerJointVector&
   return std::acos(std::clamp(a.dot / a.link_length, -1.0, 1.0));
 }
 
+double PlanMaxTipSlide(const std::vector<PlanStep>& steps, const HandModel& hand) {
+  double worst = 0.0;
+  FingerData data;
+  for (const PlanStep& step : steps) {
+    if (step.type != PlanStep::Type::kTransfer) continue;
+    for (int f = 0; f < hand.num_fingers(); ++f) {
+      const double r = hand.finger(f).tip_radius;
+      if (!step.contacts[f] || r <= 0.0) continue;
+      double slide = 0.0;
+      Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < step.waypoints.size(); ++i) {
+        const PlanWaypoint& w = step.waypoints[i];
+        UpdateFingerKinematics(hand, f, w.q[f], &data);
+        const Eigen::Isometry3d& X_WL = data.X_WL[data.num_joints - 1];
+        // The contact's direction from the sphere's centre, in the distal link's frame.
+        const Eigen::Vector3d u =
+            (X_WL.linear().transpose() * (w.X_WO * step.contacts[f]->p_OS - data.p_WT))
+                .normalized();
+        if (i > 0) slide += r * std::atan2(previous.cross(u).norm(), previous.dot(u));
+        previous = u;
+      }
+      worst = std::max(worst, slide);
+    }
+  }
+  return worst;
+}
+
 double PlanMaxApproachAngle(const std::vector<PlanStep>& steps, const HandModel& hand) {
   double worst = 0.0;
   for (const PlanStep& step : steps) {

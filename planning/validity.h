@@ -86,6 +86,14 @@ double ApproachAngle(const HandModel& hand, int finger, const FingerJointVector&
 /// steps.
 double PlanMaxApproachAngle(const std::vector<PlanStep>& steps, const HandModel& hand);
 
+/// How far (m) a contact slides over a round fingertip during a transfer, at most over the
+/// plan: in a transfer the contact stays fixed on the object while the finger turns about
+/// it, so the point of the fingertip sphere that touches the object moves. Per transfer and
+/// holding finger of tip radius r, r times the angle the contact's direction from the
+/// sphere's centre turns in the distal link's frame, summed over consecutive waypoints; the
+/// largest of these. 0 for sharp tips and plans without transfers.
+double PlanMaxTipSlide(const std::vector<PlanStep>& steps, const HandModel& hand);
+
 /// The fields of ValidityOptions: YAML keys and accepted values (core/option_table.h).
 const OptionTable<ValidityOptions>& ValidityOptionsTable();
 

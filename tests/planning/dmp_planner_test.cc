@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "planning/dmp_planner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "core/errors.h"
 #include "core/se3.h"
 #include "planning/plan_validator.h"
+#include "planning/validity.h"
 #include "tests/test_utils.h"
 
 namespace dexplan {
@@ -104,6 +106,7 @@ TEST(DmpPlannerTest, SolvesTheSphereTask) {
   EXPECT_GT(s.max_approach_angle, 0.0);
   EXPECT_LE(s.max_approach_angle, M_PI / 2.0 + 1e-9);
   EXPECT_EQ(s.max_approach_angle, PlanMaxApproachAngle(result.plan->steps, problem.hand));
+  EXPECT_EQ(s.max_tip_slide, 0.0);  // sharp tips
   // Every plan the planner returns passes the independent validator.
   const PlanValidationReport report = ValidatePlan(problem, *result.plan);
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
@@ -363,6 +366,35 @@ TEST(DmpPlannerTest, SolvesSeedTasksWithRoundFingertipsAndCoupledJoints) {
     ExpectChained(problem, *result.plan);
     const PlanValidationReport report = ValidatePlan(problem, *result.plan);
     EXPECT_TRUE(report.passed) << name << ": " << report.DescribeFailures();
+    // How far contacts slide over the tips: the arcs PlanMaxTipSlide sums are at least the
+    // chords between the contact's positions in the distal link frame, and at the plan's
+    // waypoint spacing within 1 % of them.
+    double chords = 0.0;
+    FingerData data;
+    for (const PlanStep& step : result.plan->steps) {
+      if (step.type != PlanStep::Type::kTransfer) continue;
+      for (int f = 0; f < problem.hand.num_fingers(); ++f) {
+        if (!step.contacts[f]) continue;
+        double sum = 0.0;
+        Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+        for (std::size_t i = 0; i < step.waypoints.size(); ++i) {
+          const PlanWaypoint& w = step.waypoints[i];
+          UpdateFingerKinematics(problem.hand, f, w.q[f], &data);
+          const Eigen::Vector3d p_L =
+              data.X_WL[data.num_joints - 1].inverse() * (w.X_WO * step.contacts[f]->p_OS);
+          if (i > 0) sum += (p_L - previous).norm();
+          previous = p_L;
+        }
+        chords = std::max(chords, sum);
+      }
+    }
+    EXPECT_EQ(result.stats.max_tip_slide, PlanMaxTipSlide(result.plan->steps, problem.hand));
+    EXPECT_GT(result.stats.max_tip_slide, 0.0) << name;
+    EXPECT_GE(result.stats.max_tip_slide, chords - 1e-12) << name;
+    EXPECT_LE(result.stats.max_tip_slide, 1.01 * chords) << name;
+    EXPECT_EQ(PlanFromJson(PlanToJson(*result.plan, problem.hand), problem.hand, "test")
+                  .stats.max_tip_slide,
+              result.stats.max_tip_slide);
     const FingerModel& east = problem.hand.finger(0);
     if (east.num_links() == east.num_joints()) continue;
     // A middle joint bent past its limit bends the distal joint coupled to it past its own:
