@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numbers>
 #include <string>
@@ -341,39 +342,82 @@ TEST(UrdfHandTest, FingertipsAtHandComputedConfigurations) {
   EXPECT_LT((tip(1, Eigen::Vector2d(0, kPi / 2)) - Eigen::Vector3d(-0.01, 0, 0.15)).norm(), 1e-12);
 }
 
-TEST(UrdfHandTest, SameHandInNativeYamlGivesTheSameKinematics) {
-  const HandModel urdf = LoadHandFile(kHandsDir + "two_finger_hand.yaml");
-  const HandModel native = LoadHandFile(kHandsDir + "two_finger_hand_native.yaml");
-  ASSERT_EQ(urdf.num_fingers(), native.num_fingers());
-  EXPECT_TRUE(urdf.X_WH().isApprox(native.X_WH(), 1e-15));
-  EXPECT_TRUE(urdf.palm().X_HBox.isApprox(native.palm().X_HBox, 1e-15));
-  EXPECT_EQ(urdf.palm().size, native.palm().size);
-  RandomGenerator rng(31415);
-  FingerData data_urdf, data_native;
-  for (int i = 0; i < urdf.num_fingers(); ++i) {
-    ASSERT_EQ(urdf.num_joints(i), native.num_joints(i));
-    EXPECT_EQ(urdf.LowerLimits(i), native.LowerLimits(i));
-    EXPECT_EQ(urdf.UpperLimits(i), native.UpperLimits(i));
-    EXPECT_EQ(urdf.finger(i).tip_length, native.finger(i).tip_length);
-    const std::vector<Capsule>& capsules = urdf.finger(i).capsules;
-    ASSERT_EQ(capsules.size(), native.finger(i).capsules.size());
-    for (int trial = 0; trial < 50; ++trial) {
-      Eigen::VectorXd q(urdf.num_joints(i));
-      for (int k = 0; k < q.size(); ++k) {
-        q[k] = rng.Uniform(urdf.finger(i).joints[k].lower, urdf.finger(i).joints[k].upper);
-      }
-      UpdateFingerKinematics(urdf, i, q, &data_urdf);
-      UpdateFingerKinematics(native, i, q, &data_native);
-      EXPECT_LT((data_urdf.p_WT - data_native.p_WT).norm(), 1e-12);
+// Expects `a` and `b` to be the same hand: the same palm, fingers (names, joint limits,
+// fingertip radius and length, capsules) and forward kinematics (fingertips and capsule
+// ends within 1e-12 m) at `trials` random joint vectors per finger within the limits.
+void ExpectSameHand(const HandModel& a, const HandModel& b, std::uint64_t seed, int trials) {
+  ASSERT_EQ(a.num_fingers(), b.num_fingers());
+  EXPECT_TRUE(a.X_WH().isApprox(b.X_WH(), 1e-15));
+  EXPECT_TRUE(a.palm().X_HBox.isApprox(b.palm().X_HBox, 1e-15));
+  EXPECT_EQ(a.palm().size, b.palm().size);
+  RandomGenerator rng(seed);
+  FingerData data_a, data_b;
+  for (int i = 0; i < a.num_fingers(); ++i) {
+    SCOPED_TRACE(a.finger(i).name);
+    EXPECT_EQ(a.finger(i).name, b.finger(i).name);
+    ASSERT_EQ(a.num_joints(i), b.num_joints(i));
+    EXPECT_EQ(a.LowerLimits(i), b.LowerLimits(i));
+    EXPECT_EQ(a.UpperLimits(i), b.UpperLimits(i));
+    EXPECT_EQ(a.finger(i).tip_radius, b.finger(i).tip_radius);
+    EXPECT_EQ(a.finger(i).tip_length, b.finger(i).tip_length);
+    const std::vector<Capsule>& capsules = a.finger(i).capsules;
+    ASSERT_EQ(capsules.size(), b.finger(i).capsules.size());
+    const FingerJointVector lower = a.LowerLimits(i);
+    const FingerJointVector upper = a.UpperLimits(i);
+    for (int trial = 0; trial < trials; ++trial) {
+      Eigen::VectorXd q(a.num_joints(i));
+      for (int k = 0; k < q.size(); ++k) q[k] = rng.Uniform(lower[k], upper[k]);
+      UpdateFingerKinematics(a, i, q, &data_a);
+      UpdateFingerKinematics(b, i, q, &data_b);
+      EXPECT_LT((data_a.p_WT - data_b.p_WT).norm(), 1e-12);
       for (std::size_t c = 0; c < capsules.size(); ++c) {
-        const Capsule& other = native.finger(i).capsules[c];
+        const Capsule& other = b.finger(i).capsules[c];
         EXPECT_EQ(capsules[c].link, other.link);
         EXPECT_EQ(capsules[c].radius, other.radius);
-        const Eigen::Isometry3d& X_WL_urdf = data_urdf.X_WL[capsules[c].link];
-        const Eigen::Isometry3d& X_WL_native = data_native.X_WL[other.link];
-        EXPECT_LT((X_WL_urdf * capsules[c].p_La - X_WL_native * other.p_La).norm(), 1e-12);
-        EXPECT_LT((X_WL_urdf * capsules[c].p_Lb - X_WL_native * other.p_Lb).norm(), 1e-12);
+        EXPECT_EQ(capsules[c].is_tip, other.is_tip);
+        const Eigen::Isometry3d& X_WL_a = data_a.X_WL[capsules[c].link];
+        const Eigen::Isometry3d& X_WL_b = data_b.X_WL[other.link];
+        EXPECT_LT((X_WL_a * capsules[c].p_La - X_WL_b * other.p_La).norm(), 1e-12);
+        EXPECT_LT((X_WL_a * capsules[c].p_Lb - X_WL_b * other.p_Lb).norm(), 1e-12);
       }
+    }
+  }
+}
+
+TEST(UrdfHandTest, SameHandInNativeYamlGivesTheSameKinematics) {
+  ExpectSameHand(LoadHandFile(kHandsDir + "two_finger_hand.yaml"),
+                 LoadHandFile(kHandsDir + "two_finger_hand_native.yaml"), 31415, 50);
+}
+
+// configs/hands/allegro_like.yaml (native) and allegro_like_urdf.yaml (URDF-reference) are
+// the same Allegro-Hand-V4-like hand: the same fingers, limits, tips, palm and capsules, and
+// the same forward kinematics at random joint vectors.
+TEST(UrdfHandTest, AllegroLikeHandIsTheSameInBothFormats) {
+  const std::string dir = DEXPLAN_SOURCE_DIR "/configs/hands/";
+  const HandModel native = LoadHandFile(dir + "allegro_like.yaml");
+  const HandModel urdf = LoadHandFile(dir + "allegro_like_urdf.yaml");
+  EXPECT_EQ(native.name(), urdf.name());
+  ASSERT_EQ(native.num_fingers(), 4);
+  for (int i = 0; i < native.num_fingers(); ++i) {
+    EXPECT_EQ(native.num_joints(i), 4);
+    EXPECT_EQ(native.finger(i).tip_radius, 0.012);  // the published 12 mm fingertip
+    ASSERT_FALSE(native.finger(i).capsules.empty());
+    EXPECT_TRUE(native.finger(i).capsules.back().is_tip);
+  }
+  ExpectSameHand(native, urdf, 2718, 100);
+  // The published lengths, by hand. Straight, the middle finger lies along world +x from the
+  // top of the palm (its base 12 mm below the palm face z = 0): its sphere's centre is
+  // 16.4 + 54.0 + 38.4 + (38.7 - 12) mm out. A straight thumb lies along its rotation axis, so
+  // joint 0 does not move its tip: 10 + 17.7 + 51.4 + (54.3 - 12) = 121.4 mm from its base
+  // (-18.2, 19.3, -46.0) mm in the palm frame, along (-cos 30 deg, 0, -sin 30 deg) there.
+  for (const HandModel* hand : {&native, &urdf}) {
+    EXPECT_LT((FingertipPosition(*hand, 1, Eigen::Vector4d::Zero()) -
+               Eigen::Vector3d(0.1355, 0, -0.012)).norm(), 1e-12);
+    const Eigen::Vector3d p_HT = Eigen::Vector3d(-0.0182, 0.0193, -0.046) +
+                                 0.1214 * Eigen::Vector3d(-std::sqrt(3.0) / 2, 0, -0.5);
+    const Eigen::Vector3d p_WT = hand->X_WH() * p_HT;
+    for (double q0 : {0.363, 1.0, 1.496}) {
+      EXPECT_LT((FingertipPosition(*hand, 3, Eigen::Vector4d(q0, 0, 0, 0)) - p_WT).norm(), 1e-12);
     }
   }
 }
@@ -508,6 +552,36 @@ TEST(UrdfHandTest, MissingOrInvalidUrdfFile) {
                                  {{"f", "f", Eigen::Vector3d::Zero(), 0.0}});
               }),
               HasSubstr(kHandsDir + "missing_urdf.yaml: invalid URDF"));
+}
+
+TEST(HandLoaderTest, ShadowLikeHandHasThePublishedDimensions) {
+  // configs/hands/shadow_like.yaml against the Shadow Dexterous Hand's published figures:
+  // five fingers; J1 coupled to J2; 20 mm fingertip spheres; links 45, 25 and 26 mm, the
+  // last ending in the sphere, so the sphere's centre is 45 + 25 + (26 - 10) mm from J3.
+  const HandModel hand = LoadHandFile(DEXPLAN_SOURCE_DIR "/configs/hands/shadow_like.yaml");
+  ASSERT_EQ(hand.num_fingers(), 5);
+  for (const char* name : {"first", "middle", "ring", "little"}) {
+    SCOPED_TRACE(name);
+    const int i = hand.FindFinger(name);
+    ASSERT_GE(i, 0);
+    const FingerModel& finger = hand.finger(i);
+    ASSERT_EQ(finger.num_links(), 4);  // J4, J3, J2, J1
+    EXPECT_EQ(finger.num_links() - finger.num_joints(), 1);
+    EXPECT_EQ(finger.joints[3].mimic, 2);  // J1 follows J2 ...
+    EXPECT_EQ(finger.joints[3].mimic_multiplier, 1.0);  // ... 1:1
+    EXPECT_EQ(finger.tip_radius, 0.010);
+    FingerData data;
+    UpdateFingerKinematics(hand, i, Eigen::VectorXd::Zero(finger.num_joints()), &data);
+    const Eigen::Vector3d p_J3T = data.p_WT - data.p_WJ[1];
+    EXPECT_NEAR(p_J3T.norm(), 0.045 + 0.025 + 0.016, 1e-12);
+    // Straight: along the proximal link.
+    EXPECT_NEAR(p_J3T.normalized().dot((data.p_WJ[2] - data.p_WJ[1]).normalized()), 1.0, 1e-12);
+  }
+  const int thumb = hand.FindFinger("thumb");
+  ASSERT_GE(thumb, 0);
+  EXPECT_EQ(hand.finger(thumb).num_links(), 5);  // TH5 ... TH1, ...
+  EXPECT_EQ(hand.num_joints(thumb), 5);          // ... all independent
+  EXPECT_EQ(hand.finger(thumb).tip_radius, 0.010);
 }
 
 }  // namespace
