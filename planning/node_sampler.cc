@@ -43,6 +43,23 @@ std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Iso
                                                          RandomGenerator* rng) const {
   const HandModel& hand = problem_.hand;
   const ObjectModel& object = problem_.object;
+  if (options_.contact_sampling == ContactSampling::kReachable) {
+    const FingerJointVector lower = hand.LowerLimits(f), upper = hand.UpperLimits(f);
+    FingerJointVector q(lower.size());
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
+      const Eigen::Vector3d p_OT = X_WO.inverse() * FingertipPosition(hand, f, q);
+      std::optional<SurfacePoint> point;
+      if (object.is_star_shaped()) {
+        point = object.RadialRayCast(p_OT - object.reference_point());
+      } else {
+        point = object.FindClosestPoint(p_OT).point;
+      }
+      if (!point || (p_OT - point->p_OS).dot(point->n_O) <= 0.0) continue;
+      return point;
+    }
+    return std::nullopt;
+  }
   const double min_cos = std::cos(options_.contact_cone_angle);
   const Eigen::Vector3d c_W = X_WO * object.reference_point();
   Eigen::Vector3d towards = (hand.X_WH() * hand.finger(f).X_HB).translation() - c_W;

@@ -12,6 +12,18 @@
 namespace dexplan {
 
 /// Where GsNodeSampler draws its guesses.
+/// Where GsNodeSampler draws each finger's contacts.
+enum class ContactSampling {
+  /// Within contact_cone_angle of the horizontal direction from the object to the finger's
+  /// base, facing it: suits hands whose fingers stand around the object (the seed's).
+  kFacingBases,
+  /// Where the finger reaches: its fingertip at joints drawn uniformly within their limits,
+  /// and the object's surface point nearest it (for star-shaped objects, along the ray from
+  /// the reference point), kept if the surface faces the fingertip. Needs nothing of the
+  /// hand's layout (fingers in a row, an opposed thumb).
+  kReachable,
+};
+
 struct NodeSamplerOptions {
   /// Object positions are drawn uniformly in the box spanned by the start and goal
   /// positions, grown by this margin (m, >= 0) on every side; orientations uniformly.
@@ -28,6 +40,7 @@ struct NodeSamplerOptions {
   /// path that turns the object back and forth, and more regrasps.
   double informed_fraction = 0.5;
   double informed_slack = 0.5;
+  ContactSampling contact_sampling = ContactSampling::kFacingBases;
 };
 
 /// Tries of InformedRotation().

@@ -21,6 +21,9 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Number("contact_cone_angle", &O::contact_cone_angle, Positive("a positive number"))
           .Number("informed_fraction", &O::informed_fraction, Interval(0.0, true, 1.0, true, "a number in [0, 1]"))
           .Number("informed_slack", &O::informed_slack, Positive("a positive number (rad)"))
+          .Choice("contact_sampling", &O::contact_sampling,
+                  {{"facing_bases", ContactSampling::kFacingBases},
+                   {"reachable", ContactSampling::kReachable}})
           .Integer("max_nodes", &O::max_nodes, AtLeast(2, ">= 2"))
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
           .Number("regrasp_weight", &O::regrasp_weight, NonNegative("a number >= 0"))

@@ -60,6 +60,8 @@ struct DmpPlannerOptions {
   /// ... NodeSamplerOptions::informed_fraction and ::informed_slack (rad).
   double informed_fraction = NodeSamplerOptions{}.informed_fraction;
   double informed_slack = NodeSamplerOptions{}.informed_slack;
+  /// ... and NodeSamplerOptions::contact_sampling (`facing_bases` or `reachable`).
+  ContactSampling contact_sampling = NodeSamplerOptions{}.contact_sampling;
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
   /// default is high enough that the time limit, not the cap, ends long queries on the seed
   /// tasks (docs/BENCHMARKS.md); the planner's choices do not depend on the cap until it is
@@ -109,7 +111,8 @@ struct DmpPlannerOptions {
 
   /// The sampler's options (position_margin, contact_cone_angle, informed_*).
   NodeSamplerOptions sampler_options() const {
-    return {position_margin, contact_cone_angle, informed_fraction, informed_slack};
+    return {position_margin, contact_cone_angle, informed_fraction, informed_slack,
+            contact_sampling};
   }
   /// Smooth()'s options (smoothing_*, metric.length_scale).
   SmoothingOptions smoothing_options() const {

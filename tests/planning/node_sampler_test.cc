@@ -16,10 +16,11 @@ struct Sampled {
   std::vector<ManipulationConfiguration> nodes;
 };
 
-Sampled SampleMany(const Problem& problem, std::uint64_t seed, int count) {
+Sampled SampleMany(const Problem& problem, std::uint64_t seed, int count,
+                   const NodeSamplerOptions& options = {}) {
   ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
   GsProjector projector(problem.hand, problem.object, GsProjectionOptions{});
-  GsNodeSampler sampler(problem, NodeSamplerOptions{}, &projector, &checker);
+  GsNodeSampler sampler(problem, options, &projector, &checker);
   RandomGenerator rng(seed);
   Sampled out;
   for (int k = 0; k < count; ++k) {
@@ -105,6 +106,28 @@ TEST(GsNodeSamplerTest, AnEmptyContactConeFindsNoContact) {
   RandomGenerator rng(1);
   for (int k = 0; k < 5; ++k) EXPECT_FALSE(sampler.Sample(&rng).has_value());
   EXPECT_EQ(checker.counters().ik_solves, 0);
+}
+
+// Contacts where the fingers reach: on the Allegro-like hand (three fingers in a row and an
+// opposed thumb, fingertips curling back over the palm) the seed's cones towards the finger
+// bases point at sides the fingers cannot touch, and hardly a sample projects to a valid
+// grasp; the reachable sampler's samples are valid grasps on the surface, and more of them.
+TEST(GsNodeSamplerTest, ReachableContactsSuitAHandWithAnOpposedThumb) {
+  const Problem problem =
+      LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/allegro_ball_horizontal.yaml");
+  NodeSamplerOptions reachable;
+  reachable.contact_sampling = ContactSampling::kReachable;
+  const Sampled facing = SampleMany(problem, 5, 60);
+  const Sampled reached = SampleMany(problem, 5, 60, reachable);
+  EXPECT_GT(reached.valid, facing.valid) << reached.valid << " vs " << facing.valid;
+  ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
+  for (ManipulationConfiguration node : reached.nodes) {
+    for (int f = 0; f < node.num_fingers(); ++f) {
+      EXPECT_LT(problem.object.FindClosestPoint(node.contacts[f]->p_OS).distance, 1e-6);
+    }
+    const ValidityReport report = checker.Check(&node);
+    EXPECT_TRUE(report.valid()) << report.Describe(problem.hand);
+  }
 }
 
 }  // namespace
