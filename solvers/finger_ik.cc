@@ -25,6 +25,16 @@ constexpr double kMinDamping = 1e-14;  // m², floor of the adapted damping
 // An accepted step that improves the residual by less than this fraction counts as a stall
 // (the iteration sits at a local minimum of the residual in the box).
 constexpr double kMinRelativeImprovement = 1e-7;
+// Redundant chains (PolishRedundant). A joint within this distance (rad) of a limit is at it.
+constexpr double kAtLimit = 1e-12;
+// A solution whose next step is shorter than this (rad) is stationary: near the optimum the
+// steps shrink quadratically, and one this short would bring the solution closer to q_ref
+// by about its square (1e-12 rad), not worth another forward kinematics.
+constexpr double kPolishStepTolerance = 1e-6;
+// The smallest pivot of the reduced Hessian taken as positive definite; below it the
+// Newton step is replaced by the projected gradient. The Hessian is the identity minus
+// curvature terms, so its scale is 1.
+constexpr double kMinReducedCurvature = 1e-3;
 
 // Radical inverse of `index` in `base`: the Halton sequence's coordinate.
 double RadicalInverse(int index, int base) {
@@ -102,23 +112,113 @@ void BoundedStep(const FingerJacobian& J, const Eigen::Vector3d& e, const Finger
   if (largest > max_step) *dq *= max_step / largest;
 }
 
-// The projection of d onto the null space of the Jacobian columns of the joints free to move
-// along d (joints at a limit that d pushes against are held).
-void NullSpaceStep(const FingerJacobian& J, const FingerJointVector& q,
-                   const FingerJointVector& lower, const FingerJointVector& upper,
-                   const FingerJointVector& d, FingerJointVector* step) {
+// One step of sequential quadratic programming (Nocedal & Wright, Numerical Optimization,
+// 2nd ed., §18.1, solved by the null-space method of §16.2) on
+// min ½|q − q_ref|² s.t. p_WT(q) = p_WT_target, from q with residual e = target − p_WT(q):
+// the minimiser of ½ dqᵀ H dq + (q − q_ref)ᵀ dq subject to J dq = e over the joints not held
+// at a limit, H the Hessian of the Lagrangian at the least-squares multipliers, or the
+// identity where its reduced form is not positive definite. A joint at a limit that the step
+// pushes against is held there and the step solved again. Where the held joints leave no
+// redundancy, the step is a Gauss–Newton step on the task alone with an active set of its
+// own (the limits that the objective pushes against need not be the ones that restoring the
+// task does). The step is then shortened to stay in the box and to `max_step`. No step
+// (dq = 0) at a singular configuration of the free joints.
+void MinimumDistanceStep(const FingerData& data, const FingerJacobian& J,
+                         const Eigen::Vector3d& e, const FingerJointVector& q,
+                         const FingerJointVector& q_ref, const FingerJointVector& lower,
+                         const FingerJointVector& upper, double max_step, FingerJointVector* dq) {
+  // Jᵀ of the free joints: one row per free joint.
+  using FreeJacobianT =
+      Eigen::Matrix<double, Eigen::Dynamic, kTaskDim, 0, kMaxFingerJoints, kTaskDim>;
   const int n = static_cast<int>(q.size());
-  FingerJacobian J_free = J;
-  FingerJointVector d_free = d;
-  for (int k = 0; k < n; ++k) {
-    if ((q[k] <= lower[k] && d[k] < 0.0) || (q[k] >= upper[k] && d[k] > 0.0)) {
-      J_free.col(k).setZero();
-      d_free[k] = 0.0;
+  std::array<bool, kMaxFingerJoints> held{};
+  std::array<int, kMaxFingerJoints> free{};
+  FreeJacobianT Jt;
+  FingerJointVector g, step, z;
+  JointMatrix H, Q, M;
+  FingerHessian H_tip;
+  dq->setZero(n);
+  bool restore = false;
+  // At most n passes hold joints for the objective, then n + 1 for the task alone.
+  for (int pass = 0; pass <= 2 * n + 1; ++pass) {
+    int num_free = 0;
+    for (int k = 0; k < n; ++k) {
+      if (!held[k]) free[num_free++] = k;
+    }
+    if (!restore && num_free <= kTaskDim) {
+      restore = true;
+      held.fill(false);
+      continue;
+    }
+    if (num_free == 0) return;
+    Jt.resize(num_free, kTaskDim);
+    g.resize(num_free);
+    for (int i = 0; i < num_free; ++i) {
+      Jt.row(i) = J.col(free[i]).transpose();
+      g[i] = q[free[i]] - q_ref[free[i]];
+    }
+    if (num_free <= kTaskDim) {
+      M = Jt * Jt.transpose();
+      M.diagonal().array() += kMinDamping;
+      step = M.ldlt().solve(Jt * e);
+    } else {
+      // Jᵀ = Q [R; 0]: the first three columns of Q (Q1) span the rows of J, the others
+      // (Z) its null space. J dq = e for dq = Q1 R⁻ᵀ e, the shortest such step.
+      const Eigen::HouseholderQR<FreeJacobianT> qr(Jt);
+      const Eigen::Matrix3d R =
+          qr.matrixQR().topRows<kTaskDim>().triangularView<Eigen::Upper>();
+      const Eigen::Vector3d R_diagonal = R.diagonal().cwiseAbs();
+      if (!(R_diagonal.minCoeff() > 1e-9 * R_diagonal.maxCoeff())) return;
+      Q = qr.householderQ();
+      const auto Q1 = Q.leftCols(kTaskDim);
+      const auto Z = Q.rightCols(num_free - kTaskDim);
+      step = Q1 * R.transpose().triangularView<Eigen::Lower>().solve(e);
+      if (!restore) {
+        // The multipliers λ = argmin |Jᵀλ − g| and the Hessian of the Lagrangian
+        // ½|q − q_ref|² − λᵀ p_WT(q) over the free joints.
+        const Eigen::Vector3d lambda =
+            R.triangularView<Eigen::Upper>().solve(Q1.transpose() * g);
+        FingertipHessian(data, lambda, &H_tip);
+        H.resize(num_free, num_free);
+        for (int i = 0; i < num_free; ++i) {
+          for (int j = 0; j < num_free; ++j) H(i, j) = -H_tip(free[i], free[j]);
+          H(i, i) += 1.0;
+        }
+        M = Z.transpose() * H * Z;
+        const Eigen::LDLT<JointMatrix> reduced(M);
+        if (reduced.info() == Eigen::Success &&
+            reduced.vectorD().minCoeff() > kMinReducedCurvature) {
+          z = reduced.solve(-Z.transpose() * (H * step + g));
+        } else {
+          z = -Z.transpose() * g;
+        }
+        step += Z * z;
+      }
+    }
+    bool more_held = false;
+    for (int i = 0; i < num_free; ++i) {
+      const int k = free[i];
+      if ((q[k] <= lower[k] + kAtLimit && step[i] < 0.0) ||
+          (q[k] >= upper[k] - kAtLimit && step[i] > 0.0)) {
+        held[k] = true;
+        more_held = true;
+      }
+    }
+    if (!more_held) {
+      for (int i = 0; i < num_free; ++i) (*dq)[free[i]] = step[i];
+      break;
     }
   }
-  const Eigen::Matrix3d JJt = J_free * J_free.transpose();
-  const Eigen::Vector3d y = JJt.completeOrthogonalDecomposition().solve(J_free * d_free);
-  *step = d_free - J_free.transpose() * y;
+  // The longest step along dq that stays in the box (a joint that reaches its limit is held
+  // there by the next step if that pushes on), and at most max_step.
+  double alpha = 1.0;
+  for (int k = 0; k < n; ++k) {
+    if (q[k] + (*dq)[k] < lower[k]) alpha = std::min(alpha, (lower[k] - q[k]) / (*dq)[k]);
+    if (q[k] + (*dq)[k] > upper[k]) alpha = std::min(alpha, (upper[k] - q[k]) / (*dq)[k]);
+  }
+  const double largest = dq->cwiseAbs().maxCoeff();
+  if (alpha * largest > max_step) alpha = max_step / largest;
+  *dq *= alpha;
 }
 
 }  // namespace
@@ -234,6 +334,7 @@ FastFingerIk::Attempt FastFingerIk::Run(const Eigen::Vector3d& p_WT_target,
   attempt.residual = r;
   attempt.iterations = it;
   if (r <= options_.tolerance && n > kTaskDim) {
+    // Every way out of the loop above leaves data_ at *q.
     attempt.iterations += PolishRedundant(p_WT_target, q_ref, q, &attempt.residual);
   }
   return attempt;
@@ -242,38 +343,33 @@ FastFingerIk::Attempt FastFingerIk::Run(const Eigen::Vector3d& p_WT_target,
 int FastFingerIk::PolishRedundant(const Eigen::Vector3d& p_WT_target,
                                   const FingerJointVector& q_ref, FingerJointVector* q,
                                   double* residual) {
-  // Moves q towards q_ref in the null space of the task, restoring the task with a few
-  // Gauss–Newton steps after each move; a move is kept if the task holds and |q − q_ref|
-  // decreased (a backtracking search on the step length).
+  // Sequential quadratic programming from the solution q (MinimumDistanceStep): each step
+  // both restores the task and moves towards q_ref, so the iterates leave the task's
+  // manifold by the curvature of a step and come back; the closest iterate that meets the
+  // tolerance is kept. data_ holds the kinematics at q (Run's invariant).
   const int n = static_cast<int>(q->size());
-  FingerJointVector step(n), q_trial(n), dq(n);
-  double alpha = 1.0;
+  FingerJointVector x = *q, dq(n);
+  double closest = (x - q_ref).norm();
   int iterations = 0;
-  for (int outer = 0; outer < options_.max_iterations && alpha > 1e-3; ++outer) {
-    UpdateFingerKinematics(*hand_, finger_, *q, &data_);
+  while (true) {
+    const Eigen::Vector3d e = p_WT_target - data_.p_WT;
+    const double r = e.norm();
+    if (r <= options_.tolerance) {
+      const double distance = (x - q_ref).norm();
+      if (distance < closest) {
+        closest = distance;
+        *q = x;
+        *residual = r;
+      }
+    }
     FingertipJacobian(data_, &J_);
-    NullSpaceStep(J_, *q, lower_, upper_, q_ref - *q, &step);
-    if (step.norm() < 1e-9) break;
-    q_trial = *q + alpha * step;
-    ClampToBox(lower_, upper_, &q_trial);
-    double r = 0.0;
-    for (int k = 0; k < 6; ++k, ++iterations) {
-      UpdateFingerKinematics(*hand_, finger_, q_trial, &data_);
-      const Eigen::Vector3d e = p_WT_target - data_.p_WT;
-      r = e.norm();
-      if (r <= options_.tolerance) break;
-      FingertipJacobian(data_, &J_);
-      BoundedStep(J_, e, q_trial, lower_, upper_, kMinDamping, options_.max_step, &dq);
-      q_trial += dq;
-      ClampToBox(lower_, upper_, &q_trial);
-    }
-    if (r <= options_.tolerance && (q_trial - q_ref).norm() < (*q - q_ref).norm()) {
-      *q = q_trial;
-      *residual = r;
-      alpha = std::min(1.0, 2.0 * alpha);
-    } else {
-      alpha *= 0.5;
-    }
+    MinimumDistanceStep(data_, J_, e, x, q_ref, lower_, upper_, options_.max_step, &dq);
+    if (r <= options_.tolerance && dq.norm() <= kPolishStepTolerance) break;
+    if (iterations == options_.max_iterations) break;
+    x += dq;
+    ClampToBox(lower_, upper_, &x);
+    ++iterations;
+    UpdateFingerKinematics(*hand_, finger_, x, &data_);
   }
   return iterations;
 }

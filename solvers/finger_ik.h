@@ -112,10 +112,13 @@ class FingerIkSolver {
 /// Halton points of the joint box and keeps the closest result; if none reaches the target,
 /// repeats from q_ref and the seeds with a heavily damped (gradient-like) descent first, so
 /// that an out-of-reach target gets the closest reachable point. For redundant chains
-/// (more than 3 joints) a solution is then moved towards q_ref in the null space of the task
-/// Jacobian (re-projected onto the target after each move), a local approximation of the
-/// minimum-distance solution that IpoptFingerIk computes exactly. No heap allocation per
-/// solve.
+/// (more than 3 joints) each solution is then moved towards q_ref by sequential quadratic
+/// programming on `min |q − q_ref|² s.t. fk(q) = target` (Nocedal & Wright, Numerical
+/// Optimization, 2nd ed., §18.1: Newton steps on the optimality conditions with the exact
+/// Hessian of the Lagrangian, by the null-space method; joints held at the limits they
+/// press against), keeping the closest iterate that meets the tolerance: a local
+/// minimum-distance solution (IpoptFingerIk solves the same problem with Ipopt). No heap
+/// allocation per solve.
 class FastFingerIk final : public FingerIkSolver {
  public:
   /// Throws InputError if `options` are invalid; DEXPLAN_DEMAND on a bad finger index.
@@ -132,8 +135,9 @@ class FastFingerIk final : public FingerIkSolver {
   // One LM attempt from q (clamped into the box), updated in place.
   Attempt Run(const Eigen::Vector3d& p_WT_target, const FingerJointVector& q_ref,
               double damping_floor, int max_iterations, FingerJointVector* q);
-  // Redundant chains: moves a solution towards q_ref in the task's null space. Returns the
-  // iterations spent; updates q and residual.
+  // Redundant chains: moves the solution q (data_ holds its kinematics) towards q_ref while
+  // keeping the fingertip on the target. Returns the iterations spent; updates q and
+  // residual.
   int PolishRedundant(const Eigen::Vector3d& p_WT_target, const FingerJointVector& q_ref,
                       FingerJointVector* q, double* residual);
 

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Finger IK (fast LM backend, Ipopt backend, KDL's LMA as the peer) and GS_4 sample
+// Finger IK (fast LM backend, Ipopt backend, KDL's LMA as the peer) on the seed hand's
+// 3-joint finger and on a 4-joint (redundant) Allegro-like index finger, and GS_4 sample
 // projection. Each benchmark runs one pass over a fixed, seeded input set per iteration and
 // reports the per-solve median (counter median_us / median_ms, measured solve by solve: wall
 // clock for the fast IK and KDL, thread CPU time for Ipopt and the projection) and the
 // success rate; Google Benchmark's own time is the whole pass.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <memory>
 #include <numbers>
@@ -19,6 +22,8 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
+#include "bench/micro/allegro_index_hand.h"
+#include "core/errors.h"
 #include "core/hand_loader.h"
 #include "core/hand_model.h"
 #include "core/problem.h"
@@ -57,32 +62,59 @@ const HandModel& Hand() {
   return hand;
 }
 
-// FK images of uniformly random in-limit configurations (seed 7): reachable targets.
-const std::vector<Eigen::Vector3d>& ColdTargets() {
-  static const std::vector<Eigen::Vector3d> targets = [] {
-    const HandModel& hand = Hand();
-    const FingerJointVector lower = hand.LowerLimits(kFinger), upper = hand.UpperLimits(kFinger);
-    RandomGenerator rng(7);
-    std::vector<Eigen::Vector3d> out;
-    for (int i = 0; i < kNumTargets; ++i) {
-      FingerJointVector q(lower.size());
-      for (int k = 0; k < q.size(); ++k) q[k] = rng.Uniform(lower[k], upper[k]);
-      out.push_back(FingertipPosition(hand, kFinger, q));
-    }
-    return out;
-  }();
-  return targets;
+const HandModel& Allegro() {
+  static const HandModel hand = AllegroIndexHand();
+  return hand;
 }
 
-// A reachable path (seed 8): a random walk in joint space inside the limits whose fingertip
-// moves at most 1 mm per step.
-const std::vector<Eigen::Vector3d>& WarmPath() {
-  static const std::vector<Eigen::Vector3d> path = [] {
+// One input set of an IK benchmark: fingertip targets of one finger and the reference
+// configuration (the initial guess) of each solve.
+struct IkInputs {
+  const HandModel* hand = nullptr;
+  int finger = 0;
+  std::vector<Eigen::Vector3d> targets;
+  // Empty: the targets are a path, each step solved from the previous step's solution
+  // (targets[0], its start, is solved from mid-range and not timed).
+  std::vector<FingerJointVector> q_refs;
+};
+
+// FK images of `count` uniformly random in-limit configurations (`seed`): reachable
+// targets. Appends the configurations to `q_true` if not null.
+std::vector<Eigen::Vector3d> ReachableTargets(const HandModel& hand, int finger, int count,
+                                              std::uint64_t seed,
+                                              std::vector<FingerJointVector>* q_true = nullptr) {
+  const FingerJointVector lower = hand.LowerLimits(finger), upper = hand.UpperLimits(finger);
+  RandomGenerator rng(seed);
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < count; ++i) {
+    FingerJointVector q(lower.size());
+    for (int k = 0; k < q.size(); ++k) q[k] = rng.Uniform(lower[k], upper[k]);
+    out.push_back(FingertipPosition(hand, finger, q));
+    if (q_true != nullptr) q_true->push_back(q);
+  }
+  return out;
+}
+
+// Seed hand, cold: reachable targets (seed 7), each solved from mid-range.
+const IkInputs& ColdInputs() {
+  static const IkInputs inputs = [] {
+    IkInputs in{&Hand(), kFinger, ReachableTargets(Hand(), kFinger, kNumTargets, 7), {}};
+    in.q_refs.assign(kNumTargets, Hand().MidConfiguration(kFinger));
+    return in;
+  }();
+  return inputs;
+}
+
+// Seed hand, warm: a reachable path (seed 8), a random walk in joint space inside the
+// limits whose fingertip moves at most 1 mm per step.
+const IkInputs& WarmInputs() {
+  static const IkInputs inputs = [] {
     const HandModel& hand = Hand();
     const FingerJointVector lower = hand.LowerLimits(kFinger), upper = hand.UpperLimits(kFinger);
     RandomGenerator rng(8);
     FingerJointVector q = hand.MidConfiguration(kFinger);
-    std::vector<Eigen::Vector3d> out = {FingertipPosition(hand, kFinger, q)};
+    IkInputs in{&hand, kFinger, {FingertipPosition(hand, kFinger, q)}, {}};
+    std::vector<Eigen::Vector3d>& out = in.targets;
     while (static_cast<int>(out.size()) < kNumTargets + 1) {
       FingerJointVector next = q;
       for (int k = 0; k < q.size(); ++k) next[k] += rng.Uniform(-0.02, 0.02);
@@ -95,9 +127,31 @@ const std::vector<Eigen::Vector3d>& WarmPath() {
       q = next;
       out.push_back(p);
     }
-    return out;
+    return in;
   }();
-  return path;
+  return inputs;
+}
+
+// The 4-joint finger: reachable targets (seed 12). Cold: each solved from mid-range. Warm:
+// from the configuration the target came from, every joint moved by 0.05 rad up or down
+// (random signs, seed 13) and clamped into its limits. Cold and warm share the targets.
+const IkInputs& AllegroInputs(bool warm) {
+  static const std::array<IkInputs, 2> inputs = [] {
+    const HandModel& hand = Allegro();
+    std::vector<FingerJointVector> q_true;
+    IkInputs cold{&hand, 0, ReachableTargets(hand, 0, kNumTargets, 12, &q_true), {}};
+    cold.q_refs.assign(kNumTargets, hand.MidConfiguration(0));
+    IkInputs perturbed = cold;
+    RandomGenerator rng(13);
+    for (int i = 0; i < kNumTargets; ++i) {
+      FingerJointVector& q = perturbed.q_refs[i];
+      q = q_true[i];
+      for (int k = 0; k < q.size(); ++k) q[k] += rng.Uniform01() < 0.5 ? -0.05 : 0.05;
+      q = q.cwiseMax(hand.LowerLimits(0)).cwiseMin(hand.UpperLimits(0));
+    }
+    return std::array<IkInputs, 2>{cold, perturbed};
+  }();
+  return inputs[warm ? 1 : 0];
 }
 
 double Median(std::vector<double> values) {
@@ -113,60 +167,80 @@ double Percentile(std::vector<double> values, double p) {
   return values[k];
 }
 
-bool Succeeded(const FingerIkResult& result, const Eigen::Vector3d& target) {
-  return (FingertipPosition(Hand(), kFinger, result.q) - target).norm() <= kSuccessResidual &&
-         Hand().WithinLimits(kFinger, result.q);
+bool Succeeded(const IkInputs& in, const FingerJointVector& q, const Eigen::Vector3d& target) {
+  return (FingertipPosition(*in.hand, in.finger, q) - target).norm() <= kSuccessResidual &&
+         in.hand->WithinLimits(in.finger, q);
 }
 
-// Solves every target from mid-range (cold) or every path step from the previous solution
-// (warm) and sets the counters.
-void RunIk(benchmark::State& state, FingerIkSolver* solver, bool warm, int count,
-           bool cpu_clock = false) {
-  const HandModel& hand = Hand();
-  const std::vector<Eigen::Vector3d>& targets = warm ? WarmPath() : ColdTargets();
-  const FingerJointVector q_mid = hand.MidConfiguration(kFinger);
+// Per-solve statistics of one pass over an input set, written as the counters.
+struct IkTally {
   std::vector<double> times_us;
-  times_us.reserve(count);
   int successes = 0;
   double iterations = 0.0;
-  for (auto _ : state) {
+  double ref_distance = 0.0;  // sum over the successes of |q − q_ref| (rad)
+
+  void Clear() {
     times_us.clear();
     successes = 0;
-    iterations = 0.0;
+    iterations = ref_distance = 0.0;
+  }
+  void Report(benchmark::State& state, bool with_ref_distance) const {
+    const double count = static_cast<double>(times_us.size());
+    state.counters["median_us"] = Median(times_us);
+    state.counters["p99_us"] = Percentile(times_us, 0.99);
+    state.counters["success_rate"] = successes / count;
+    state.counters["mean_iterations"] = iterations / count;
+    // Redundant chains: how close to q_ref the solutions are (the objective of the IK).
+    if (with_ref_distance) {
+      state.counters["mean_ref_distance"] = successes > 0 ? ref_distance / successes : 0.0;
+    }
+    state.counters["solves"] = count;
+  }
+};
+
+// Solves the first `count` targets of `in` and sets the counters.
+void RunIk(benchmark::State& state, FingerIkSolver* solver, const IkInputs& in, int count,
+           bool cpu_clock = false) {
+  const bool path = in.q_refs.empty();
+  const FingerJointVector q_mid = in.hand->MidConfiguration(in.finger);
+  IkTally tally;
+  tally.times_us.reserve(count);
+  for (auto _ : state) {
+    tally.Clear();
     FingerJointVector q_prev = q_mid;
-    if (warm) q_prev = solver->Solve(targets[0], q_mid).q;  // the path's first point
+    if (path) q_prev = solver->Solve(in.targets[0], q_mid).q;  // the path's first point
     for (int i = 0; i < count; ++i) {
-      const Eigen::Vector3d& target = warm ? targets[i + 1] : targets[i];
+      const Eigen::Vector3d& target = path ? in.targets[i + 1] : in.targets[i];
+      const FingerJointVector& q_ref = path ? q_prev : in.q_refs[i];
       const auto start = Clock::now();
       const double cpu_start = cpu_clock ? ThreadCpuSeconds() : 0.0;
-      const FingerIkResult result = solver->Solve(target, warm ? q_prev : q_mid);
+      const FingerIkResult result = solver->Solve(target, q_ref);
       const double cpu_stop = cpu_clock ? ThreadCpuSeconds() : 0.0;
       const auto stop = Clock::now();
       benchmark::DoNotOptimize(result.q.data());
-      times_us.push_back(cpu_clock
-                             ? 1e6 * (cpu_stop - cpu_start)
-                             : std::chrono::duration<double, std::micro>(stop - start).count());
-      if (Succeeded(result, target)) ++successes;
-      iterations += result.iterations;
-      if (warm) q_prev = result.q;
+      tally.times_us.push_back(
+          cpu_clock ? 1e6 * (cpu_stop - cpu_start)
+                    : std::chrono::duration<double, std::micro>(stop - start).count());
+      if (Succeeded(in, result.q, target)) {
+        ++tally.successes;
+        tally.ref_distance += (result.q - q_ref).norm();
+      }
+      tally.iterations += result.iterations;
+      if (path) q_prev = result.q;
     }
   }
-  state.counters["median_us"] = Median(times_us);
-  state.counters["p99_us"] = Percentile(times_us, 0.99);
-  state.counters["success_rate"] = static_cast<double>(successes) / count;
-  state.counters["mean_iterations"] = iterations / count;
-  state.counters["solves"] = count;
+  tally.Report(state, in.hand->num_joints(in.finger) > 3);
 }
 
 void BM_IkWarm(benchmark::State& state) {
   FastFingerIk solver(Hand(), kFinger);
-  RunIk(state, &solver, /*warm=*/true, kNumTargets);
+  RunIk(state, &solver, WarmInputs(), kNumTargets);
 }
 BENCHMARK(BM_IkWarm)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_IkCold(benchmark::State& state) {
   FastFingerIk solver(Hand(), kFinger);
-  RunIk(state, &solver, /*warm=*/false, kNumTargets);
+  RunIk(state, &solver, ColdInputs(), kNumTargets);
 }
 BENCHMARK(BM_IkCold)->Unit(benchmark::kMillisecond)->Iterations(3);
 
@@ -203,7 +277,7 @@ BENCHMARK(BM_IkUnreachable)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_IkCombinedCold(benchmark::State& state) {
   CombinedFingerIk solver(Hand(), kFinger);
-  RunIk(state, &solver, /*warm=*/false, kNumTargets);
+  RunIk(state, &solver, ColdInputs(), kNumTargets);
 }
 BENCHMARK(BM_IkCombinedCold)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -214,7 +288,8 @@ void BM_IkIpopt(benchmark::State& state) {
   FingerIkOptions options;
   options.ipopt_warm_start = warm;
   IpoptFingerIk solver(Hand(), kFinger, options);
-  RunIk(state, &solver, warm, kNumIpoptTargets, /*cpu_clock=*/true);
+  RunIk(state, &solver, warm ? WarmInputs() : ColdInputs(), kNumIpoptTargets,
+        /*cpu_clock=*/true);
 }
 BENCHMARK(BM_IkIpopt)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -245,19 +320,23 @@ KDL::Chain KdlChain(const HandModel& hand, int finger) {
   return chain;
 }
 
-void BM_KdlLma(benchmark::State& state) {
-  const HandModel& hand = Hand();
-  const KDL::Chain chain = KdlChain(hand, kFinger);
+// KDL's LMA solver on every target of `in`, from its q_ref (not a path), position only.
+// Sets the counters of RunIk; mean_iterations is KDL's own count.
+void RunKdl(benchmark::State& state, const IkInputs& in) {
+  DEXPLAN_DEMAND(!in.q_refs.empty());
+  const HandModel& hand = *in.hand;
+  const KDL::Chain chain = KdlChain(hand, in.finger);
+  const int n = static_cast<int>(chain.getNrOfJoints());
   // Check the chain against our FK once.
   {
     KDL::ChainFkSolverPos_recursive fk(chain);
-    const FingerJointVector q = hand.MidConfiguration(kFinger);
-    KDL::JntArray jq(chain.getNrOfJoints());
-    for (int k = 0; k < q.size(); ++k) jq(k) = q[k];
+    const FingerJointVector q = hand.MidConfiguration(in.finger);
+    KDL::JntArray jq(n);
+    for (int k = 0; k < n; ++k) jq(k) = q[k];
     KDL::Frame X;
     fk.JntToCart(jq, X);
     const Eigen::Vector3d p(X.p.x(), X.p.y(), X.p.z());
-    if ((p - FingertipPosition(hand, kFinger, q)).norm() > 1e-12) {
+    if ((p - FingertipPosition(hand, in.finger, q)).norm() > 1e-12) {
       state.SkipWithError("KDL chain does not match the hand's FK");
       return;
     }
@@ -266,35 +345,46 @@ void BM_KdlLma(benchmark::State& state) {
   weights << 1.0, 1.0, 1.0, 0.0, 0.0, 0.0;  // position only
   KDL::ChainIkSolverPos_LMA ik(chain, weights, /*eps=*/1e-9, /*maxiter=*/500,
                                /*eps_joints=*/1e-15);
-  const std::vector<Eigen::Vector3d>& targets = ColdTargets();
-  const FingerJointVector q_mid = hand.MidConfiguration(kFinger);
-  KDL::JntArray q_init(chain.getNrOfJoints()), q_out(chain.getNrOfJoints());
-  for (int k = 0; k < q_mid.size(); ++k) q_init(k) = q_mid[k];
-  std::vector<double> times_us;
-  int successes = 0;
+  KDL::JntArray q_init(n), q_out(n);
+  FingerJointVector q(n);
+  IkTally tally;
+  tally.times_us.reserve(in.targets.size());
   for (auto _ : state) {
-    times_us.clear();
-    successes = 0;
-    for (const Eigen::Vector3d& target : targets) {
+    tally.Clear();
+    for (std::size_t i = 0; i < in.targets.size(); ++i) {
+      const Eigen::Vector3d& target = in.targets[i];
+      for (int k = 0; k < n; ++k) q_init(k) = in.q_refs[i][k];
       const KDL::Frame goal(KDL::Vector(target.x(), target.y(), target.z()));
       const auto start = Clock::now();
       ik.CartToJnt(q_init, goal, q_out);
       const auto stop = Clock::now();
-      times_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
-      FingerJointVector q(q_mid.size());
-      for (int k = 0; k < q.size(); ++k) q[k] = q_out(k);
-      if ((FingertipPosition(hand, kFinger, q) - target).norm() <= kSuccessResidual &&
-          hand.WithinLimits(kFinger, q)) {
-        ++successes;
+      tally.times_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+      for (int k = 0; k < n; ++k) q[k] = q_out(k);
+      if (Succeeded(in, q, target)) {
+        ++tally.successes;
+        tally.ref_distance += (q - in.q_refs[i]).norm();
       }
+      tally.iterations += ik.lastNrOfIter;
     }
   }
-  state.counters["median_us"] = Median(times_us);
-  state.counters["p99_us"] = Percentile(times_us, 0.99);
-  state.counters["success_rate"] = static_cast<double>(successes) / targets.size();
-  state.counters["solves"] = static_cast<double>(targets.size());
+  tally.Report(state, n > 3);
 }
+
+void BM_KdlLma(benchmark::State& state) { RunKdl(state, ColdInputs()); }
 BENCHMARK(BM_KdlLma)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The 4-joint finger (AllegroIndexHand) beside KDL on the same targets. Arg 0: cold
+// (from mid-range); arg 1: warm (from the true configuration moved 0.05 rad per joint).
+void BM_Ik4Joint(benchmark::State& state) {
+  FastFingerIk solver(Allegro(), 0);
+  RunIk(state, &solver, AllegroInputs(state.range(0) == 1), kNumTargets);
+}
+BENCHMARK(BM_Ik4Joint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_KdlLma4Joint(benchmark::State& state) {
+  RunKdl(state, AllegroInputs(state.range(0) == 1));
+}
+BENCHMARK(BM_KdlLma4Joint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 const Problem& SphereProblem() {
   static const Problem problem =

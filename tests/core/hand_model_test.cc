@@ -2,6 +2,7 @@
 #include "core/hand_model.h"
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "bench/micro/allegro_index_hand.h"
 #include "core/errors.h"
 #include "core/random.h"
 #include "tests/test_utils.h"
@@ -34,9 +36,10 @@ Eigen::Vector3d Tip(const HandModel& hand, int finger, double abduction, double 
   return FingertipPosition(hand, finger, Eigen::Vector3d(abduction, proximal, distal));
 }
 
-TEST(FingerKinematicsTest, JacobianMatchesCentralDifferences) {
-  const HandModel hand = FourFingerHand();
-  RandomGenerator rng(20240611);
+// Every finger's fingertip Jacobian at 100 random in-limit configurations against central
+// differences of the forward kinematics.
+void ExpectJacobianMatchesCentralDifferences(const HandModel& hand, std::uint64_t seed) {
+  RandomGenerator rng(seed);
   const double h = 1e-6;
   FingerData data;
   FingerJacobian J;
@@ -53,10 +56,22 @@ TEST(FingerKinematicsTest, JacobianMatchesCentralDifferences) {
         const Eigen::Vector3d fd =
             (FingertipPosition(hand, i, q_plus) - FingertipPosition(hand, i, q_minus)) / (2.0 * h);
         EXPECT_LT((J.col(k) - fd).norm(), 1e-7)
-            << "finger " << i << " joint " << k << " q = " << q.transpose();
+            << hand.name() << " finger " << i << " joint " << k << " q = " << q.transpose();
       }
     }
   }
+}
+
+TEST(FingerKinematicsTest, JacobianMatchesCentralDifferences) {
+  ExpectJacobianMatchesCentralDifferences(FourFingerHand(), 20240611);
+}
+
+// A 4-joint chain (redundant for a tip position): the Allegro-like index finger of the IK
+// benchmarks, abduction about x and three flexions about y.
+TEST(FingerKinematicsTest, JacobianOfAFourJointChainMatchesCentralDifferences) {
+  const HandModel hand = AllegroIndexHand();
+  ASSERT_EQ(hand.num_joints(0), 4);
+  ExpectJacobianMatchesCentralDifferences(hand, 20240612);
 }
 
 TEST(FingerKinematicsTest, FingertipPositionEqualsUpdatedKinematics) {

@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "bench/micro/allegro_index_hand.h"
 #include "core/errors.h"
 #include "core/random.h"
 #include "tests/test_utils.h"
@@ -243,6 +244,33 @@ TEST(FastFingerIkTest, RedundantFingerKeepsAReferenceThatIsASolution) {
   const FingerIkResult result = ik.Solve(FingertipPosition(hand, 0, q_ref), q_ref);
   ASSERT_EQ(result.status, SolverStatus::kSuccess);
   EXPECT_LT((result.q - q_ref).norm(), 1e-12);
+}
+
+// The 4-joint finger of BM_Ik4Joint (an Allegro-like index finger), cold from mid-range
+// on FK images of random in-limit configurations: >= 99 % succeed, every result is within
+// limits and reports its true residual, and every success puts the tip on the target.
+TEST(FastFingerIkTest, AllegroIndexFingerColdSolvesReachFkImages) {
+  const HandModel hand = AllegroIndexHand();
+  ASSERT_EQ(hand.num_joints(0), 4);
+  FingerIkOptions options;
+  FastFingerIk ik(hand, 0, options);
+  const FingerJointVector q_mid = hand.MidConfiguration(0);
+  RandomGenerator rng(4007);
+  int successes = 0;
+  const int count = 1000;
+  for (int i = 0; i < count; ++i) {
+    const FingerJointVector q_true = RandomInLimits(hand, 0, &rng);
+    const Eigen::Vector3d p_WT = FingertipPosition(hand, 0, q_true);
+    const FingerIkResult result = ik.Solve(p_WT, q_mid);
+    ASSERT_TRUE(hand.WithinLimits(0, result.q)) << i << ": " << result.q.transpose();
+    const double residual = (FingertipPosition(hand, 0, result.q) - p_WT).norm();
+    EXPECT_NEAR(result.residual, residual, 1e-15) << i;
+    if (result.status == SolverStatus::kSuccess) {
+      ++successes;
+      EXPECT_LE(residual, options.tolerance) << i;
+    }
+  }
+  EXPECT_GE(successes, 0.99 * count) << successes << " / " << count;
 }
 
 TEST(CombinedFingerIkTest, SolvesWhatTheFastBackendSolvesWithoutFallback) {

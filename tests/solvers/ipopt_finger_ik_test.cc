@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "bench/micro/allegro_index_hand.h"
 #include "core/random.h"
 #include "solvers/finger_ik.h"
 #include "tests/test_utils.h"
@@ -138,6 +139,37 @@ TEST(IpoptFingerIkTest, RedundantFingerObjectiveIsNoWorseThanTheFastBackend) {
     EXPECT_LE(nlp.Objective(b.q), nlp.Objective(a.q) + 1e-6) << i;
   }
   EXPECT_GE(compared, 25);
+}
+
+// The 4-joint finger of BM_Ik4Joint (an Allegro-like index finger), cold from mid-range and
+// warm from the configuration the target came from moved 0.05 rad per joint: where both
+// backends succeed, the fast backend's solution is as close to q_ref as Ipopt's, which
+// minimises |q − q_ref|² to its own tolerance.
+TEST(IpoptFingerIkTest, FastBackendReachesIpoptsDistanceOnTheAllegroFinger) {
+  const HandModel hand = AllegroIndexHand();
+  FastFingerIk fast(hand, 0);
+  FingerIkOptions options;
+  options.ipopt_warm_start = false;
+  IpoptFingerIk ipopt(hand, 0, options);
+  const FingerJointVector lower = hand.LowerLimits(0), upper = hand.UpperLimits(0);
+  RandomGenerator rng(5006);
+  int compared = 0;
+  for (int i = 0; i < 200; ++i) {
+    const FingerJointVector q_true = RandomInLimits(hand, 0, &rng);
+    FingerJointVector q_ref = hand.MidConfiguration(0);
+    if (i % 2 == 1) {
+      q_ref = q_true;
+      for (int k = 0; k < q_ref.size(); ++k) q_ref[k] += rng.Uniform01() < 0.5 ? -0.05 : 0.05;
+      q_ref = q_ref.cwiseMax(lower).cwiseMin(upper);
+    }
+    const Eigen::Vector3d p_WT = FingertipPosition(hand, 0, q_true);
+    const FingerIkResult a = fast.Solve(p_WT, q_ref);
+    const FingerIkResult b = ipopt.Solve(p_WT, q_ref);
+    if (a.status != SolverStatus::kSuccess || b.status != SolverStatus::kSuccess) continue;
+    ++compared;
+    EXPECT_LE((a.q - q_ref).norm(), (b.q - q_ref).norm() + 1e-5) << i;
+  }
+  EXPECT_GE(compared, 190);
 }
 
 // Stepping along a path (target moved <= 1 mm), the warm-started solves (previous solution
