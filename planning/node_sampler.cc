@@ -45,10 +45,11 @@ std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Iso
   const ObjectModel& object = problem_.object;
   if (options_.contact_sampling == ContactSampling::kReachable) {
     const FingerJointVector lower = hand.LowerLimits(f), upper = hand.UpperLimits(f);
+    const Eigen::Isometry3d X_OW = X_WO.inverse();
     FingerJointVector q(lower.size());
     for (int attempt = 0; attempt < 200; ++attempt) {
       for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
-      const Eigen::Vector3d p_OT = X_WO.inverse() * FingertipPosition(hand, f, q);
+      const Eigen::Vector3d p_OT = X_OW * FingertipPosition(hand, f, q);
       std::optional<SurfacePoint> point;
       if (object.is_star_shaped()) {
         point = object.RadialRayCast(p_OT - object.reference_point());
