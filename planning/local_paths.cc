@@ -36,8 +36,17 @@ double ContactRadius(const ManipulationConfiguration& config) {
 // quarter points, ...), each warm-started from the interval end it splits. `make(i, warm)`
 // builds configuration i from the warm start's joints; `check(config)` validates it.
 // Configurations 0 and n are given. Fills `out` (n + 1 entries) on success.
+//
+// A grasping finger with more than three joints is redundant for a point contact: its IK
+// has a continuum of solutions and returns the one nearest its warm start. Its warm start
+// at the midpoint is therefore the mean of the joints at both ends of the interval, so that
+// neighbouring configurations lie on one stretch of the self-motion manifold. Started from
+// the lower end alone, two neighbours could come from warm starts half the path apart and
+// land far apart on it; the joints interpolated between them (as the plan validator does)
+// then leave the contact (a 0.6-1.1 mm gap on the Allegro-like hand's thumb). Fingers of
+// three joints or fewer keep the lower end's joints.
 template <typename Make, typename Check>
-bool CheckInBisectionOrder(int n, Make make, Check check,
+bool CheckInBisectionOrder(const HandModel& hand, int n, Make make, Check check,
                            std::vector<ManipulationConfiguration>* out, int* failed_index,
                            ValidityReport* reason, const std::function<bool()>& stop) {
   std::deque<std::pair<int, int>> intervals;
@@ -52,6 +61,12 @@ bool CheckInBisectionOrder(int n, Make make, Check check,
       return false;
     }
     (*out)[mid] = make(mid, (*out)[lo]);
+    ManipulationConfiguration& c = (*out)[mid];
+    for (int f = 0; f < c.num_fingers(); ++f) {
+      if (c.grasping(f) && hand.num_joints(f) > 3) {
+        c.q[f] = 0.5 * ((*out)[lo].q[f] + (*out)[hi].q[f]);
+      }
+    }
     const ValidityReport report = check(&(*out)[mid]);
     if (!report.valid()) {
       *failed_index = mid;
@@ -62,6 +77,36 @@ bool CheckInBisectionOrder(int n, Make make, Check check,
     intervals.emplace_back(mid, hi);
   }
   return true;
+}
+
+// The first step i of `configs` (from configuration i to i + 1) at whose midpoint, joints
+// and object pose halfway, a grasping fingertip is farther than `max_deviation` from the
+// mean of its contact's tip points at both ends (object frame); -1 if none. Sets `reason`
+// (kIk, the finger, the distance as residual) for that step.
+int FirstDeviatingStep(const HandModel& hand,
+                       const std::vector<ManipulationConfiguration>& configs,
+                       double max_deviation, ValidityReport* reason) {
+  for (std::size_t i = 0; i + 1 < configs.size(); ++i) {
+    const ManipulationConfiguration& a = configs[i];
+    const ManipulationConfiguration& b = configs[i + 1];
+    const Eigen::Isometry3d X_OW_mid = InterpolatePose(a.X_WO, b.X_WO, 0.5).inverse();
+    for (int f = 0; f < a.num_fingers(); ++f) {
+      if (!a.grasping(f) || !b.grasping(f)) continue;
+      const FingerModel& finger = hand.finger(f);
+      const Eigen::Vector3d c_O =
+          0.5 * (finger.TipCentreAt(a.contacts[f]->p_OS, a.contacts[f]->n_O) +
+                 finger.TipCentreAt(b.contacts[f]->p_OS, b.contacts[f]->n_O));
+      const FingerJointVector q_mid = 0.5 * (a.q[f] + b.q[f]);
+      const double d = (X_OW_mid * FingertipPosition(hand, f, q_mid) - c_O).norm();
+      if (d > max_deviation) {
+        reason->failure = ValidityFailure::kIk;
+        reason->finger = f;
+        reason->residual = d;
+        return static_cast<int>(i);
+      }
+    }
+  }
+  return -1;
 }
 
 }  // namespace
@@ -108,7 +153,9 @@ const OptionTable<LocalPlannerOptions>& LocalPlannerOptionsTable() {
       OptionTable<O>()
           .Struct("resolution", &O::resolution, PathResolutionTable())
           .Number("lift_height", &O::lift_height, Positive("a positive distance (m)"))
-          .Struct("finger_motion", &O::finger_motion, FingerMotionOptionsTable());
+          .Struct("finger_motion", &O::finger_motion, FingerMotionOptionsTable())
+          .Number("max_tip_deviation", &O::max_tip_deviation,
+                  Positive("a positive distance (m)"));
   return table;
 }
 
@@ -180,10 +227,15 @@ LocalPathResult LocalPlanner::CheckLinearPath(const ManipulationConfiguration& a
   };
   int failed = -1;
   const bool ok = CheckInBisectionOrder(
-      n, make, [&](ManipulationConfiguration* c) { return checker_->Check(c); }, &configs,
+      checker_->hand(), n, make, [&](ManipulationConfiguration* c) { return checker_->Check(c); }, &configs,
       &failed, &result.reason, stop_);
   result.valid = ok;
-  if (!ok) {
+  if (ok) {
+    failed = FirstDeviatingStep(checker_->hand(), configs, options_.max_tip_deviation,
+                                &result.reason);
+    result.valid = failed < 0;
+  }
+  if (!result.valid) {
     result.invalid_s = static_cast<double>(failed) / n;
     result.configurations.clear();
   }
@@ -230,7 +282,8 @@ LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
     failed = n;
     result.reason = end_report;
   } else {
-    ok = CheckInBisectionOrder(n, make, check, &configs, &failed, &result.reason, stop_);
+    ok = CheckInBisectionOrder(checker_->hand(), n, make, check, &configs, &failed,
+                               &result.reason, stop_);
   }
   result.valid = ok;
   if (!ok) {
@@ -241,6 +294,13 @@ LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
     // start can move the joints near ill-conditioned configurations, a jump between
     // consecutive plan steps.
     configs.front().q = a.q;
+    failed = FirstDeviatingStep(checker_->hand(), configs, options_.max_tip_deviation,
+                                &result.reason);
+    if (failed >= 0) {
+      result.valid = false;
+      result.invalid_s = static_cast<double>(failed) / n;
+      result.configurations.clear();
+    }
   }
   result.spent = Difference(checker_->counters(), before);
   return result;

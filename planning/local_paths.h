@@ -54,6 +54,16 @@ struct LocalPlannerOptions {
   double lift_height = 0.01;
   /// Regrasp: the joint-space motion between lift-off and landing.
   FingerMotionOptions finger_motion;
+  /// Transfers and GS_n paths: between two consecutive checked configurations the joints
+  /// move linearly (as the plan is executed and validated). At the midpoint of each such
+  /// step, every grasping fingertip must lie within this distance (m) of its contact's tip
+  /// point (the mean of the two ends' in the object frame), or the path fails there. It
+  /// catches IK solutions that jump between neighbouring configurations (a redundant finger
+  /// moved to another stretch of its self-motion manifold by a joint limit), which the plan
+  /// validator would reject: the default is the validator's default contact tolerance, so a
+  /// step that fails here fails validation. (Steps of sharp 3-joint fingers on the seed
+  /// tasks deviate up to 0.35 mm at their midpoints: the chord of the joint interpolation.)
+  double max_tip_deviation = 5e-4;
 
   /// @throws InputError naming the bad field under `where` if a field is out of range.
   void Validate(const std::string& where) const;

@@ -40,7 +40,8 @@ GsNodeSampler::GsNodeSampler(const Problem& problem, const NodeSamplerOptions& o
     : problem_(problem), options_(options), projector_(projector), checker_(checker) {}
 
 std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Isometry3d& X_WO,
-                                                         RandomGenerator* rng) const {
+                                                         RandomGenerator* rng,
+                                                         FingerJointVector* q_out) const {
   const HandModel& hand = problem_.hand;
   const ObjectModel& object = problem_.object;
   if (options_.contact_sampling == ContactSampling::kReachable) {
@@ -57,6 +58,7 @@ std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Iso
         point = object.FindClosestPoint(p_OT).point;
       }
       if (!point || (p_OT - point->p_OS).dot(point->n_O) <= 0.0) continue;
+      if (q_out != nullptr) *q_out = q;
       return point;
     }
     return std::nullopt;
@@ -113,25 +115,25 @@ Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng) {
   return X;
 }
 
-bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config) {
+bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f) {
   const HandModel& hand = checker->hand();
-  for (int f : config->GraspingFingers()) {
-    bool reached = false;
-    for (int step = 0; step < kGoalProjectionSteps && !reached; ++step) {
-      const ValidityReport r = checker->SolveFinger(config, f);
-      if (r.valid()) {
-        reached = true;
-      } else if (r.failure == ValidityFailure::kIk) {
-        // The closest surface point to the fingertip (for a round tip, to its centre: the
-        // point it touches when lowered onto the surface).
-        const Eigen::Vector3d p_OT =
-            config->X_WO.inverse() * FingertipPosition(hand, f, config->q[f]);
-        config->contacts[f] = checker->object().FindClosestPoint(p_OT).point;
-      } else {
-        return false;  // reached from inside the object: another contact will not help
-      }
+  for (int step = 0; step < kGoalProjectionSteps; ++step) {
+    const ValidityReport r = checker->SolveFinger(config, f);
+    if (r.valid()) return true;
+    if (r.failure != ValidityFailure::kIk) {
+      return false;  // reached from inside the object: another contact will not help
     }
-    if (!reached) return false;
+    // The closest surface point to the fingertip (for a round tip, to its centre: the
+    // point it touches when lowered onto the surface).
+    const Eigen::Vector3d p_OT = config->X_WO.inverse() * FingertipPosition(hand, f, config->q[f]);
+    config->contacts[f] = checker->object().FindClosestPoint(p_OT).point;
+  }
+  return false;
+}
+
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config) {
+  for (int f : config->GraspingFingers()) {
+    if (!ProjectFingerAtPose(checker, config, f)) return false;
   }
   return true;
 }
@@ -141,6 +143,9 @@ std::optional<ManipulationConfiguration> GsNodeSampler::SampleGoal(RandomGenerat
   const Eigen::Isometry3d X_WO = SampleGoalPose(problem_, rng);
   ManipulationConfiguration node = MakeConfiguration(hand, X_WO, problem_.goal_grasp);
   if (problem_.goal_grasp.contacts.empty()) {
+    if (options_.node_projection == NodeProjection::kFixedPose) {
+      return SampleFixedPose(X_WO, rng);
+    }
     for (int f = 0; f < hand.num_fingers(); ++f) {
       node.contacts[f] = SampleContact(f, X_WO, rng);
       if (!node.contacts[f]) return std::nullopt;
@@ -165,6 +170,9 @@ std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* 
                                                 options_.informed_slack, rng)
                              : RandomRotation(rng);
   for (int k = 0; k < 3; ++k) sample.X_WO.translation()[k] = rng->Uniform(lo[k], hi[k]);
+  if (options_.node_projection == NodeProjection::kFixedPose) {
+    return SampleFixedPose(sample.X_WO, rng);
+  }
   for (int f = 0; f < hand.num_fingers(); ++f) {
     std::optional<SurfacePoint> point = SampleContact(f, sample.X_WO, rng);
     if (!point) return std::nullopt;
@@ -181,6 +189,60 @@ std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* 
   }
   if (!checker_->Check(&node).valid()) return std::nullopt;
   return node;
+}
+
+bool GsNodeSampler::DrawFingerAtPose(int f, ManipulationConfiguration* node,
+                                     RandomGenerator* rng) {
+  for (int draw = 0; draw < kFingerDraws; ++draw) {
+    // The reachable sampler's joints put the fingertip next to its contact: IK starts there.
+    FingerJointVector q;
+    node->contacts[f] = SampleContact(f, node->X_WO, rng, &q);
+    if (!node->contacts[f]) continue;
+    if (options_.contact_sampling == ContactSampling::kReachable) node->q[f] = q;
+    if (ProjectFingerAtPose(checker_, node, f)) return true;
+  }
+  node->contacts[f].reset();
+  return false;
+}
+
+std::optional<ManipulationConfiguration> GsNodeSampler::SampleFixedPose(
+    const Eigen::Isometry3d& X_WO, RandomGenerator* rng) {
+  const HandModel& hand = problem_.hand;
+  ManipulationConfiguration node = MakeConfiguration(hand, X_WO, Grasp{});
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    if (!DrawFingerAtPose(f, &node, rng)) return std::nullopt;
+  }
+  // Every finger reaches its contact from outside; the checks of the whole grasp remain.
+  // A failure names a finger to draw again: one of a colliding pair (either, at random, so
+  // that neither finger is favoured), the finger whose links hit the object or the palm,
+  // or any finger of a grasp that is not force closure.
+  for (int repair = 0; repair <= kGraspRepairs; ++repair) {
+    const ValidityReport report = checker_->Check(&node);
+    if (report.valid()) return node;
+    if (repair == kGraspRepairs) break;
+    int f = -1;
+    switch (report.failure) {
+      case ValidityFailure::kCollision: {
+        const bool a = report.a.type == BodyId::Type::kLink;
+        const bool b = report.b.type == BodyId::Type::kLink;
+        if (a && b) {
+          f = rng->Uniform01() < 0.5 ? report.a.finger : report.b.finger;
+        } else if (a || b) {
+          f = a ? report.a.finger : report.b.finger;
+        }
+        break;
+      }
+      case ValidityFailure::kForceClosure:
+        f = static_cast<int>(rng->Uniform01() * hand.num_fingers());
+        f = std::min(f, hand.num_fingers() - 1);
+        break;
+      default:
+        f = report.finger;
+        break;
+    }
+    if (f < 0 || !DrawFingerAtPose(f, &node, rng)) return std::nullopt;
+  }
+  return std::nullopt;
 }
 
 }  // namespace dexplan

@@ -11,7 +11,6 @@
 
 namespace dexplan {
 
-/// Where GsNodeSampler draws its guesses.
 /// Where GsNodeSampler draws each finger's contacts.
 enum class ContactSampling {
   /// Within contact_cone_angle of the horizontal direction from the object to the finger's
@@ -22,6 +21,22 @@ enum class ContactSampling {
   /// the reference point), kept if the surface faces the fingertip. Needs nothing of the
   /// hand's layout (fingers in a row, an opposed thumb).
   kReachable,
+};
+
+/// How GsNodeSampler moves a sample onto GS_n.
+enum class NodeProjection {
+  /// The seed paper's projection (§II.B.1): the object pose, the contacts and the joints
+  /// move together to the nearest configuration of GS_n (GsProjector: Ipopt, or Newton
+  /// steps). One failed finger rejects the whole sample.
+  kFreePose,
+  /// The object pose stays where it was drawn, and each finger is projected on its own
+  /// (ProjectAtPose: IK and the nearest surface point, alternately). A finger that cannot
+  /// reach the object, reaches it from inside or collides is drawn again, up to
+  /// kFingerDraws times, without redrawing the others; a grasp that is not force closure
+  /// has one of its fingers drawn again. For hands whose fingers reach a small part of the
+  /// object each (the Allegro-like and Shadow-like hands): there the free-pose projection
+  /// fails on most samples and each failure costs a full solve.
+  kFixedPose,
 };
 
 struct NodeSamplerOptions {
@@ -41,7 +56,14 @@ struct NodeSamplerOptions {
   double informed_fraction = 0.5;
   double informed_slack = 0.5;
   ContactSampling contact_sampling = ContactSampling::kFacingBases;
+  NodeProjection node_projection = NodeProjection::kFreePose;
 };
+
+/// kFixedPose: draws of one finger's contact before the sample is given up ...
+inline constexpr int kFingerDraws = 20;
+/// ... and rounds of redrawing a finger that fails the validity check of the whole grasp
+/// (collision with another finger, no force closure).
+inline constexpr int kGraspRepairs = 8;
 
 /// Tries of InformedRotation().
 inline constexpr int kInformedRotationTries = 1000;
@@ -67,6 +89,9 @@ Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng);
 /// every grasping finger reaches its contact (joints in config->q).
 bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config);
 
+/// ProjectAtPose of finger f alone (it must grasp in `config`).
+bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f);
+
 /// Alternations of ProjectAtPose per finger.
 inline constexpr int kGoalProjectionSteps = 6;
 
@@ -90,16 +115,24 @@ class GsNodeSampler {
   /// One goal configuration: an object pose drawn in the problem's goal region
   /// (SampleGoalPose) and, when the problem gives a goal grasp, that grasp; otherwise one
   /// random contact per finger, each moved to one its finger reaches by projection onto
-  /// GS_n with the object pose fixed (ProjectAtPose). nullopt if it is not valid. Draws from
-  /// `rng` only.
+  /// GS_n with the object pose fixed (ProjectAtPose; with kFixedPose, fingers that fail are
+  /// drawn again as in Sample()). nullopt if it is not valid. Draws from `rng` only.
   std::optional<ManipulationConfiguration> SampleGoal(RandomGenerator* rng);
 
  private:
   // A random surface point for finger f with the object at X_WO: within the contact cone
   // of the direction to the finger's base, its normal facing the finger; nullopt after 200
   // draws outside it.
+  // With kReachable, `q` (if not null) receives the joints whose fingertip chose the point.
   std::optional<SurfacePoint> SampleContact(int f, const Eigen::Isometry3d& X_WO,
-                                            RandomGenerator* rng) const;
+                                            RandomGenerator* rng,
+                                            FingerJointVector* q = nullptr) const;
+  // kFixedPose: draws finger f's contact at node->X_WO until the finger reaches it from
+  // outside (ProjectFingerAtPose), up to kFingerDraws draws. False if none did
+  // (node->contacts[f] is then unset).
+  bool DrawFingerAtPose(int f, ManipulationConfiguration* node, RandomGenerator* rng);
+  std::optional<ManipulationConfiguration> SampleFixedPose(const Eigen::Isometry3d& X_WO,
+                                                           RandomGenerator* rng);
 
   const Problem& problem_;
   NodeSamplerOptions options_;

@@ -24,6 +24,9 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Choice("contact_sampling", &O::contact_sampling,
                   {{"facing_bases", ContactSampling::kFacingBases},
                    {"reachable", ContactSampling::kReachable}})
+          .Choice("node_projection", &O::node_projection,
+                  {{"free_pose", NodeProjection::kFreePose},
+                   {"fixed_pose", NodeProjection::kFixedPose}})
           .Integer("max_nodes", &O::max_nodes, AtLeast(2, ">= 2"))
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
           .Number("regrasp_weight", &O::regrasp_weight, NonNegative("a number >= 0"))

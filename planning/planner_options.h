@@ -60,8 +60,10 @@ struct DmpPlannerOptions {
   /// ... NodeSamplerOptions::informed_fraction and ::informed_slack (rad).
   double informed_fraction = NodeSamplerOptions{}.informed_fraction;
   double informed_slack = NodeSamplerOptions{}.informed_slack;
-  /// ... and NodeSamplerOptions::contact_sampling (`facing_bases` or `reachable`).
+  /// ... NodeSamplerOptions::contact_sampling (`facing_bases` or `reachable`) ...
   ContactSampling contact_sampling = NodeSamplerOptions{}.contact_sampling;
+  /// ... and NodeSamplerOptions::node_projection (`free_pose` or `fixed_pose`).
+  NodeProjection node_projection = NodeSamplerOptions{}.node_projection;
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
   /// default is high enough that the time limit, not the cap, ends long queries on the seed
   /// tasks (docs/BENCHMARKS.md); the planner's choices do not depend on the cap until it is
@@ -112,7 +114,7 @@ struct DmpPlannerOptions {
   /// The sampler's options (position_margin, contact_cone_angle, informed_*).
   NodeSamplerOptions sampler_options() const {
     return {position_margin, contact_cone_angle, informed_fraction, informed_slack,
-            contact_sampling};
+            contact_sampling, node_projection};
   }
   /// Smooth()'s options (smoothing_*, metric.length_scale).
   SmoothingOptions smoothing_options() const {

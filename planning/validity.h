@@ -32,10 +32,15 @@ struct ValidityOptions {
   /// Which fingers' IK falls back to Ipopt (CombinedFingerIk) when the fast solver fails.
   /// A finger with at most 3 joints reaching a point has finitely many solutions, which the
   /// fast solver's restarts cover, so Ipopt only adds cost there (docs/BENCHMARKS.md, "IK
-  /// fallback"). Redundant fingers can stall on joint limits where Ipopt still finds a
-  /// solution.
+  /// fallback"). Redundant fingers could stall on joint limits where Ipopt still found a
+  /// solution, until the fast solver's SQP polish (issue H): it now solves 100 % of 10,000
+  /// reachable targets of a 4-joint finger. The fallback runs on near misses, which on a
+  /// redundant finger are mostly targets just out of reach, where Ipopt fails too: on the
+  /// Allegro-like ball task (fixed-pose sampler, seeds 1-3) `redundant_fingers` took 2.0-3.5 s
+  /// per plan and `never` 0.4-1.5 s, with identical plans and work counts
+  /// (docs/BENCHMARKS.md). Hence the default `never`; Ipopt remains the formulation.
   enum class IkFallback { kNever, kRedundantFingers, kAlways };
-  IkFallback ik_fallback = IkFallback::kRedundantFingers;
+  IkFallback ik_fallback = IkFallback::kNever;
   /// A grasping finger must reach its contact from outside the object: the angle between
   /// its distal link (from the last joint to the tip) and the inward surface normal must be
   /// below this (rad, in (0, pi]). The collision check ignores the fingertip stretch, so

@@ -69,7 +69,7 @@ TEST(PlanCommandTest, AnInvalidPlanExitsOneAndWritesNothing) {
   {
     std::ofstream file(options);
     file << "local: {resolution: {translation_step: 0.03, rotation_step: 0.5, "
-            "contact_step: 0.03, fingertip_step: 0.03}}\n";
+            "contact_step: 0.03, fingertip_step: 0.03}, max_tip_deviation: 1.0}\n";
   }
   const CliResult r =
       RunCli({"plan", DEXPLAN_SOURCE_DIR "/configs/problems/box_reorientation.yaml", "--seed",

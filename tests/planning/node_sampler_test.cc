@@ -130,5 +130,41 @@ TEST(GsNodeSamplerTest, ReachableContactsSuitAHandWithAnOpposedThumb) {
   }
 }
 
+
+// The fixed-pose projection on the same hand: each finger is projected alone at the drawn
+// pose and drawn again when it fails, so far more samples become valid grasps than with
+// the free-pose projection, and each is a valid grasp of GS_n at a pose inside the
+// sampling box. The same seed gives the same samples.
+TEST(GsNodeSamplerTest, FixedPoseProjectionDrawsFailingFingersAgain) {
+  const Problem problem =
+      LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/allegro_ball_horizontal.yaml");
+  NodeSamplerOptions free_pose, fixed_pose;
+  free_pose.contact_sampling = ContactSampling::kReachable;
+  fixed_pose.contact_sampling = ContactSampling::kReachable;
+  fixed_pose.node_projection = NodeProjection::kFixedPose;
+  const Sampled a = SampleMany(problem, 5, 40, free_pose);
+  const Sampled b = SampleMany(problem, 5, 40, fixed_pose);
+  EXPECT_GE(b.valid, 20);
+  EXPECT_GT(b.valid, 2 * a.valid) << b.valid << " vs " << a.valid;
+  ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
+  const Eigen::Vector3d centre = problem.X_WO_start.translation();
+  for (ManipulationConfiguration node : b.nodes) {
+    EXPECT_EQ(node.num_grasping(), problem.hand.num_fingers());
+    EXPECT_LE((node.X_WO.translation() - centre).cwiseAbs().maxCoeff(),
+              fixed_pose.position_margin + 1e-12);
+    for (int f = 0; f < node.num_fingers(); ++f) {
+      EXPECT_LT(problem.object.FindClosestPoint(node.contacts[f]->p_OS).distance, 1e-6);
+    }
+    const ValidityReport report = checker.Check(&node);
+    EXPECT_TRUE(report.valid()) << report.Describe(problem.hand);
+  }
+  const Sampled c = SampleMany(problem, 5, 40, fixed_pose);
+  ASSERT_EQ(c.valid, b.valid);
+  for (std::size_t k = 0; k < b.nodes.size(); ++k) {
+    EXPECT_TRUE(b.nodes[k].X_WO.isApprox(c.nodes[k].X_WO, 0.0));
+    EXPECT_EQ(b.nodes[k].q, c.nodes[k].q);
+  }
+}
+
 }  // namespace
 }  // namespace dexplan

@@ -88,11 +88,14 @@ TEST(PlannerTest, SolveTwiceRepeatsTheQuery) {
   EXPECT_EQ(a.stats.regrasps, a.plan->num_regrasps());
 }
 
-// Options that check motions far more coarsely than the validator re-checks them: the box
-// plan of seed 1 then has a fingertip 0.6 mm off its contact between checked poses. The
-// final re-check catches it; without it the same plan is returned as solved.
+// Options that check motions far more coarsely than the validator re-checks them, with
+// the local planner's own check between steps switched off (max_tip_deviation 1 m; at its
+// default it rejects such paths and the plan found is valid): the box plan of seed 1 then
+// has a fingertip 0.6 mm off its contact between checked poses. The final re-check catches
+// it; without it the same plan is returned as solved.
 DmpPlannerOptions CoarseChecks() {
   DmpPlannerOptions options;
+  options.local.max_tip_deviation = 1.0;
   options.local.resolution.translation_step = 0.03;
   options.local.resolution.rotation_step = 0.5;
   options.local.resolution.contact_step = 0.03;
@@ -118,6 +121,21 @@ TEST(PlannerTest, APlanThatFailsTheFinalCheckIsNeverReturned) {
   ASSERT_TRUE(u.solved()) << u.message;
   EXPECT_EQ(u.stats.time_validate, 0.0);
   EXPECT_FALSE(ValidatePlan(problem, *u.plan).passed);
+}
+
+// The same coarse checks with the local planner's check between steps at its default: the
+// paths whose fingertips leave their contacts between steps are rejected during planning,
+// and the plan found passes the validator.
+TEST(PlannerTest, TheCheckBetweenStepsKeepsCoarsePathsOnTheirContacts) {
+  const Problem problem = test::SeedProblem("box_reorientation");
+  Termination termination;
+  termination.time_limit = test::Scaled(60.0);
+  DmpPlannerOptions options = CoarseChecks();
+  options.local.max_tip_deviation = LocalPlannerOptions{}.max_tip_deviation;
+  const PlanResult r = MakePlanner("dmp", problem, options, 1)->Solve(termination);
+  ASSERT_TRUE(r.solved()) << r.message;
+  const PlanValidationReport report = ValidatePlan(problem, *r.plan);
+  EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
 // A clock that reads 0 until it has been read `reads` times, then jumps far past any
