@@ -311,12 +311,29 @@ bool LocalPlanner::FingertipLine(ManipulationConfiguration* config, int finger,
                                  std::vector<FingerJointVector>* path, ValidityReport* reason) {
   const int n = std::max(
       1, static_cast<int>(std::ceil((to - from).norm() / options_.resolution.fingertip_step)));
+  const std::size_t first = path->size();
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector3d p = from + (to - from) * (static_cast<double>(i) / n);
     *reason = checker_->SolveFingertip(config, finger, p);
     if (!reason->valid()) return false;
     *reason = checker_->CheckFingerCollision(*config, finger, /*exclude_tip=*/true);
     if (!reason->valid()) return false;
+    if (path->size() > first) {
+      // Halfway in joints between two points of the line, the fingertip must stay near
+      // the line (max_tip_deviation): IK of a redundant finger can jump to another
+      // stretch of its self-motion manifold at a joint limit, and the joints interpolated
+      // across the jump swing the fingertip (and its sphere, into the object).
+      const FingerJointVector q_mid = 0.5 * (path->back() + config->q[finger]);
+      const Eigen::Vector3d p_prev = from + (to - from) * (static_cast<double>(i - 1) / n);
+      const double d =
+          (FingertipPosition(checker_->hand(), finger, q_mid) - 0.5 * (p_prev + p)).norm();
+      if (d > options_.max_tip_deviation) {
+        reason->failure = ValidityFailure::kIk;
+        reason->finger = finger;
+        reason->residual = d;
+        return false;
+      }
+    }
     path->push_back(config->q[finger]);
   }
   return true;

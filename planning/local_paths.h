@@ -54,7 +54,9 @@ struct LocalPlannerOptions {
   double lift_height = 0.01;
   /// Regrasp: the joint-space motion between lift-off and landing.
   FingerMotionOptions finger_motion;
-  /// Transfers and GS_n paths: between two consecutive checked configurations the joints
+  /// Transfers, GS_n paths and the straight fingertip lines of regrasps (lift-off and
+  /// landing; there the fingertip must stay near the line): between two consecutive checked
+  /// configurations the joints
   /// move linearly (as the plan is executed and validated). At the midpoint of each such
   /// step, every grasping fingertip must lie within this distance (m) of its contact's tip
   /// point (the mean of the two ends' in the object frame), or the path fails there. It
