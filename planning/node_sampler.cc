@@ -115,6 +115,33 @@ Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng) {
   return X;
 }
 
+SurfacePoint InsetIntoFace(const ObjectModel& object, SurfacePoint point) {
+  const Eigen::Vector3i& t = object.mesh().triangles[point.face];
+  const Eigen::Vector3d v[3] = {object.mesh().vertices[t[0]], object.mesh().vertices[t[1]],
+                                object.mesh().vertices[t[2]]};
+  const Eigen::Vector3d centroid = (v[0] + v[1] + v[2]) / 3.0;
+  // Distance (in the face's plane) from a point of the face to the line of edge i, the one
+  // opposite vertex i.
+  auto edge_distance = [&](const Eigen::Vector3d& p, int i) {
+    const Eigen::Vector3d& a = v[(i + 1) % 3];
+    const Eigen::Vector3d& b = v[(i + 2) % 3];
+    const double length = (b - a).norm();
+    return length > 0.0 ? (b - a).cross(p - a).norm() / length : 0.0;
+  };
+  // Distances are affine along p + s (centroid - p): the least s that puts the point
+  // kFaceInset from every edge (or a third of the way to each edge from the centroid, on a
+  // triangle too small for that).
+  double s_min = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double d0 = edge_distance(point.p_OS, i);
+    const double dc = edge_distance(centroid, i);
+    const double target = std::min(kFaceInset, dc);
+    if (d0 < target && dc > d0) s_min = std::max(s_min, (target - d0) / (dc - d0));
+  }
+  point.p_OS += std::min(1.0, s_min) * (centroid - point.p_OS);
+  return point;
+}
+
 bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f) {
   const HandModel& hand = checker->hand();
   for (int step = 0; step < kGoalProjectionSteps; ++step) {
@@ -126,7 +153,8 @@ bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* co
     // The closest surface point to the fingertip (for a round tip, to its centre: the
     // point it touches when lowered onto the surface).
     const Eigen::Vector3d p_OT = config->X_WO.inverse() * FingertipPosition(hand, f, config->q[f]);
-    config->contacts[f] = checker->object().FindClosestPoint(p_OT).point;
+    config->contacts[f] =
+        InsetIntoFace(checker->object(), checker->object().FindClosestPoint(p_OT).point);
   }
   return false;
 }

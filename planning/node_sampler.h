@@ -85,7 +85,8 @@ Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng);
 /// interact in the constraints, so each finger is projected on its own by alternating
 /// projections between the set its fingertip reaches and the surface: IK to the contact
 /// (warm-started from config->q), then the contact moved to the surface point closest to
-/// the fingertip IK reached, up to kGoalProjectionSteps times, until IK reaches it. True if
+/// the fingertip IK reached (InsetIntoFace), up to kGoalProjectionSteps times, until IK
+/// reaches it. True if
 /// every grasping finger reaches its contact (joints in config->q).
 bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config);
 
@@ -94,6 +95,18 @@ bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* co
 
 /// Alternations of ProjectAtPose per finger.
 inline constexpr int kGoalProjectionSteps = 6;
+
+/// How far (m) ProjectAtPose keeps a contact from the edges of its face: 0.1 mm.
+inline constexpr double kFaceInset = 1e-4;
+
+/// `point` moved towards its face's centroid until it lies kFaceInset from every edge of
+/// the face (at most to the centroid; unchanged if it already does). The surface point
+/// closest to an outside point lies on an edge or a vertex whenever the outside point is in
+/// that feature's Voronoi region, which happens with positive probability; there the normal
+/// is that of whichever face the query returned, and another query (the plan validator's)
+/// may return the neighbour's: on the pencil's 90-degree edges its grasps then stopped being
+/// force closure. ProjectAtPose insets every closest point it takes.
+SurfacePoint InsetIntoFace(const ObjectModel& object, SurfacePoint point);
 
 /// Samples configurations of GS_n for Algorithm 1's explore() (seed paper §II.B.1): a
 /// random object pose and one random surface contact per finger (radial ray casts on a

@@ -166,5 +166,37 @@ TEST(GsNodeSamplerTest, FixedPoseProjectionDrawsFailingFingersAgain) {
   }
 }
 
+
+// A contact on an edge or a vertex of a box face moves kFaceInset into the face, stays on
+// the face's plane, and the closest-point query then returns that face's normal (on the edge
+// it could return the neighbour's, 90 degrees off); a point well inside is unchanged.
+TEST(InsetIntoFaceTest, MovesEdgeContactsIntoTheirFace) {
+  const Problem problem = test::SeedProblem("box_reorientation");
+  const ObjectModel& object = problem.object;
+  int corners = 0;
+  for (int face = 0; face < static_cast<int>(object.mesh().triangles.size()); ++face) {
+    const Eigen::Vector3i& t = object.mesh().triangles[face];
+    const Eigen::Vector3d a = object.mesh().vertices[t[0]], b = object.mesh().vertices[t[1]],
+                          c = object.mesh().vertices[t[2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    for (const Eigen::Vector3d& p : {a, Eigen::Vector3d(0.5 * (a + b))}) {
+      SurfacePoint point{p, n, face};
+      const SurfacePoint inset = InsetIntoFace(object, point);
+      EXPECT_EQ(inset.face, face);
+      EXPECT_NEAR(n.dot(inset.p_OS - a), 0.0, 1e-15);
+      for (const auto& [u, w] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+        EXPECT_GE((w - u).cross(inset.p_OS - u).norm() / (w - u).norm(), kFaceInset - 1e-15);
+      }
+      const ClosestPoint closest = object.FindClosestPoint(inset.p_OS);
+      EXPECT_LT(closest.distance, 1e-12);
+      EXPECT_GT(closest.point.n_O.dot(n), 1.0 - 1e-12);
+      ++corners;
+    }
+    const SurfacePoint inside{(a + b + c) / 3.0, n, face};
+    EXPECT_EQ(InsetIntoFace(object, inside).p_OS, inside.p_OS);
+  }
+  EXPECT_GT(corners, 0);
+}
+
 }  // namespace
 }  // namespace dexplan
