@@ -55,8 +55,12 @@ struct NodeSamplerOptions {
   /// path that turns the object back and forth, and more regrasps.
   double informed_fraction = 0.5;
   double informed_slack = 0.5;
-  ContactSampling contact_sampling = ContactSampling::kFacingBases;
-  NodeProjection node_projection = NodeProjection::kFreePose;
+  /// The defaults are `reachable` and `fixed_pose` (the seed's are `facing_bases` and
+  /// `free_pose`): on the seed tasks they find plans with half the regrasps, as fast or
+  /// faster, and they are the only pair that plans for the Allegro-like and Shadow-like
+  /// hands (docs/BENCHMARKS.md, "Current figures: the seed tasks" and "real hands").
+  ContactSampling contact_sampling = ContactSampling::kReachable;
+  NodeProjection node_projection = NodeProjection::kFixedPose;
 };
 
 /// kFixedPose: draws of one finger's contact before the sample is given up ...

@@ -3,10 +3,10 @@
 # about a horizontal axis, a 6.5 cm cube by pi/2 about the vertical axis (6 cm is impossible
 # for this hand under the method's model: configs/problems/allegro_cube_vertical.yaml says
 # why) and a 5 x 8 cm can rolled by pi/2 about its axis. 50 runs each with the seed's
-# planner, with the fixed-pose projection and the reachable contact sampler, with the
-# reachable sampler alone and with the defaults, 60 s per run. Usage:
+# planner: with the defaults, with the free-pose projection and with the seed's sampler, 60 s
+# per run. Usage:
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1
-#   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1 --only '*.fixed_pose'
+#   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1 --only '*.dmp'
 # A first look (`dexplan plan`, seeds 1-5, 60 s, dexplan at 4665128, on a 2-core machine
 # busy compiling): the can 5/5 (0.2-0.9 s, 4 regrasps, every plan valid), the other four
 # tasks 0/5: their graphs never grew past the start, the goal and (ball about x) two more
@@ -26,12 +26,14 @@ problems:
 # The seed's contact sampler draws contacts facing each finger's base, sides this hand's
 # fingers (in a row, curling back over the palm) mostly cannot touch; `reachable` draws them
 # where each finger reaches (docs/planning.md). Both are run.
-# `fixed_pose` also keeps each sample's object pose and projects each finger alone, drawing
-# again the fingers that fail (docs/planning.md): the acceptance runs of issue H use it.
+# The defaults (contact_sampling: reachable, node_projection: fixed_pose) keep each sample's
+# object pose and project each finger alone, drawing again the fingers that fail
+# (docs/planning.md): the acceptance runs of issue H. The other two sets are the seed's
+# free-pose projection with reachable contacts, and the seed's sampler.
 parameter_sets:
-  fixed_pose: {contact_sampling: reachable, node_projection: fixed_pose}
-  reachable: {contact_sampling: reachable}
+  reachable_free_pose: {node_projection: free_pose}
+  seed_sampler: {contact_sampling: facing_bases, node_projection: free_pose}
 experiments:
   - problems: [ball_horizontal, ball_vertical, cube_horizontal, cube_vertical, can_roll]
     planners: dmp
-    parameters: [fixed_pose, reachable, default]
+    parameters: [default, reachable_free_pose, seed_sampler]

@@ -1,10 +1,10 @@
 # The Shadow-like hand (configs/hands/shadow_like.yaml, issue H) turning a 7 cm ball by pi
 # about a horizontal axis (configs/problems/shadow_ball_horizontal.yaml): 50 runs with the
-# seed's planner, with the fixed-pose projection and the reachable contact sampler, with the
-# reachable sampler alone and with the defaults, 60 s per run. Usage:
+# seed's planner: with the defaults, with the free-pose projection and with the seed's
+# sampler, 60 s per run. Usage:
 #   dexplan bench configs/benchmarks/shadow.yaml --out shadow --jobs 1
-# (150 runs of at most 60 s: up to 150 min with one job; `--only '*.fixed_pose'` for the
-# first set).
+# (150 runs of at most 60 s: up to 150 min with one job; `--only shadow_ball.dmp` for the
+# defaults alone).
 # A first look (`dexplan plan`, seeds 1-5, 60 s, on a 2-core machine busy compiling):
 # 0/5 with the default sampler (dexplan at 3dcb0aa: graphs of 2-10 nodes and 0-5 edges in
 # 790-1080 samples, most samples failing before the force-closure test) and 0/5 with
@@ -26,9 +26,9 @@ problems:
 # little fingers' bases lie almost sideways of the ball, which they reach only from the
 # knuckles' side. `reachable` draws contacts where each finger reaches (docs/planning.md).
 parameter_sets:
-  fixed_pose: {contact_sampling: reachable, node_projection: fixed_pose}
-  reachable: {contact_sampling: reachable}
+  reachable_free_pose: {node_projection: free_pose}
+  seed_sampler: {contact_sampling: facing_bases, node_projection: free_pose}
 experiments:
   - problems: shadow_ball
     planners: dmp
-    parameters: [fixed_pose, reachable, default]
+    parameters: [default, reachable_free_pose, seed_sampler]

@@ -16,6 +16,14 @@ struct Sampled {
   std::vector<ManipulationConfiguration> nodes;
 };
 
+// The seed paper's sampler: contacts facing each finger's base, projected with the pose free.
+NodeSamplerOptions SeedSampler() {
+  NodeSamplerOptions options;
+  options.contact_sampling = ContactSampling::kFacingBases;
+  options.node_projection = NodeProjection::kFreePose;
+  return options;
+}
+
 Sampled SampleMany(const Problem& problem, std::uint64_t seed, int count,
                    const NodeSamplerOptions& options = {}) {
   ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
@@ -61,20 +69,23 @@ TEST(InformedRotationTest, DrawsInsideTheSet) {
   EXPECT_LE(RotationAngle(R_start.transpose() * R), M_PI / 2.0 + 1e-9);
 }
 
+// With the default sampler and with the seed paper's.
 TEST(GsNodeSamplerTest, SamplesAreValidGraspsOnTheSurface) {
   for (const char* name : {"sphere_reorientation", "box_reorientation"}) {
-    SCOPED_TRACE(name);
-    const Problem problem = test::SeedProblem(name);
-    const Sampled s = SampleMany(problem, 5, 30);
-    EXPECT_GE(s.valid, 3);  // the projection and checks accept a fair share
-    ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
-    for (ManipulationConfiguration node : s.nodes) {
-      EXPECT_EQ(node.num_grasping(), problem.hand.num_fingers());
-      for (int f = 0; f < node.num_fingers(); ++f) {
-        EXPECT_LT(problem.object.FindClosestPoint(node.contacts[f]->p_OS).distance, 1e-6);
+    for (const NodeSamplerOptions& options : {NodeSamplerOptions{}, SeedSampler()}) {
+      SCOPED_TRACE(name);
+      const Problem problem = test::SeedProblem(name);
+      const Sampled s = SampleMany(problem, 5, 30, options);
+      EXPECT_GE(s.valid, 3);  // the projection and checks accept a fair share
+      ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
+      for (ManipulationConfiguration node : s.nodes) {
+        EXPECT_EQ(node.num_grasping(), problem.hand.num_fingers());
+        for (int f = 0; f < node.num_fingers(); ++f) {
+          EXPECT_LT(problem.object.FindClosestPoint(node.contacts[f]->p_OS).distance, 1e-6);
+        }
+        const ValidityReport report = checker.Check(&node);
+        EXPECT_TRUE(report.valid()) << report.Describe(problem.hand);
       }
-      const ValidityReport report = checker.Check(&node);
-      EXPECT_TRUE(report.valid()) << report.Describe(problem.hand);
     }
   }
 }
@@ -100,7 +111,7 @@ TEST(GsNodeSamplerTest, AnEmptyContactConeFindsNoContact) {
   const Problem problem = test::SeedProblem("sphere_reorientation");
   ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
   GsProjector projector(problem.hand, problem.object, GsProjectionOptions{});
-  NodeSamplerOptions options;
+  NodeSamplerOptions options = SeedSampler();
   options.contact_cone_angle = 1e-9;
   GsNodeSampler sampler(problem, options, &projector, &checker);
   RandomGenerator rng(1);
@@ -115,9 +126,9 @@ TEST(GsNodeSamplerTest, AnEmptyContactConeFindsNoContact) {
 TEST(GsNodeSamplerTest, ReachableContactsSuitAHandWithAnOpposedThumb) {
   const Problem problem =
       LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/allegro_ball_horizontal.yaml");
-  NodeSamplerOptions reachable;
+  NodeSamplerOptions reachable = SeedSampler();
   reachable.contact_sampling = ContactSampling::kReachable;
-  const Sampled facing = SampleMany(problem, 5, 60);
+  const Sampled facing = SampleMany(problem, 5, 60, SeedSampler());
   const Sampled reached = SampleMany(problem, 5, 60, reachable);
   EXPECT_GT(reached.valid, facing.valid) << reached.valid << " vs " << facing.valid;
   ValidityChecker checker(problem.hand, problem.object, ValidityOptions{});
@@ -140,6 +151,7 @@ TEST(GsNodeSamplerTest, FixedPoseProjectionDrawsFailingFingersAgain) {
       LoadProblem(DEXPLAN_SOURCE_DIR "/configs/problems/allegro_ball_horizontal.yaml");
   NodeSamplerOptions free_pose, fixed_pose;
   free_pose.contact_sampling = ContactSampling::kReachable;
+  free_pose.node_projection = NodeProjection::kFreePose;
   fixed_pose.contact_sampling = ContactSampling::kReachable;
   fixed_pose.node_projection = NodeProjection::kFixedPose;
   const Sampled a = SampleMany(problem, 5, 40, free_pose);
