@@ -56,9 +56,10 @@ struct NodeSamplerOptions {
   double informed_fraction = 0.5;
   double informed_slack = 0.5;
   /// The defaults are `reachable` and `fixed_pose` (the seed's are `facing_bases` and
-  /// `free_pose`): on the seed tasks they find plans with half the regrasps, as fast or
-  /// faster, and they are the only pair that plans for the Allegro-like and Shadow-like
-  /// hands (docs/BENCHMARKS.md, "Current figures: the seed tasks" and "real hands").
+  /// `free_pose`): they are the only pair that plans for the Allegro-like and Shadow-like
+  /// hands, and on the seed tasks they plan as well as the seed's pair (the same regrasps;
+  /// the sphere in 0.73x the time, the box the same, the pencil in 1.16x; docs/BENCHMARKS.md,
+  /// "Current figures: the default node sampler").
   ContactSampling contact_sampling = ContactSampling::kReachable;
   NodeProjection node_projection = NodeProjection::kFixedPose;
 };
