@@ -7,8 +7,11 @@
 # per run. Usage:
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1 --only '*.dmp'
-# A first look (`dexplan plan`, seeds 1-5, 60 s, dexplan at 4665128, on a 2-core machine
-# busy compiling): the can 5/5 (0.2-0.9 s, 4 regrasps, every plan valid), the other four
+# With today's defaults (96772fa, 50 seeds): the balls, the can and the cube about x solve
+# 50/50, 50/50, 50/50 and 49/50 (mean 0.96, 1.45, 0.24 and 9.6 s), the cube about z 0/5
+# (docs/BENCHMARKS.md, "the default node sampler").
+# A first look with the seed's sampler (`dexplan plan`, seeds 1-5, 60 s, dexplan at 4665128,
+# on a 2-core machine busy compiling): the can 5/5 (0.2-0.9 s, 4 regrasps, every plan valid), the other four
 # tasks 0/5: their graphs never grew past the start, the goal and (ball about x) two more
 # nodes in 400-1500 samples per run, most of which never reached the force-closure test
 # (ball about z, seed 1: 815 samples, 12 force-closure tests, 2 collision checks).
