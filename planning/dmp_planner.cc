@@ -72,6 +72,7 @@ struct Query {
                    o.lookahead_relocation) {
     local.SetStop([this] { return TimeUp(); });
     projector.SetStop([this] { return TimeUp(); });
+    sampler.SetStop([this] { return TimeUp(); });
   }
 
   const Problem& problem;

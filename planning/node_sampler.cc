@@ -222,6 +222,7 @@ std::optional<ManipulationConfiguration> GsNodeSampler::Sample(RandomGenerator* 
 bool GsNodeSampler::DrawFingerAtPose(int f, ManipulationConfiguration* node,
                                      RandomGenerator* rng) {
   for (int draw = 0; draw < kFingerDraws; ++draw) {
+    if (stop_ && stop_()) break;
     // The reachable sampler's joints put the fingertip next to its contact: IK starts there.
     FingerJointVector q;
     node->contacts[f] = SampleContact(f, node->X_WO, rng, &q);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <functional>
 #include <optional>
 
 #include "core/problem.h"
@@ -137,6 +138,11 @@ class GsNodeSampler {
   /// drawn again as in Sample()). nullopt if it is not valid. Draws from `rng` only.
   std::optional<ManipulationConfiguration> SampleGoal(RandomGenerator* rng);
 
+  /// Polled before each finger draw of the fixed-pose projection (a sample can take
+  /// hundreds of IK solves): when it returns true, the sample is given up (nullopt). The
+  /// free-pose projection polls its projector's own stop (GsProjector::SetStop).
+  void SetStop(std::function<bool()> stop) { stop_ = std::move(stop); }
+
  private:
   // A random surface point for finger f with the object at X_WO: within the contact cone
   // of the direction to the finger's base, its normal facing the finger; nullopt after 200
@@ -156,6 +162,7 @@ class GsNodeSampler {
   NodeSamplerOptions options_;
   GsProjector* projector_;
   ValidityChecker* checker_;
+  std::function<bool()> stop_;
 };
 
 }  // namespace dexplan
