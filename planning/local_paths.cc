@@ -79,6 +79,16 @@ bool CheckInBisectionOrder(const HandModel& hand, int n, Make make, Check check,
   return true;
 }
 
+// Whether a fingertip `distance` (m) from where it should be halfway between two path steps
+// exceeds `max_deviation`; if so, `reason` says so (kIk, the finger, the distance as residual).
+bool TipDeviates(int finger, double distance, double max_deviation, ValidityReport* reason) {
+  if (!(distance > max_deviation)) return false;
+  reason->failure = ValidityFailure::kIk;
+  reason->finger = finger;
+  reason->residual = distance;
+  return true;
+}
+
 // The first step i of `configs` (from configuration i to i + 1) at whose midpoint, joints
 // and object pose halfway, a grasping fingertip is farther than `max_deviation` from the
 // mean of its contact's tip points at both ends (object frame); -1 if none. Sets `reason`
@@ -98,12 +108,7 @@ int FirstDeviatingStep(const HandModel& hand,
                  finger.TipCentreAt(b.contacts[f]->p_OS, b.contacts[f]->n_O));
       const FingerJointVector q_mid = 0.5 * (a.q[f] + b.q[f]);
       const double d = (X_OW_mid * FingertipPosition(hand, f, q_mid) - c_O).norm();
-      if (d > max_deviation) {
-        reason->failure = ValidityFailure::kIk;
-        reason->finger = f;
-        reason->residual = d;
-        return static_cast<int>(i);
-      }
+      if (TipDeviates(f, d, max_deviation, reason)) return static_cast<int>(i);
     }
   }
   return -1;
@@ -227,8 +232,8 @@ LocalPathResult LocalPlanner::CheckLinearPath(const ManipulationConfiguration& a
   };
   int failed = -1;
   const bool ok = CheckInBisectionOrder(
-      checker_->hand(), n, make, [&](ManipulationConfiguration* c) { return checker_->Check(c); }, &configs,
-      &failed, &result.reason, stop_);
+      checker_->hand(), n, make, [&](ManipulationConfiguration* c) { return checker_->Check(c); },
+      &configs, &failed, &result.reason, stop_);
   result.valid = ok;
   if (ok) {
     failed = FirstDeviatingStep(checker_->hand(), configs, options_.max_tip_deviation,
@@ -327,12 +332,7 @@ bool LocalPlanner::FingertipLine(ManipulationConfiguration* config, int finger,
       const Eigen::Vector3d p_prev = from + (to - from) * (static_cast<double>(i - 1) / n);
       const double d =
           (FingertipPosition(checker_->hand(), finger, q_mid) - 0.5 * (p_prev + p)).norm();
-      if (d > options_.max_tip_deviation) {
-        reason->failure = ValidityFailure::kIk;
-        reason->finger = finger;
-        reason->residual = d;
-        return false;
-      }
+      if (TipDeviates(finger, d, options_.max_tip_deviation, reason)) return false;
     }
     path->push_back(config->q[finger]);
   }
