@@ -459,6 +459,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     Candidate c;
     c.regrasps_before_minimisation = CountRegrasps(steps);
     const double minimise_start = m.now();
+    BridgeStretches(&m.sequencer, options_.bridge_attempts, length_scale, &steps);
     MinimiseRegrasps(&m.sequencer, &steps);
     RemoveRedundantRegrasps(&m.sequencer, &steps);
     stats.time_minimise += m.now() - minimise_start;

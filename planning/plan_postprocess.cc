@@ -2,8 +2,12 @@
 #include "planning/plan_postprocess.h"
 
 #include <algorithm>
+#include <limits>
+#include <set>
+#include <tuple>
 
 #include "core/errors.h"
+#include "core/se3.h"
 
 namespace dexplan {
 
@@ -49,7 +53,110 @@ bool StitchTo(const PlanWaypoint& next, std::vector<PlanStep>* replayed) {
   return true;
 }
 
+// The configurations between the steps: before step k for k < size, after the last one.
+std::vector<ManipulationConfiguration> Boundaries(const std::vector<PlanStep>& steps) {
+  std::vector<ManipulationConfiguration> out;
+  out.reserve(steps.size() + 1);
+  for (const PlanStep& step : steps) out.push_back(StartOf(step));
+  if (!steps.empty()) out.push_back(EndOf(steps.back()));
+  return out;
+}
+
+// What identifies a boundary configuration for BridgeStretches' tried pairs: its pose and
+// its contacts, exactly (an unchanged step keeps them bit for bit).
+std::vector<double> BoundaryKey(const ManipulationConfiguration& c) {
+  std::vector<double> key(c.X_WO.matrix().data(), c.X_WO.matrix().data() + 12);
+  for (const std::optional<SurfacePoint>& contact : c.contacts) {
+    if (contact) key.insert(key.end(), contact->p_OS.data(), contact->p_OS.data() + 3);
+  }
+  return key;
+}
+
+// Replaces steps [i, j) by `bridge`'s if it is complete, holds the contacts of `target` (the
+// configuration before step j, or after the last step for j = size) and, for j < size, ends
+// where step j starts (StitchTo). False, and nothing changes, otherwise.
+bool Splice(MotionSequence* bridge, const ManipulationConfiguration& target, std::size_t i,
+            std::size_t j, std::vector<PlanStep>* steps) {
+  if (!bridge->complete || bridge->steps.empty()) return false;
+  if (!SameContacts(bridge->end, target)) return false;
+  if (j < steps->size() && !StitchTo((*steps)[j].waypoints.front(), &bridge->steps)) {
+    return false;
+  }
+  steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(i),
+               steps->begin() + static_cast<std::ptrdiff_t>(j));
+  steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(i), bridge->steps.begin(),
+                bridge->steps.end());
+  return true;
+}
+
+// One transfer from `a` to b's pose and the relocations to b's contacts, in the first order
+// that completes: the transfer first, then the relocations first. The second order needs the
+// transfer with b's contacts from a's pose, the same path as b's transfer to a's pose run
+// backwards, which is checked before the relocations (they are the costly part). Without
+// object motion, the relocations alone (a transfer would have length 0).
+MotionSequence Bridge(MotionSequencer* sequencer, const ManipulationConfiguration& a,
+                      const ManipulationConfiguration& b) {
+  if (a.X_WO.isApprox(b.X_WO, 1e-12)) {
+    MotionSequence relocations;
+    relocations.end = a;
+    relocations.complete = sequencer->Relocate(&relocations.end, b, -1,
+                                               std::numeric_limits<int>::max(),
+                                               &relocations.steps);
+    return relocations;
+  }
+  MotionSequence transfer_first = sequencer->TransferRegrasp(a, b, true);
+  if (transfer_first.complete || sequencer->TimeUp() ||
+      !sequencer->CheckTransfer(b, a.X_WO).valid) {
+    return transfer_first;
+  }
+  return sequencer->TransferRegrasp(a, b, false);
+}
+
 }  // namespace
+
+int BridgeStretches(MotionSequencer* sequencer, int max_attempts, double length_scale,
+                    std::vector<PlanStep>* steps) {
+  if (max_attempts < 0) throw InputError("BridgeStretches: max_attempts: expected >= 0");
+  std::set<std::pair<std::vector<double>, std::vector<double>>> tried;
+  int attempts = 0;
+  int bridged = 0;
+  while (attempts < max_attempts && !sequencer->TimeUp()) {
+    const std::vector<ManipulationConfiguration> ends = Boundaries(*steps);
+    const std::size_t n = steps->size();
+    // regrasps_before[k]: the regrasps of steps [0, k).
+    std::vector<int> regrasps_before(n + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      regrasps_before[k + 1] =
+          regrasps_before[k] + ((*steps)[k].type == PlanStep::Type::kRegrasp ? 1 : 0);
+    }
+    // (saved regrasps, object motion, i, j) of every stretch that would save one or more.
+    std::vector<std::tuple<int, double, std::size_t, std::size_t>> candidates;
+    for (std::size_t i = 0; i + 2 <= n; ++i) {
+      for (std::size_t j = i + 2; j <= n; ++j) {
+        const int saved = regrasps_before[j] - regrasps_before[i] -
+                          RegraspLowerBound(ends[i], ends[j]);
+        if (saved < 1) continue;
+        candidates.emplace_back(-saved, PoseDistance(ends[i].X_WO, ends[j].X_WO, length_scale),
+                                i, j);
+      }
+    }
+    std::sort(candidates.begin(), candidates.end());
+    bool replaced = false;
+    for (const auto& [minus_saved, motion, i, j] : candidates) {
+      if (attempts >= max_attempts || sequencer->TimeUp()) break;
+      if (!tried.emplace(BoundaryKey(ends[i]), BoundaryKey(ends[j])).second) continue;
+      ++attempts;
+      MotionSequence bridge = Bridge(sequencer, ends[i], ends[j]);
+      if (Splice(&bridge, ends[j], i, j, steps)) {
+        ++bridged;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) break;
+  }
+  return bridged;
+}
 
 int MinimiseRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* steps) {
   int merged = 0;

@@ -40,6 +40,26 @@ int MinimiseRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* steps);
 /// @return the number of regrasps removed.
 int RemoveRedundantRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* steps);
 
+/// Whole-stretch shortcuts by the classic local planner: a stretch of steps [i, j) whose
+/// regrasps outnumber the fingers whose contacts differ between its ends is replaced by one
+/// transfer from its first configuration to its last pose and the relocations of those
+/// fingers (MotionSequencer::TransferRegrasp, transfer first, or the relocations first
+/// when the transfer with the stretch's last contacts is valid), when that sequence is
+/// valid and ends in the stretch's last configuration. A path through the roadmap that turns
+/// the object past the goal and back, or relocates one finger again and again, has such
+/// stretches; Smooth()'s windows of a few steps cannot skip them. Stretches are tried by
+/// the regrasps they would save (most first), then by the object motion between their ends
+/// (least first); after each replacement the candidates are formed again from the new plan,
+/// and no pair of end configurations is tried twice.
+/// @param max_attempts the number of stretches tried at most (the count, not the clock,
+///   bounds it, so the same seed gives the same plan); 0 changes nothing.
+/// @param length_scale NodeMetric::length_scale, to rank the object motion.
+/// @param[in,out] steps a valid plan's steps; stays valid.
+/// @return the number of stretches replaced.
+/// @throws InputError if `max_attempts` < 0.
+int BridgeStretches(MotionSequencer* sequencer, int max_attempts, double length_scale,
+                    std::vector<PlanStep>* steps);
+
 /// Shortcutting: a random window of steps with at least two transfers is replaced by its
 /// relocations (same fingers, same new contacts, same order) at the window's first pose
 /// followed by one straight transfer to its last pose, or by that transfer first and the

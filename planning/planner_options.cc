@@ -38,6 +38,7 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
                   Positive("a positive number"))
           .Flag("lookahead_relocation", &O::lookahead_relocation)
           .Flag("shortcut_paths", &O::shortcut_paths)
+          .Integer("bridge_attempts", &O::bridge_attempts, AtLeast(0, ">= 0"))
           .Integer("smoothing_attempts", &O::smoothing_attempts, AtLeast(0, ">= 0"))
           .Integer("smoothing_window", &O::smoothing_window, AtLeast(2, ">= 2"))
           .Number("smoothing_time", &O::smoothing_time,

@@ -91,6 +91,11 @@ struct DmpPlannerOptions {
   /// valid ones as edges, so that the path decomposed skips the detours through the
   /// roadmap's random nodes. dmp only (the classic planner has no GS_n edges).
   bool shortcut_paths = true;
+  /// BridgeStretches()' max_attempts: stretches of the plan whose regrasps outnumber the
+  /// fingers whose contacts differ between their ends are tried as one transfer and those
+  /// relocations, before the other post-processing (0: off). Most attempts fail on their
+  /// first transfer check, which is cheap; the bound caps the pairs of a long plan.
+  int bridge_attempts = 1000;
   /// Smooth()'s SmoothingOptions::attempts, ::window and ::time (s) (shortcutting,
   /// docs/planning.md); its length scale is metric.length_scale.
   int smoothing_attempts = SmoothingOptions{}.attempts;

@@ -79,6 +79,67 @@ TEST(RemoveRedundantRegraspsTest, DropsARelocationUndoneLater) {
   ExpectValid(q.EndingAt(current), steps);
 }
 
+// Finger 1 relocated to c1, a 3 mm transfer along x, finger 1 relocated again to c2, a 3 mm
+// transfer along y: two regrasps where one would do.
+std::vector<PlanStep> RelocatedTwiceAcrossATransfer(QueryFixture* q,
+                                                    ManipulationConfiguration* end) {
+  const ManipulationConfiguration c1 = q->WithContact(q->start, 1, q->TurnedDirection(1, 0.1));
+  const ManipulationConfiguration c2 = q->WithContact(q->start, 1, q->TurnedDirection(1, 0.2));
+  std::vector<PlanStep> steps;
+  *end = q->start;
+  EXPECT_TRUE(q->sequencer.Relocate(end, c1, -1, 1, &steps));
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0.003, 0.0, 0.0), Eigen::Vector3d(0.0, 0.003, 0.0)}) {
+    ManipulationConfiguration moved = *end;
+    moved.X_WO = Translated(end->X_WO, d);
+    const MotionSequence t = q->sequencer.TransferRegrasp(*end, moved, true);
+    EXPECT_TRUE(t.complete);
+    steps.insert(steps.end(), t.steps.begin(), t.steps.end());
+    *end = t.end;
+    if (steps.size() == 2) {
+      EXPECT_TRUE(q->sequencer.Relocate(end, c2, -1, 1, &steps));
+    }
+  }
+  EXPECT_EQ(steps.size(), 4u);
+  EXPECT_EQ(CountRegrasps(steps), 2);
+  return steps;
+}
+
+TEST(BridgeStretchesTest, ReplacesAStretchByOneTransferAndTheRelocationsItNeeds) {
+  QueryFixture q("sphere_reorientation");
+  ManipulationConfiguration end;
+  std::vector<PlanStep> steps = RelocatedTwiceAcrossATransfer(&q, &end);
+  ExpectValid(q.EndingAt(end), steps);
+  const PlanWaypoint last = steps.back().waypoints.back();
+
+  // Steps [0, 3) hold two regrasps between ends that differ in finger 1's contact alone:
+  // the first candidate saving one, and the nearest of them. It becomes the first
+  // transfer with the start's contacts, then finger 1 straight to c2.
+  EXPECT_EQ(BridgeStretches(&q.sequencer, 1000, 0.035, &steps), 1);
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(CountRegrasps(steps), 1);
+  EXPECT_EQ(steps[0].type, PlanStep::Type::kTransfer);
+  EXPECT_TRUE(SameContact(*steps[0].contacts[1], *q.start.contacts[1]));
+  EXPECT_EQ(steps[1].type, PlanStep::Type::kRegrasp);
+  EXPECT_EQ(steps[1].finger, 1);
+  EXPECT_TRUE(SameContact(steps[1].to, *end.contacts[1]));
+  EXPECT_TRUE(steps.back().waypoints.back().X_WO.isApprox(last.X_WO, 1e-12));
+  EXPECT_EQ(steps.back().waypoints.back().q, last.q);
+  ExpectValid(q.EndingAt(end), steps);
+  // One regrasp for one finger whose contact differs: nothing left to save.
+  EXPECT_EQ(BridgeStretches(&q.sequencer, 1000, 0.035, &steps), 0);
+  EXPECT_EQ(steps.size(), 3u);
+}
+
+TEST(BridgeStretchesTest, NoAttemptsChangeNothingAndANegativeCountThrows) {
+  QueryFixture q("sphere_reorientation");
+  ManipulationConfiguration end;
+  std::vector<PlanStep> steps = RelocatedTwiceAcrossATransfer(&q, &end);
+  EXPECT_EQ(BridgeStretches(&q.sequencer, 0, 0.035, &steps), 0);
+  EXPECT_EQ(steps.size(), 4u);
+  EXPECT_THROW(BridgeStretches(&q.sequencer, -1, 0.035, &steps), InputError);
+}
+
 TEST(SmoothTest, ReplacesADetourByOneStraightTransfer) {
   QueryFixture q("sphere_reorientation");
   // Two transfers: 4 mm along x, then 4 mm along y; the straight one is 5.7 mm.
