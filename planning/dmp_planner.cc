@@ -101,6 +101,9 @@ struct Query {
   double time_sampling = 0.0;
   // The goal nodes: node 1, and with sample_goals those explore() adds.
   std::vector<int> goal_nodes = {1};
+  // The nodes and edges of the roadmaps Restart() dropped.
+  int dropped_nodes = 0;
+  int dropped_edges = 0;
   // The problem's goal is a region of poses or any grasp (no goal grasp).
   bool sample_goals = false;
 
@@ -113,6 +116,21 @@ struct Query {
   }
 
   double Elapsed() const { return now() - t0; }
+
+  // A new roadmap of `start` (node 0) and `goal` (node 1) alone, for an anytime restart
+  // (DmpPlannerOptions::optimise_restart_rounds). What names nodes or edges of the old one
+  // goes with it; the random stream, the regrasp seeds and the clock go on.
+  void Restart(const ManipulationConfiguration& start, const ManipulationConfiguration& goal) {
+    dropped_nodes += graph.num_nodes();
+    dropped_edges += graph.num_edges();
+    roadmap = Roadmap(options.metric, options.regrasp_cost);
+    decomposer.Reset();
+    tried_connections.clear();
+    tried_shortcuts.clear();
+    goal_nodes = {1};
+    graph.AddNode(start);
+    graph.AddNode(goal);
+  }
 
   bool Stopped() const {
     return (termination.stop != nullptr && termination.stop->load()) ||
@@ -322,8 +340,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   auto finish = [&](PlannerStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    stats.nodes = graph.num_nodes();
-    stats.edges = graph.num_edges();
+    stats.nodes = m.dropped_nodes + graph.num_nodes();
+    stats.edges = m.dropped_edges + graph.num_edges();
     stats.components = graph.num_components();
     stats.samples = m.samples;
     stats.time_sampling = m.time_sampling;
@@ -535,8 +553,8 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.first_cost_time = checked_at;
   stats.cost_history.push_back({stats.first_cost_time, best.cost});
 
-  // Anytime improvement: each round grows the graph by a fraction of its nodes, then plans
-  // again from it; a plan cheaper than the best that passes its check replaces it. A round
+  // Anytime improvement: each round grows the graph by a fraction of its nodes (or, every
+  // optimise_restart_rounds, starts a new one), then plans again from it; a plan cheaper than the best that passes its check replaces it. A round
   // whose path A* found before is not decomposed again. The deadline stops every check
   // that polls the clock, so the round in progress ends there; what it had not finished is
   // dropped (a cut check fails, and an unchecked plan is never kept).
@@ -544,35 +562,49 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     m.optimise_deadline = m.Elapsed() + termination.optimise_time;
     m.join_within_components = true;
     std::set<std::vector<int>> paths_tried = {path};
+    const int restart_every = options_.optimise_restart_rounds;
     while (stats.optimise_rounds < termination.max_optimise_rounds && !m.TimeUp() &&
            graph.num_nodes() < options_.max_nodes) {
       ++stats.optimise_rounds;
-      const int iterations =
-          std::max(kMinOptimiseIterations,
-                   static_cast<int>(std::ceil(options_.optimise_growth * graph.num_nodes())));
-      // Only explore(): the components that hold neither the start nor a goal do not matter
-      // to the path.
-      const double graph_start = m.now();
-      for (int i = 0; i < iterations && !m.TimeUp() && graph.num_nodes() < options_.max_nodes;
-           ++i) {
-        report_progress();
-        m.Explore();
+      if (restart_every > 0 && stats.optimise_rounds % restart_every == 0) {
+        // A restart: a new roadmap grown by Algorithm 1 (a forest, as for the first plan)
+        // until a path of it decomposes.
+        m.Restart(start, goal);
+        m.join_within_components = false;
+        paths_tried.clear();
+        steps.reset();
+        while (!steps && !m.TimeUp() && grow()) steps = search_and_decompose(&path);
+        m.join_within_components = true;
+        if (!steps || m.TimeUp()) continue;
+        paths_tried.insert(path);
+      } else {
+        const int iterations =
+            std::max(kMinOptimiseIterations,
+                     static_cast<int>(std::ceil(options_.optimise_growth * graph.num_nodes())));
+        // Only explore(): the components that hold neither the start nor a goal do not
+        // matter to the path.
+        const double graph_start = m.now();
+        for (int i = 0;
+             i < iterations && !m.TimeUp() && graph.num_nodes() < options_.max_nodes; ++i) {
+          report_progress();
+          m.Explore();
+        }
+        stats.time_graph += m.now() - graph_start;
+        // A decomposition that failed removed an edge, which may have cut every path to a
+        // goal: Algorithm 1 joins them again.
+        if (m.TimeUp() || !grow()) break;
+        // Every other round the search draws a factor in [1, 1 + kPathPerturbation] for
+        // each edge's cost: the regrasps of a path depend on where its fingers run out of
+        // reach, which the metric does not see, so paths a little longer than the cheapest
+        // are as likely to need fewer.
+        std::vector<double> cost_scale;
+        if (stats.optimise_rounds % 2 == 0) {
+          cost_scale.resize(graph.num_edges());
+          for (double& f : cost_scale) f = 1.0 + kPathPerturbation * m.rng.Uniform01();
+        }
+        steps = search_and_decompose(&path, cost_scale);
+        if (!steps || m.TimeUp() || !paths_tried.insert(path).second) continue;
       }
-      stats.time_graph += m.now() - graph_start;
-      // A decomposition that failed removed an edge, which may have cut every path to a
-      // goal: Algorithm 1 joins them again.
-      if (m.TimeUp() || !grow()) break;
-      // Every other round the search draws a factor in [1, 1 + kPathPerturbation] for each
-      // edge's cost: the regrasps of a path depend on where its fingers run out of reach,
-      // which the metric does not see, so paths a little longer than the cheapest are as
-      // likely to need fewer.
-      std::vector<double> cost_scale;
-      if (stats.optimise_rounds % 2 == 0) {
-        cost_scale.resize(graph.num_edges());
-        for (double& f : cost_scale) f = 1.0 + kPathPerturbation * m.rng.Uniform01();
-      }
-      steps = search_and_decompose(&path, cost_scale);
-      if (!steps || m.TimeUp() || !paths_tried.insert(path).second) continue;
       Candidate candidate = post_process(std::move(*steps));
       if (m.TimeUp() || !(candidate.cost < best.cost)) continue;
       // A plan that fails its check is not kept; the best one so far is still returned.

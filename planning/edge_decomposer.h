@@ -39,6 +39,12 @@ class EdgeDecomposer {
   /// pose is a goal. Off by default.
   void set_goal_contacts_free(bool free) { goal_contacts_free_ = free; }
 
+  /// Forgets the cached decomposition of the last path (its edge ids): for a new roadmap.
+  void Reset() {
+    prefix_.clear();
+    prefix_steps_.clear();
+  }
+
  private:
   // The seed paper's dichotomic decomposition of configs[i..j] (recursive halving).
   bool Decompose(const std::vector<ManipulationConfiguration>& configs, int i, int j,

@@ -31,6 +31,7 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
           .Number("regrasp_weight", &O::regrasp_weight, NonNegative("a number >= 0"))
           .Number("optimise_growth", &O::optimise_growth, Positive("a positive number"))
+          .Integer("optimise_restart_rounds", &O::optimise_restart_rounds, AtLeast(0, ">= 0"))
           .Choice("decomposition", &O::decomposition,
                   {{"lazy", DecompositionMethod::kLazy},
                    {"dichotomic", DecompositionMethod::kDichotomic}})

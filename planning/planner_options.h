@@ -77,6 +77,14 @@ struct DmpPlannerOptions {
   /// Anytime improvement: each round grows the graph by this fraction of its nodes (at
   /// least 10 explore() samples) before planning again.
   double optimise_growth = 0.1;
+  /// Anytime improvement: every this many rounds (>= 0; 0 never) the round is a restart
+  /// instead: a new roadmap of the start and the goal alone, grown by Algorithm 1 to its
+  /// first plan. The roadmap of one seed finds only so many plans; a fresh one draws another
+  /// from the whole distribution of first plans, whose best is often cheaper. The default,
+  /// every round, found the cheapest plans on the seed tasks (10 s, 25 seeds: sphere 6.00
+  /// regrasps on the mean against 7.44 by growing, pencil 7.52 against 8.32;
+  /// docs/BENCHMARKS.md, "anytime restarts").
+  int optimise_restart_rounds = 1;
   DecompositionMethod decomposition = DecompositionMethod::kLazy;
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its
   /// edge that still cannot be done by transfer + regrasps makes the edge fail.

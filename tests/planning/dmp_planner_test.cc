@@ -288,6 +288,42 @@ TEST(DmpPlannerTest, AnytimeImprovementLowersTheCostReproducibly) {
   }
 }
 
+// Anytime restarts (every round a new roadmap, the default) against growing one roadmap
+// (optimise_restart_rounds 0), 8 rounds each: both keep the first plan's cost as the first
+// cost, only lower it, return a plan that passes the validator and repeat themselves. A
+// restart drops the roadmap, so every round starts again from the start and the goal: the
+// nodes counted over the query grow by at least 2 a round.
+TEST(DmpPlannerTest, AnytimeRestartsPlanAfreshEachRoundReproducibly) {
+  const Problem problem = SeedProblem("sphere_reorientation");
+  DmpPlannerOptions restarts;
+  ASSERT_EQ(restarts.optimise_restart_rounds, 1);
+  DmpPlannerOptions growing;
+  growing.optimise_restart_rounds = 0;
+  const PlanResult first = DmpPlanner(problem, restarts, 2).Solve(ScaledLimit(60.0));
+  ASSERT_EQ(first.status, PlannerStatus::kSolved) << first.message;
+
+  Termination termination = ScaledLimit(120.0);
+  termination.optimise_time = 1000.0;
+  termination.max_optimise_rounds = 8;
+  const PlanResult ra = DmpPlanner(problem, restarts, 2).Solve(termination);
+  const PlanResult rb = DmpPlanner(problem, restarts, 2).Solve(termination);
+  const PlanResult rg = DmpPlanner(problem, growing, 2).Solve(termination);
+  for (const PlanResult* r : {&ra, &rb, &rg}) {
+    ASSERT_EQ(r->status, PlannerStatus::kSolved) << r->message;
+    EXPECT_EQ(r->stats.optimise_rounds, 8);
+    EXPECT_EQ(r->stats.first_cost, first.stats.first_cost);
+    EXPECT_LE(r->stats.final_cost, r->stats.first_cost);
+    EXPECT_TRUE(ValidatePlan(problem, *r->plan).passed);
+  }
+  EXPECT_GE(ra.stats.nodes, first.stats.nodes + 2 * 8);
+  EXPECT_EQ(rb.stats.final_cost, ra.stats.final_cost);
+  EXPECT_EQ(rb.stats.nodes, ra.stats.nodes);
+  ASSERT_EQ(rb.plan->steps.size(), ra.plan->steps.size());
+  for (std::size_t i = 0; i < ra.plan->steps.size(); ++i) {
+    EXPECT_EQ(rb.plan->steps[i].waypoints.back().q, ra.plan->steps[i].waypoints.back().q);
+  }
+}
+
 // The time limit ends the improvement, not the query's success: the best plan found by
 // then is returned.
 TEST(DmpPlannerTest, TimeLimitEndsTheImprovementWithThePlanFound) {
