@@ -554,10 +554,11 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   stats.cost_history.push_back({stats.first_cost_time, best.cost});
 
   // Anytime improvement: each round grows the graph by a fraction of its nodes (or, every
-  // optimise_restart_rounds, starts a new one), then plans again from it; a plan cheaper than the best that passes its check replaces it. A round
-  // whose path A* found before is not decomposed again. The deadline stops every check
-  // that polls the clock, so the round in progress ends there; what it had not finished is
-  // dropped (a cut check fails, and an unchecked plan is never kept).
+  // optimise_restart_rounds, starts a new one), then plans again from it; a plan cheaper
+  // than the best that passes its check replaces it. A round whose path A* found before is
+  // not decomposed again. The deadline stops every check that polls the clock, so the round
+  // in progress ends there; what it had not finished is dropped (a cut check fails, and an
+  // unchecked plan is never kept).
   if (termination.optimise_time > 0.0 && termination.max_optimise_rounds > 0) {
     m.optimise_deadline = m.Elapsed() + termination.optimise_time;
     m.join_within_components = true;
