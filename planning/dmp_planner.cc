@@ -527,13 +527,15 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   // loop ends; the clock bounds it).
   std::vector<int> path;
   std::optional<std::vector<PlanStep>> steps;
-  while (!steps) {
-    if (m.TimeUp()) return stopped();
-    if (!grow()) {
-      return m.TimeUp() ? stopped()
-                        : finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
-    }
-    steps = search_and_decompose(&path);
+  // Algorithm 1 until a path to a goal decomposes (`path`, `steps`), or the clock or
+  // max_nodes ends it (`steps` empty).
+  auto grow_to_plan = [&] {
+    while (!steps && !m.TimeUp() && grow()) steps = search_and_decompose(&path);
+  };
+  grow_to_plan();
+  if (!steps) {
+    return m.TimeUp() ? stopped()
+                      : finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
   }
   Candidate best = post_process(std::move(*steps));
   switch (validate(&best)) {
@@ -574,7 +576,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
         m.join_within_components = false;
         paths_tried.clear();
         steps.reset();
-        while (!steps && !m.TimeUp() && grow()) steps = search_and_decompose(&path);
+        grow_to_plan();
         m.join_within_components = true;
         if (!steps || m.TimeUp()) continue;
         paths_tried.insert(path);

@@ -13,6 +13,14 @@ namespace dexplan {
 
 namespace {
 
+// Replaces steps [first, last) of *steps by `with`.
+void ReplaceSteps(std::size_t first, std::size_t last, const std::vector<PlanStep>& with,
+                  std::vector<PlanStep>* steps) {
+  const auto begin = steps->begin() + static_cast<std::ptrdiff_t>(first);
+  steps->insert(steps->erase(begin, begin + static_cast<std::ptrdiff_t>(last - first)),
+                with.begin(), with.end());
+}
+
 // Re-plans steps [first, last) from `current` with their own targets (a transfer's end
 // pose, a regrasp's finger and new contact); appends to *out. False if one fails.
 bool Replay(MotionSequencer* sequencer, const std::vector<PlanStep>& steps, std::size_t first,
@@ -75,17 +83,14 @@ std::vector<double> BoundaryKey(const ManipulationConfiguration& c) {
 // Replaces steps [i, j) by `bridge`'s if it is complete, holds the contacts of `target` (the
 // configuration before step j, or after the last step for j = size) and, for j < size, ends
 // where step j starts (StitchTo). False, and nothing changes, otherwise.
-bool Splice(MotionSequence* bridge, const ManipulationConfiguration& target, std::size_t i,
-            std::size_t j, std::vector<PlanStep>* steps) {
+bool ReplaceStretch(MotionSequence* bridge, const ManipulationConfiguration& target,
+                    std::size_t i, std::size_t j, std::vector<PlanStep>* steps) {
   if (!bridge->complete || bridge->steps.empty()) return false;
   if (!SameContacts(bridge->end, target)) return false;
   if (j < steps->size() && !StitchTo((*steps)[j].waypoints.front(), &bridge->steps)) {
     return false;
   }
-  steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(i),
-               steps->begin() + static_cast<std::ptrdiff_t>(j));
-  steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(i), bridge->steps.begin(),
-                bridge->steps.end());
+  ReplaceSteps(i, j, bridge->steps, steps);
   return true;
 }
 
@@ -147,7 +152,7 @@ int BridgeStretches(MotionSequencer* sequencer, int max_attempts, double length_
       if (!tried.emplace(BoundaryKey(ends[i]), BoundaryKey(ends[j])).second) continue;
       ++attempts;
       MotionSequence bridge = Bridge(sequencer, ends[i], ends[j]);
-      if (Splice(&bridge, ends[j], i, j, steps)) {
+      if (ReplaceStretch(&bridge, ends[j], i, j, steps)) {
         ++bridged;
         replaced = true;
         break;
@@ -207,10 +212,7 @@ int RemoveRedundantRegrasps(MotionSequencer* sequencer, std::vector<PlanStep>* s
     std::vector<PlanStep> replayed;
     if (Replay(sequencer, *steps, k + 1, m + 1, StartOf(first), &replayed) &&
         (m + 1 >= steps->size() || StitchTo((*steps)[m + 1].waypoints.front(), &replayed))) {
-      steps->erase(steps->begin() + static_cast<std::ptrdiff_t>(k),
-                   steps->begin() + static_cast<std::ptrdiff_t>(m) + 1);
-      steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(k), replayed.begin(),
-                    replayed.end());
+      ReplaceSteps(k, m + 1, replayed, steps);
       ++removed;
       continue;  // the same position now holds the next step
     }
@@ -269,9 +271,7 @@ int Smooth(MotionSequencer* sequencer, RandomGenerator* rng, const SmoothingOpti
     } else {
       last.waypoints.back().q[last.finger] = old_end.q[last.finger];
     }
-    steps->erase(window_begin, window_end);
-    steps->insert(steps->begin() + static_cast<std::ptrdiff_t>(i), replayed.begin(),
-                  replayed.end());
+    ReplaceSteps(i, j + 1, replayed, steps);
     ++accepted;
   }
   return accepted;
