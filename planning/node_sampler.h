@@ -54,10 +54,9 @@ struct NodeSamplerOptions {
   /// turns at most informed_slack (rad, > 0) more than it must (InformedRotation()). As
   /// informed RRT* samples its ellipsoid: a node far off the start-goal rotation gives a
   /// path that turns the object back and forth, and more regrasps. The uniform rest keeps
-  /// every orientation reachable, for tasks that must turn further. Measured on the seed
-  /// tasks and four Allegro-like tasks (0.9 and 0.2 against 0.5 and 0.5, 50 and 20 seeds):
-  /// fewer nodes, fewer regrasps and shorter times on all but one (docs/BENCHMARKS.md,
-  /// "bridges, informed sampling and anytime restarts").
+  /// every orientation reachable, for tasks that must turn further. The defaults were
+  /// chosen by measurement (docs/BENCHMARKS.md, "bridges, informed sampling and anytime
+  /// restarts").
   double informed_fraction = 0.9;
   double informed_slack = 0.2;
   /// The defaults are `reachable` and `fixed_pose` (the seed's are `facing_bases` and

@@ -81,9 +81,8 @@ struct DmpPlannerOptions {
   /// instead: a new roadmap of the start and the goal alone, grown by Algorithm 1 to its
   /// first plan. The roadmap of one seed finds only so many plans; a fresh one draws another
   /// from the whole distribution of first plans, whose best is often cheaper. The default,
-  /// every round, found the cheapest plans on the seed tasks (10 s, 25 seeds: sphere 6.00
-  /// regrasps on the mean against 7.44 by growing, pencil 7.52 against 8.32;
-  /// docs/BENCHMARKS.md, "bridges, informed sampling and anytime restarts").
+  /// every round, is the one measured best (docs/BENCHMARKS.md, "bridges, informed
+  /// sampling and anytime restarts").
   int optimise_restart_rounds = 1;
   DecompositionMethod decomposition = DecompositionMethod::kLazy;
   /// kDichotomic decomposition of GS_n edges: a piece shorter than this fraction of its

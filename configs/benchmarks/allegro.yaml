@@ -7,12 +7,8 @@
 # per run. Usage:
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1 --only '*.dmp'
-# With today's defaults (96772fa, 50 seeds): the balls, the can and the cube about x solve
-# 50/50, 50/50, 50/50 and 49/50 (mean 0.96, 1.45, 0.24 and 9.6 s), the cube about z 0/5
-# (docs/BENCHMARKS.md, "the default node sampler").
-# With the informed sampling of d413ad7 (90 %, 0.2 rad) and bridges, 20 seeds: 20/20 each
-# for the balls, the cube about x and the can (mean 0.68, 1.30, 6.5 and 0.21 s;
-# docs/BENCHMARKS.md, "bridges, informed sampling and anytime restarts").
+# Figures: docs/BENCHMARKS.md ("bridges, informed sampling and anytime restarts" for today's
+# defaults, "the default node sampler" for the cube about z and the seed's sampler).
 # A first look with the seed's sampler (`dexplan plan`, seeds 1-5, 60 s, dexplan at 4665128,
 # on a 2-core machine busy compiling): the can 5/5 (0.2-0.9 s, 4 regrasps, every plan valid), the other four
 # tasks 0/5: their graphs never grew past the start, the goal and (ball about x) two more

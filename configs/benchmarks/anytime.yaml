@@ -3,10 +3,8 @@
 # the best cost against time per task (plots/TASK_cost.svg) and gives the first and the
 # final cost. Usage:
 #   dexplan bench configs/benchmarks/anytime.yaml --out anytime --jobs 2
-# (about 13 min for 50 runs with two jobs; `--runs 200` for the issue's table).
-# Each round is a restart by default (optimise_restart_rounds: 1): at 623ffb9, 50 runs, the
-# mean regrasps fell from 8.26 / 4.12 / 8.90 (first plans) to 6.02 / 4.00 / 7.54 (sphere / box /
-# pencil; docs/BENCHMARKS.md).
+# (`--runs 200` for the issue's table). Each round is a restart by default
+# (optimise_restart_rounds: 1). Figures: docs/BENCHMARKS.md.
 name: anytime
 runs: 50
 base_seed: 1

@@ -5,9 +5,9 @@ time_limit: 60
 optimise_time: 10
 memory_limit: 4096
 problems:
-  sphere: /work/main/configs/problems/sphere_reorientation.yaml
-  box: /work/main/configs/problems/box_reorientation.yaml
-  pencil: /work/main/configs/problems/pencil_inverting.yaml
+  sphere: ../../../configs/problems/sphere_reorientation.yaml
+  box: ../../../configs/problems/box_reorientation.yaml
+  pencil: ../../../configs/problems/pencil_inverting.yaml
 parameter_sets:
   restart1: {optimise_restart_rounds: 1}
   restart3: {optimise_restart_rounds: 3}

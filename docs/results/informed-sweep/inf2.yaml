@@ -4,9 +4,9 @@ base_seed: 1
 time_limit: 60
 memory_limit: 4096
 problems:
-  sphere: /work/main/configs/problems/sphere_reorientation.yaml
-  box: /work/main/configs/problems/box_reorientation.yaml
-  pencil: /work/main/configs/problems/pencil_inverting.yaml
+  sphere: ../../../configs/problems/sphere_reorientation.yaml
+  box: ../../../configs/problems/box_reorientation.yaml
+  pencil: ../../../configs/problems/pencil_inverting.yaml
 parameter_sets:
   inf09: {informed_fraction: 0.9}
   inf09s03: {informed_fraction: 0.9, informed_slack: 0.3}
