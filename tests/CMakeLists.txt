@@ -117,6 +117,18 @@ foreach(problem sphere_reorientation box_reorientation pencil_inverting five_fin
   add_test(NAME dexplan_inspect_${problem}
            COMMAND dexplan inspect ${PROJECT_SOURCE_DIR}/configs/problems/${problem}.yaml)
 endforeach()
+# The non-star-shaped mesh problems of issue K: every check passes at the start and the goal,
+# and the shipped meshes are what scripts/make_mesh.py writes.
+foreach(problem l_block_quarter_turn torus_ring_tilt)
+  add_test(NAME dexplan_inspect_check_${problem}
+           COMMAND dexplan inspect --check ${PROJECT_SOURCE_DIR}/configs/problems/${problem}.yaml)
+endforeach()
+add_test(NAME make_mesh_reproduces_shipped_meshes
+         COMMAND bash -c "set -e; d=$(mktemp -d); \
+           python3 ${PROJECT_SOURCE_DIR}/scripts/make_mesh.py l-block $d/l.off; \
+           python3 ${PROJECT_SOURCE_DIR}/scripts/make_mesh.py torus $d/t.off; \
+           cmp $d/l.off ${PROJECT_SOURCE_DIR}/configs/meshes/l_block.off; \
+           cmp $d/t.off ${PROJECT_SOURCE_DIR}/configs/meshes/torus_ring.off; rm -r $d")
 add_test(NAME dexplan_bad_input_exit_code
          COMMAND dexplan inspect ${PROJECT_SOURCE_DIR}/tests/data/problems/unknown_key.yaml)
 set_tests_properties(dexplan_bad_input_exit_code PROPERTIES WILL_FAIL TRUE)
