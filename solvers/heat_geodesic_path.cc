@@ -140,7 +140,13 @@ GeodesicPathResult HeatGeodesicSolver::TracePath(const GeodesicDistanceField& fi
       double tau = std::numeric_limits<double>::infinity();
       int exit_corner = -1;
       for (int k = 0; k < 3; ++k) {
-        if (db[k] < 0.0) {
+        // The vertex step admits a direction up to 1e-12 (relative) outside a face's wedge,
+        // so an edge the trace lies on, which it leaves that slowly, is no exit. Were it one,
+        // the trace would exit at no distance, back at the vertex, whose step would pick this
+        // face again: a cycle to the step limit, then the edge fallback (4 % of the traces
+        // on a 4,096-triangle torus, most of a planning query's time).
+        const double along_edge = -1e-12 * d.norm() * m.grad_b[face][k].norm();
+        if (db[k] < 0.0 && !(bary[k] <= 0.0 && db[k] >= along_edge)) {
           const double tk = std::max(bary[k], 0.0) / -db[k];
           if (tk < tau) {
             tau = tk;
@@ -148,7 +154,10 @@ GeodesicPathResult HeatGeodesicSolver::TracePath(const GeodesicDistanceField& fi
           }
         }
       }
-      DEXPLAN_DEMAND(exit_corner >= 0);  // db sums to zero and d != 0
+      if (exit_corner < 0) {  // db sums to zero and d != 0: only edges it runs along
+        stalled = true;
+        break;
+      }
       Eigen::Vector3d next = bary + tau * db;
       next[exit_corner] = 0.0;
       next = ClampBarycentric(next);

@@ -65,7 +65,14 @@ SurfacePoint SurfacePath::Evaluate(double s) const {
   return out;
 }
 
-void SurfacePathOptions::Validate() const { geodesic.Validate(); }
+void SurfacePathOptions::Validate() const {
+  geodesic.Validate();
+  if (!(geodesic_cache_mb >= 0.0) || !std::isfinite(geodesic_cache_mb)) {
+    throw InputError(fmt::format(
+        "surface path: geodesic_cache_mb: expected a finite number of MiB >= 0, got {}",
+        geodesic_cache_mb));
+  }
+}
 
 SurfacePathFactory::SurfacePathFactory(const ObjectModel& object, const SurfacePathOptions& options)
     : object_(&object), object_size_((object.bbox_max() - object.bbox_min()).norm()) {
@@ -90,6 +97,12 @@ SurfacePathFactory::SurfacePathFactory(const ObjectModel& object, const SurfaceP
   }
   if (method_ == SurfacePathMethod::kHeatGeodesic) {
     geodesic_ = std::make_unique<HeatGeodesicSolver>(object, options.geodesic);
+    const double field_bytes =
+        8.0 * std::max(1, geodesic_->statistics().num_vertices) + sizeof(FieldList::value_type);
+    if (options.geodesic_cache_mb > 0.0) {
+      field_capacity_ = static_cast<std::size_t>(
+          std::max(1.0, std::floor(options.geodesic_cache_mb * 1048576.0 / field_bytes)));
+    }
     return;
   }
   // Mesh adjacency for the radial face walk.
@@ -167,7 +180,7 @@ SurfacePathResult SurfacePathFactory::MakePath(const SurfacePoint& start, const 
   if (method_ == SurfacePathMethod::kRadial) {
     result = MakeRadialPath(start, end);
   } else {
-    GeodesicPathResult geodesic = geodesic_->ComputePath(start, end);
+    GeodesicPathResult geodesic = MakeGeodesicPath(start, end);
     result.status = geodesic.status;
     result.message = std::move(geodesic.message);
     result.used_edge_fallback = geodesic.used_edge_fallback;
@@ -188,6 +201,38 @@ SurfacePathResult SurfacePathFactory::MakePath(const SurfacePoint& start, const 
     result.path = SurfacePath();
   }
   return result;
+}
+
+GeodesicPathResult SurfacePathFactory::MakeGeodesicPath(const SurfacePoint& start,
+                                                        const SurfacePoint& end) {
+  const SourceKey key{start.face, start.p_OS.x(), start.p_OS.y(), start.p_OS.z()};
+  // A point that is not finite has no order to be kept by: no cache then.
+  if (field_capacity_ == 0 || !start.p_OS.allFinite()) {
+    ++field_misses_;
+    return geodesic_->ComputePath(start, end);
+  }
+  const auto found = field_index_.find(key);
+  if (found != field_index_.end()) {
+    ++field_hits_;
+    fields_.splice(fields_.begin(), fields_, found->second);
+  } else {
+    ++field_misses_;
+    fields_.emplace_front(key, geodesic_->ComputeDistance(start));
+    field_index_.emplace(key, fields_.begin());
+    if (fields_.size() > field_capacity_) {
+      field_index_.erase(fields_.back().first);
+      fields_.pop_back();
+    }
+  }
+  // ComputePath is ComputeDistance, then TracePath of that field (or the field's failure).
+  const GeodesicDistanceField& field = fields_.front().second;
+  if (field.status != SolverStatus::kSuccess) {
+    GeodesicPathResult failed;
+    failed.status = field.status;
+    failed.message = field.message;
+    return failed;
+  }
+  return geodesic_->TracePath(field, end);
 }
 
 namespace {

@@ -2,9 +2,12 @@
 #pragma once
 
 #include <array>
+#include <list>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Core>
@@ -78,8 +81,13 @@ struct SurfacePathOptions {
   SurfacePathMethod method = SurfacePathMethod::kAuto;
   /// Options of the heat-method solver, used when the method resolves to kHeatGeodesic.
   HeatGeodesicOptions geodesic;
-
-  /// Throws InputError if `geodesic` is invalid.
+  /// Memory (MiB) for the distance fields of recent geodesic path sources, which MakePath
+  /// reuses (least recently used dropped first; at least one field is kept when > 0). In a
+  /// planning query the same contacts start paths again and again (on a 4,096-triangle torus,
+  /// 6,000 paths from 425 sources), and the field is most of a path's cost. 0: none kept.
+  /// Default 64.
+  double geodesic_cache_mb = 64.0;
+  /// Throws InputError if `geodesic` is invalid or geodesic_cache_mb is not finite and >= 0.
   void Validate() const;
 };
 
@@ -124,11 +132,24 @@ class SurfacePathFactory {
   /// hold its point; otherwise the point is replaced by its radial ray cast (radial) or
   /// closest surface point (geodesic)). A constructed path whose MaxDistanceFromFaces
   /// exceeds 1e-7 of the object's bounding-box diagonal is not returned: the status is
-  /// then kNumericalFailure. Not thread-safe for geodesics (CHOLMOD workspaces).
+  /// then kNumericalFailure. A geodesic path is the trace of the distance field from
+  /// `start` (HeatGeodesicSolver::ComputePath), that field reused from the cache
+  /// (SurfacePathOptions::geodesic_cache_mb) when `start` (face and point, exactly) began a
+  /// recent path: the same path, bit for bit, either way. Not thread-safe for geodesics
+  /// (CHOLMOD workspaces and the cache).
   SurfacePathResult MakePath(const SurfacePoint& start, const SurfacePoint& end);
+
+  /// Geodesic paths whose source field came from the cache, and those that computed it.
+  long geodesic_cache_hits() const { return field_hits_; }
+  long geodesic_cache_misses() const { return field_misses_; }
 
  private:
   SurfacePathResult MakeRadialPath(const SurfacePoint& start, const SurfacePoint& end) const;
+  GeodesicPathResult MakeGeodesicPath(const SurfacePoint& start, const SurfacePoint& end);
+
+  // A path source: its face and its point, exactly.
+  using SourceKey = std::tuple<int, double, double, double>;
+  using FieldList = std::list<std::pair<SourceKey, GeodesicDistanceField>>;
 
   const ObjectModel* object_ = nullptr;
   double object_size_ = 0.0;  // bounding-box diagonal (m)
@@ -137,6 +158,12 @@ class SurfacePathFactory {
   std::vector<int> vertex_face_start_;        // CSR: faces around each vertex
   std::vector<int> vertex_faces_;
   std::unique_ptr<HeatGeodesicSolver> geodesic_;
+  // The distance fields of recent sources, most recently used first, and their index.
+  FieldList fields_;
+  std::map<SourceKey, FieldList::iterator> field_index_;
+  std::size_t field_capacity_ = 0;
+  long field_hits_ = 0;
+  long field_misses_ = 0;
 };
 
 }  // namespace dexplan

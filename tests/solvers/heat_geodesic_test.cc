@@ -202,6 +202,43 @@ TEST(HeatGeodesicTest, TorusMeridianDistance) {
   }
 }
 
+// Sources on mesh edges (here the torus's outer equator, a ring of edges, where a planner's
+// contacts at z = 0 lie): the trace ends by heading for the source along the edge, and
+// reaches it by following the field, never cycling at a vertex of the near field until
+// the step limit stops it and the edge fallback takes over (before the fix, 4 % of a
+// planning query's traces on this torus did, each 65,552 steps).
+TEST(HeatGeodesicTest, SourcesOnEdgesAreTracedWithoutTheEdgeFallback) {
+  const double R = 0.03;
+  const double r = 0.012;
+  const int n_major = 64;
+  const ObjectModel torus("torus", MakeTorus(R, r, n_major, 32));
+  HeatGeodesicSolver solver(torus);
+  ASSERT_EQ(solver.status(), SolverStatus::kSuccess) << solver.message();
+  RandomGenerator rng(11);
+  int fallbacks = 0;
+  int most_steps = 0;
+  for (int i = 0; i < 200; ++i) {
+    // A point of the equator's edge from vertex k to vertex k + 1 (both at z = 0).
+    const int k = static_cast<int>(rng.Uniform01() * n_major) % n_major;
+    const double t = 0.05 + 0.9 * rng.Uniform01();
+    auto equator = [&](int j) {
+      const double u = 2.0 * kPi * j / n_major;
+      return Eigen::Vector3d((R + r) * std::cos(u), (R + r) * std::sin(u), 0.0);
+    };
+    SurfacePoint source = torus.FindClosestPoint((1 - t) * equator(k) + t * equator(k + 1)).point;
+    source.p_OS.z() = 0.0;
+    const SurfacePoint target = torus.SampleSurface(&rng);
+    for (const auto& [from, to] : {std::pair{source, target}, std::pair{target, source}}) {
+      const GeodesicPathResult path = solver.ComputePath(from, to);
+      ExpectValidPath(torus, path, from.p_OS, to.p_OS);
+      fallbacks += path.used_edge_fallback ? 1 : 0;
+      most_steps = std::max(most_steps, path.num_trace_steps);
+    }
+  }
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_LT(most_steps, 2000);
+}
+
 TEST(HeatGeodesicTest, SourceAtVertexAndTargetEqualToSource) {
   const ObjectModel box("box", MakeBox(Eigen::Vector3d(0.05, 0.05, 0.05)));
   HeatGeodesicSolver solver(box);

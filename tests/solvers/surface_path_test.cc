@@ -269,6 +269,57 @@ TEST(SurfacePathTest, Deterministic) {
   }
 }
 
+// The cache of source fields changes no geodesic path: with it (large, or holding a single
+// field, so that sources are dropped and computed again) and without it, a sequence of paths
+// that reuses sources gives the same points bit for bit; the counters say which paths
+// reused a field.
+TEST(SurfacePathTest, GeodesicSourceCacheKeepsEveryPathBitForBit) {
+  const ObjectModel torus("torus", MakeTorus(0.03, 0.012, 32, 16));
+  RandomGenerator rng(5);
+  std::vector<SurfacePoint> points;
+  for (int i = 0; i < 4; ++i) points.push_back(torus.SampleSurface(&rng));
+  // Each source starts paths to the other three, then again in another order.
+  std::vector<std::pair<int, int>> pairs;
+  for (int round = 0; round < 2; ++round) {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        if (i != j) pairs.emplace_back(round == 0 ? i : 3 - i, j);
+      }
+    }
+  }
+  SurfacePathOptions none;
+  none.geodesic_cache_mb = 0.0;
+  SurfacePathOptions one;
+  one.geodesic_cache_mb = 1e-9;  // room for one field only
+  SurfacePathFactory uncached(torus, none);
+  SurfacePathFactory single(torus, one);
+  SurfacePathFactory cached(torus);
+  for (const auto& [i, j] : pairs) {
+    const SurfacePathResult expected = uncached.MakePath(points[i], points[j]);
+    ASSERT_EQ(expected.status, SolverStatus::kSuccess) << expected.message;
+    for (SurfacePathFactory* factory : {&single, &cached}) {
+      const SurfacePathResult got = factory->MakePath(points[i], points[j]);
+      ASSERT_EQ(got.status, SolverStatus::kSuccess) << got.message;
+      ASSERT_EQ(got.path.num_points(), expected.path.num_points());
+      for (int k = 0; k < got.path.num_points(); ++k) {
+        EXPECT_EQ(got.path.points()[k].p_OS, expected.path.points()[k].p_OS);
+        EXPECT_EQ(got.path.points()[k].face, expected.path.points()[k].face);
+      }
+    }
+  }
+  EXPECT_EQ(uncached.geodesic_cache_hits(), 0);
+  EXPECT_EQ(uncached.geodesic_cache_misses(), 24);
+  // The three paths from a source run in a row, so one field serves two of them; the second
+  // round starts with the source the first ended with (3): 7 fields computed. The large
+  // cache computes each of the four sources once.
+  EXPECT_EQ(single.geodesic_cache_misses(), 7);
+  EXPECT_EQ(single.geodesic_cache_hits(), 17);
+  EXPECT_EQ(cached.geodesic_cache_misses(), 4);
+  EXPECT_EQ(cached.geodesic_cache_hits(), 20);
+  none.geodesic_cache_mb = -1.0;
+  EXPECT_THROW(SurfacePathFactory(torus, none), InputError);
+}
+
 // A segment that cuts under an edge is measured by its depth; a path through the edge is 0.
 TEST(SurfacePathTest, MaxDistanceFromFacesMeasuresAChordUnderAnEdge) {
   const ObjectModel box("box", MakeBox(Eigen::Vector3d(0.04, 0.04, 0.04)));
