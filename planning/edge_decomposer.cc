@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
+
+#include "planning/node_sampler.h"
 
 namespace dexplan {
 
@@ -32,6 +35,20 @@ bool EdgeDecomposer::Decompose(const std::vector<ManipulationConfiguration>& con
   const int mid = (i + j) / 2;
   return Decompose(configs, i, mid, steps) && Decompose(configs, mid, j, steps);
 }
+
+namespace {
+
+// `c` with every contact disambiguated (DisambiguateContact): a relocation puts these
+// contacts into the plan, and the plan validator looks their normals up by closest point.
+ManipulationConfiguration WithUnambiguousContacts(const ObjectModel& object,
+                                                  ManipulationConfiguration c) {
+  for (std::optional<SurfacePoint>& contact : c.contacts) {
+    if (contact) *contact = DisambiguateContact(object, *contact);
+  }
+  return c;
+}
+
+}  // namespace
 
 std::vector<int> EdgeDecomposer::RelocationTargets(int stop, int n) const {
   std::vector<int> targets;
@@ -105,7 +122,9 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         int moves = 0;
         std::vector<PlanStep> relocation;
         ManipulationConfiguration relocated = at;
-        sequencer_->Relocate(&relocated, configs[target], blocking, 1, &relocation, &moves);
+        sequencer_->Relocate(&relocated,
+                             WithUnambiguousContacts(sequencer_->object(), configs[target]),
+                             blocking, 1, &relocation, &moves);
         if (moves == 0) continue;
         steps->insert(steps->end(), motions.begin(), motions.end());
         steps->insert(steps->end(), relocation.begin(), relocation.end());

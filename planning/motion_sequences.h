@@ -41,6 +41,8 @@ class MotionSequencer {
 
   /// True once the query's time is up (the `time_up` predicate).
   bool TimeUp() const { return time_up_(); }
+  /// The object the motions are planned for.
+  const ObjectModel& object() const { return local_->checker().object(); }
 
   /// LocalPlanner::CheckTransfer.
   LocalPathResult CheckTransfer(const ManipulationConfiguration& a,

@@ -142,6 +142,12 @@ SurfacePoint InsetIntoFace(const ObjectModel& object, SurfacePoint point) {
   return point;
 }
 
+SurfacePoint DisambiguateContact(const ObjectModel& object, const SurfacePoint& point) {
+  const SurfacePoint closest = object.FindClosestPoint(point.p_OS).point;
+  if (closest.face == point.face || closest.n_O == point.n_O) return point;
+  return InsetIntoFace(object, point);
+}
+
 bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f) {
   const HandModel& hand = checker->hand();
   for (int step = 0; step < kGoalProjectionSteps; ++step) {

@@ -117,6 +117,14 @@ inline constexpr double kFaceInset = 1e-4;
 /// force closure. ProjectAtPose insets every closest point it takes.
 SurfacePoint InsetIntoFace(const ObjectModel& object, SurfacePoint point);
 
+/// `point` unchanged where the object's closest-point query (the plan validator's way to
+/// find a contact's normal) gives it its own face's normal; otherwise, a point on an edge or
+/// a vertex shared with a face of another normal, InsetIntoFace(point). Contacts evaluated
+/// on surface paths lie on edges wherever a path runs along one (a geodesic through a
+/// valley): on a 4,096-triangle torus, the two triangles of a quad differ by 11 degrees, and
+/// with the other normal a relocation target's grasp was not force closure.
+SurfacePoint DisambiguateContact(const ObjectModel& object, const SurfacePoint& point);
+
 /// Samples configurations of GS_n for Algorithm 1's explore() (seed paper §II.B.1): a
 /// random object pose and one random surface contact per finger (radial ray casts on a
 /// star-shaped object, uniform surface samples otherwise), projected onto GS_n by

@@ -210,5 +210,46 @@ TEST(InsetIntoFaceTest, MovesEdgeContactsIntoTheirFace) {
   EXPECT_GT(corners, 0);
 }
 
+// On the box's faces' diagonals (the two triangles of a face are coplanar) a contact keeps
+// its place; on a box edge (90 degrees between the faces) it moves into its face, whichever
+// face it names, and the closest-point query then gives that face's normal.
+TEST(DisambiguateContactTest, MovesOnlyContactsWhoseNormalTheClosestPointQueryWouldChange) {
+  const Problem problem = test::SeedProblem("box_reorientation");
+  const ObjectModel& object = problem.object;
+  int moved = 0;
+  int kept = 0;
+  for (int face = 0; face < static_cast<int>(object.mesh().triangles.size()); ++face) {
+    const Eigen::Vector3i& t = object.mesh().triangles[face];
+    const Eigen::Vector3d& n = object.face_normal(face);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p =
+          0.5 * (object.mesh().vertices[t[k]] + object.mesh().vertices[t[(k + 1) % 3]]);
+      const SurfacePoint point{p, n, face};
+      const SurfacePoint result = DisambiguateContact(object, point);
+      const SurfacePoint closest = object.FindClosestPoint(result.p_OS).point;
+      EXPECT_EQ(result.face, face);
+      EXPECT_GT(closest.n_O.dot(n), 1.0 - 1e-12) << face << " " << k;
+      if (result.p_OS == p) {
+        ++kept;
+      } else {
+        ++moved;
+        EXPECT_EQ(result.p_OS, InsetIntoFace(object, point).p_OS);
+      }
+    }
+    const Eigen::Vector3d centroid = (object.mesh().vertices[t[0]] + object.mesh().vertices[t[1]] +
+                                      object.mesh().vertices[t[2]]) /
+                                     3.0;
+    const SurfacePoint inside{centroid, n, face};
+    EXPECT_EQ(DisambiguateContact(object, inside).p_OS, inside.p_OS);
+  }
+  // Of the 36 edge midpoints of the 12 triangles, 12 are on face diagonals: the query finds
+  // one of the two coplanar triangles, which has the same normal (kept); the other 24 are on
+  // box edges, where the query gives the neighbouring face for one of each pair (12 moved
+  // today; which one depends on the tree's order).
+  EXPECT_EQ(moved + kept, 36);
+  EXPECT_GE(moved, 1);
+  EXPECT_GE(kept, 12);
+}
+
 }  // namespace
 }  // namespace dexplan
