@@ -55,7 +55,10 @@ std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Iso
       if (object.is_star_shaped()) {
         point = object.RadialRayCast(p_OT - object.reference_point());
       } else {
-        point = object.FindClosestPoint(p_OT).point;
+        // The closest point lies on an edge or a vertex whenever the fingertip is in that
+        // feature's Voronoi region; its face is then the query's choice, and another query
+        // from the point itself (the validator's) may pick a face of another normal.
+        point = DisambiguateContact(object, object.FindClosestPoint(p_OT).point);
       }
       if (!point || (p_OT - point->p_OS).dot(point->n_O) <= 0.0) continue;
       if (q_out != nullptr) *q_out = q;

@@ -141,6 +141,27 @@ TEST(GsNodeSamplerTest, ReachableContactsSuitAHandWithAnOpposedThumb) {
   }
 }
 
+// On objects that are not star-shaped the reachable sampler takes the surface point closest
+// to a fingertip, which lies on an edge or a vertex when the fingertip is in its Voronoi
+// region. Every contact of a sampled node keeps the normal that the validator's
+// closest-point query gives it (before DisambiguateContact in the sampler, the soak's
+// boxes_95 and torus_64 had nodes whose contacts' normals were 90 and 73 degrees off it,
+// and plans the final check caught).
+TEST(GsNodeSamplerTest, ContactsOfSamplesOnMeshesHaveTheValidatorsNormal) {
+  for (const char* name : {"l_block_quarter_turn", "torus_ring_tilt"}) {
+    const Problem problem = test::SeedProblem(name);
+    ASSERT_FALSE(problem.object.is_star_shaped()) << name;
+    const Sampled sampled = SampleMany(problem, 3, 150);
+    EXPECT_GT(sampled.valid, 10) << name;
+    for (const ManipulationConfiguration& node : sampled.nodes) {
+      for (int f = 0; f < node.num_fingers(); ++f) {
+        const SurfacePoint& c = *node.contacts[f];
+        const SurfacePoint closest = problem.object.FindClosestPoint(c.p_OS).point;
+        EXPECT_GT(closest.n_O.dot(c.n_O), 1.0 - 1e-12) << name << " finger " << f;
+      }
+    }
+  }
+}
 
 // The fixed-pose projection on the same hand: each finger is projected alone at the drawn
 // pose and drawn again when it fails, so far more samples become valid grasps than with
