@@ -3,7 +3,7 @@
 """Writes a closed test mesh as an OFF file (metres, wound outwards, see docs/object-format.md).
 
   scripts/make_mesh.py l-block OUT.off [--length 0.06] [--width 0.04] [--height 0.03]
-                                       [--notch-length 0.03] [--notch-depth 0.02]
+                                       [--notch-length 0.04] [--notch-depth 0.02]
                                        [--subdivide 4]
   scripts/make_mesh.py torus OUT.off [--major 0.03] [--minor 0.012]
                                      [--segments-major 64] [--segments-minor 32]
@@ -13,7 +13,8 @@ l-block: the outline (0,0) (L,0) (L,W-D) (L-N,W-D) (L-N,W) (0,W) extruded by H, 
   L x W x H block with an N x D notch taken out of one corner, centred at its bounding-box
   centre. It has 20 triangles (4 per cap, 2 per side face); every --subdivide level splits
   each triangle into four at its edge midpoints (the shape does not change): 4 levels give
-  5,120 triangles. Not star-shaped about its centroid for a deep enough notch.
+  5,120 triangles. The default 4 x 2 cm notch leaves two arms 2 cm wide, and the block is not
+  star-shaped about its centroid (a 3 x 2 cm notch still is).
 torus: a ring about the z axis through the origin, tube radius --minor about a circle of
   radius --major, 2 x segments-major x segments-minor triangles (64 x 32: 4,096).
 sphere: a geodesic sphere, the icosahedron's faces each cut into frequency^2 triangles on a
@@ -152,7 +153,7 @@ def main():
     p.add_argument("--length", type=float, default=0.06)
     p.add_argument("--width", type=float, default=0.04)
     p.add_argument("--height", type=float, default=0.03)
-    p.add_argument("--notch-length", type=float, default=0.03)
+    p.add_argument("--notch-length", type=float, default=0.04)
     p.add_argument("--notch-depth", type=float, default=0.02)
     p.add_argument("--subdivide", type=int, default=4)
     p = sub.add_parser("torus")

@@ -1,9 +1,10 @@
-# Issue K's first non-star-shaped mesh: an L-shaped block, 6 x 4 x 3 cm with a 3 x 2 cm notch
-# out of one corner, 5,120 triangles (`scripts/make_mesh.py l-block configs/meshes/l_block.off`:
-# the 20-triangle block cut four times at its edge midpoints, so the shape is the 20-triangle
-# one), upright, turned by pi/2 about the vertical axis. The radial parameterisation does not
-# apply (the block is not star-shaped about its centroid), so contacts are object-frame points.
-# The pose and grasps were drawn by
+# Issue K's first non-star-shaped mesh: an L-shaped block, 6 x 4 x 3 cm with a 4 x 2 cm notch
+# out of one corner (two arms 2 cm wide), 5,120 triangles (`scripts/make_mesh.py l-block
+# configs/meshes/l_block.off`: the 20-triangle block cut four times at its edge midpoints, so
+# the shape is the 20-triangle one), upright, turned by pi/2 about the vertical axis. It is
+# not star-shaped about its centroid (`dexplan inspect`: margin -5 mm), so contact paths are
+# heat-method geodesics and contacts are object-frame points. The pose and grasps were drawn
+# by
 #   dexplan generate --mesh configs/meshes/l_block.off --start-turn 0,0,1,0 --turn 0,0,1,90 --seed 1 --out DIR
 # which keeps only start and goal configurations that pass every validity check and in which
 # some finger can let go; the numbers below are its output unchanged. The goal pose is the
@@ -13,16 +14,16 @@ description: Turn a 6 x 4 x 3 cm L-shaped block (5,120 triangles) by pi/2 about 
 hand: ../hands/four_finger_hand.yaml
 object: {name: l_block, shape: mesh, file: ../meshes/l_block.off}
 start:
-  object_pose: {xyz: [0.0089049588741899263, 0.0072603189653910796, 0.085324652433825518], quat: [1, 0, 0, 0]}
+  object_pose: {xyz: [0.0098743300347529303, 0.00052301712116837457, 0.082489778241169681], quat: [1, 0, 0, 0]}
   grasp:
-    east: [0.030000000000000002, -0.016392908172082266, -0.013283859791969986]
-    north: [-0.0063025714772606857, 0.020000000000000004, 0.0095095326264835172]
-    west: [-0.029999999999999999, 0.0071338025337351211, 0.011404168404098039]
-    south: [0.016308195896458863, -0.02, -0.011081345740843533]
+    east: [0.030000000000000002, -0.016750374808080708, -0.014691563863028783]
+    north: [-0.016476956469688938, 0.02, 0.013491260098315489]
+    west: [-0.029999999999999999, 0.00593530124279339, -0.0015562193083189962]
+    south: [0.0079326292293626643, -0.02, -0.0023344855193263804]
 goal:
-  object_pose: {xyz: [0.00057162554085629777, 0.0089269856320580571, 0.085324652433825518], quat: [0.70710678118654757, 0, 0, 0.70710678118654746]}
+  object_pose: {xyz: [-0.00012566996524712368, 0.00052301712116854283, 0.082489778241169681], quat: [0.70710678118654757, 0, 0, 0.70710678118654746]}
   grasp:
-    east: [0.0040824563956820938, -0.02, 0.0092563716377698658]
-    north: [0.029999999999999999, -0.00078362689251482327, -0.0062791810481802844]
-    west: [-0.0077489929325466281, 0.020000000000000004, -0.0073154835323844579]
-    south: [-0.029999999999999999, -0.014775530942845932, -0.0037094743352875125]
+    east: [-0.00099738642755978668, -0.02, 0.008391118013677288]
+    north: [0.029999999999999999, -0.015172579408999493, 0.01408047167106574]
+    west: [-0.0137519924230033, 0.02, 0.010304992687381435]
+    south: [-0.029999999999999999, -0.015219598979142676, 0.0052483617719907994]
