@@ -121,8 +121,8 @@ SurfacePoint InsetIntoFace(const ObjectModel& object, SurfacePoint point);
 /// find a contact's normal) gives it its own face's normal; otherwise, a point on an edge or
 /// a vertex shared with a face of another normal, InsetIntoFace(point). Contacts evaluated
 /// on surface paths lie on edges wherever a path runs along one (a geodesic through a
-/// valley): on a 4,096-triangle torus, the two triangles of a quad differ by 11 degrees, and
-/// with the other normal a relocation target's grasp was not force closure.
+/// valley), and closest points wherever the query point is in an edge's or a vertex's
+/// Voronoi region; the force-closure verdict of a grasp can depend on which normal it gets.
 SurfacePoint DisambiguateContact(const ObjectModel& object, const SurfacePoint& point);
 
 /// Samples configurations of GS_n for Algorithm 1's explore() (seed paper §II.B.1): a

@@ -20,6 +20,7 @@ jobs=${4:-1}
 frequencies=${5:-"7 10 16 22 32 40 50"}
 here=$(cd "$(dirname "$0")" && pwd)
 hand=$here/../configs/hands/four_finger_hand.yaml
+task=$here/../configs/problems/sphere_reorientation.yaml
 mkdir -p "$out/meshes" "$out/problems"
 
 {
@@ -34,28 +35,31 @@ names=()
 for f in $frequencies; do
   python3 "$here/make_mesh.py" sphere "$out/meshes/sphere_$f.off" --radius 0.035 \
     --frequency "$f" >&2
-  # The seed task's poses and contacts (configs/problems/sphere_reorientation.yaml), on the
-  # geodesic mesh: directions from the centre put the contacts exactly on it.
-  cat > "$out/problems/sphere_$f.yaml" <<EOF
-name: sphere_$f
-description: The seed's sphere task on a geodesic sphere of frequency $f.
-hand: $hand
-object: {name: sphere_$f, shape: mesh, file: ../meshes/sphere_$f.off}
-start:
-  object_pose: {xyz: [0, 0, 0.085]}
-  grasp:
-    east:  {direction: [0.9397, 0, -0.3420]}
-    north: {direction: [0, 0.9397, -0.3420]}
-    west:  {direction: [-0.9397, 0, -0.3420]}
-    south: {direction: [0, -0.9397, -0.3420]}
-goal:
-  object_pose: {xyz: [0, 0, 0.085], rpy_deg: [180, 0, 0]}
-  grasp:
-    east:  {direction: [0.9397, 0, 0.3420]}
-    north: {direction: [0, -0.9397, 0.3420]}
-    west:  {direction: [-0.9397, 0, 0.3420]}
-    south: {direction: [0, 0.9397, 0.3420]}
-EOF
+  # The seed task (configs/problems/sphere_reorientation.yaml) with its object replaced by
+  # the geodesic mesh: its poses and its contacts, given as directions from the centre,
+  # which put them exactly on the mesh.
+  python3 - "$task" "$out/problems/sphere_$f.yaml" "$f" "$hand" <<'PY'
+import sys
+task, path, f, hand = sys.argv[1:]
+out, skip = [], False
+for line in open(task):
+    if line.startswith("#"):
+        continue  # the task's header, about its own mesh
+    if skip and line.startswith(" "):
+        continue  # the task's object map, replaced below
+    skip = False
+    if line.startswith("name:"):
+        line = "name: sphere_%s\n" % f
+    elif line.startswith("description:"):
+        line = "description: The seed's sphere task on a geodesic sphere of frequency %s.\n" % f
+    elif line.startswith("hand:"):
+        line = "hand: %s\n" % hand
+    elif line.startswith("object:"):
+        line = "object: {name: sphere_%s, shape: mesh, file: ../meshes/sphere_%s.off}\n" % (f, f)
+        skip = True
+    out.append(line)
+open(path, "w").write("".join(out))
+PY
   echo "  sphere_$f: problems/sphere_$f.yaml" >> "$out/mesh_scaling.yaml"
   names+=("sphere_$f")
 done

@@ -143,8 +143,7 @@ GeodesicPathResult HeatGeodesicSolver::TracePath(const GeodesicDistanceField& fi
         // The vertex step admits a direction up to 1e-12 (relative) outside a face's wedge,
         // so an edge the trace lies on, which it leaves that slowly, is no exit. Were it one,
         // the trace would exit at no distance, back at the vertex, whose step would pick this
-        // face again: a cycle to the step limit, then the edge fallback (4 % of the traces
-        // on a 4,096-triangle torus, most of a planning query's time).
+        // face again: a cycle to the step limit, then the edge fallback.
         const double along_edge = -1e-12 * d.norm() * m.grad_b[face][k].norm();
         if (db[k] < 0.0 && !(bary[k] <= 0.0 && db[k] >= along_edge)) {
           const double tk = std::max(bary[k], 0.0) / -db[k];

@@ -97,9 +97,9 @@ SurfacePathFactory::SurfacePathFactory(const ObjectModel& object, const SurfaceP
   }
   if (method_ == SurfacePathMethod::kHeatGeodesic) {
     geodesic_ = std::make_unique<HeatGeodesicSolver>(object, options.geodesic);
-    const double field_bytes =
-        8.0 * std::max(1, geodesic_->statistics().num_vertices) + sizeof(FieldList::value_type);
     if (options.geodesic_cache_mb > 0.0) {
+      const double field_bytes = 8.0 * std::max(1, geodesic_->statistics().num_vertices) +
+                                 sizeof(FieldList::value_type);
       field_capacity_ = static_cast<std::size_t>(
           std::max(1.0, std::floor(options.geodesic_cache_mb * 1048576.0 / field_bytes)));
     }
@@ -205,12 +205,12 @@ SurfacePathResult SurfacePathFactory::MakePath(const SurfacePoint& start, const 
 
 GeodesicPathResult SurfacePathFactory::MakeGeodesicPath(const SurfacePoint& start,
                                                         const SurfacePoint& end) {
-  const SourceKey key{start.face, start.p_OS.x(), start.p_OS.y(), start.p_OS.z()};
   // A point that is not finite has no order to be kept by: no cache then.
   if (field_capacity_ == 0 || !start.p_OS.allFinite()) {
     ++field_misses_;
     return geodesic_->ComputePath(start, end);
   }
+  const SourceKey key{start.face, start.p_OS.x(), start.p_OS.y(), start.p_OS.z()};
   const auto found = field_index_.find(key);
   if (found != field_index_.end()) {
     ++field_hits_;

@@ -83,9 +83,8 @@ struct SurfacePathOptions {
   HeatGeodesicOptions geodesic;
   /// Memory (MiB) for the distance fields of recent geodesic path sources, which MakePath
   /// reuses (least recently used dropped first; at least one field is kept when > 0). In a
-  /// planning query the same contacts start paths again and again (on a 4,096-triangle torus,
-  /// 6,000 paths from 425 sources), and the field is most of a path's cost. 0: none kept.
-  /// Default 64.
+  /// planning query the same contacts start path after path, and the field is most of a
+  /// path's cost. 0: none kept. Default 64.
   double geodesic_cache_mb = 64.0;
   /// Throws InputError if `geodesic` is invalid or geodesic_cache_mb is not finite and >= 0.
   void Validate() const;

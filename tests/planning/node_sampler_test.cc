@@ -144,9 +144,7 @@ TEST(GsNodeSamplerTest, ReachableContactsSuitAHandWithAnOpposedThumb) {
 // On objects that are not star-shaped the reachable sampler takes the surface point closest
 // to a fingertip, which lies on an edge or a vertex when the fingertip is in its Voronoi
 // region. Every contact of a sampled node keeps the normal that the validator's
-// closest-point query gives it (before DisambiguateContact in the sampler, the soak's
-// boxes_95 and torus_64 had nodes whose contacts' normals were 90 and 73 degrees off it,
-// and plans the final check caught).
+// closest-point query gives it.
 TEST(GsNodeSamplerTest, ContactsOfSamplesOnMeshesHaveTheValidatorsNormal) {
   for (const char* name : {"l_block_quarter_turn", "torus_ring_tilt"}) {
     const Problem problem = test::SeedProblem(name);

@@ -205,8 +205,7 @@ TEST(HeatGeodesicTest, TorusMeridianDistance) {
 // Sources on mesh edges (here the torus's outer equator, a ring of edges, where a planner's
 // contacts at z = 0 lie): the trace ends by heading for the source along the edge, and
 // reaches it by following the field, never cycling at a vertex of the near field until
-// the step limit stops it and the edge fallback takes over (before the fix, 4 % of a
-// planning query's traces on this torus did, each 65,552 steps).
+// the step limit stops it and the edge fallback takes over.
 TEST(HeatGeodesicTest, SourcesOnEdgesAreTracedWithoutTheEdgeFallback) {
   const double R = 0.03;
   const double r = 0.012;
