@@ -39,6 +39,7 @@ struct BenchArgs {
   std::vector<std::string> only;
   int jobs = 1;
   std::optional<double> optimise_time;  ///< overrides every experiment's optimise_time
+  std::optional<int> threads;           ///< overrides every experiment's options.threads
   std::string shard;
   bool resume = false;
   std::vector<std::string> merge_dirs;
@@ -103,10 +104,17 @@ void RunBench(const BenchArgs& args, std::ostream& out, std::ostream& err) {
     throw InputError(fmt::format(
         "--optimise-time: expected a finite number of seconds >= 0, got {}", *args.optimise_time));
   }
+  if (args.threads && (*args.threads < 1 || *args.threads > 64)) {
+    throw InputError(
+        fmt::format("--threads: expected an integer in [1, 64], got {}", *args.threads));
+  }
   const BenchConfig config = LoadBenchConfig(args.config);
   std::vector<BenchExperiment> experiments = SelectExperiments(config.experiments, args.only);
   if (args.optimise_time) {
     for (BenchExperiment& e : experiments) e.optimise_time = *args.optimise_time;
+  }
+  if (args.threads) {
+    for (BenchExperiment& e : experiments) e.options.threads = *args.threads;
   }
   std::vector<RunSpec> runs = MakeBenchRuns(experiments, args.runs);
   if (!args.shard.empty()) {
@@ -231,6 +239,9 @@ void AddBenchCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("--optimise-time", args->optimise_time,
                   "Seconds (>= 0) every run goes on improving its first plan, instead of each "
                   "experiment's optimise_time (0: return the first plan)");
+  cmd->add_option("--threads", args->threads,
+                  "Threads per run, 1 to 64, instead of each experiment's planner option "
+                  "`threads` (the plans do not change; --jobs runs of this many threads each)");
   cmd->add_option("--shard", args->shard, "Only the K-th of N slices of the run list: K/N");
   cmd->add_flag("--resume", args->resume, "Skip the runs already in DIR/runs.csv");
   CLI::App* merge = cmd->add_subcommand(

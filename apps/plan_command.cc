@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -32,6 +33,7 @@ struct PlanArgs {
   std::string html;
   std::string planner = "dmp";
   std::string options;
+  std::optional<int> threads;
   bool quiet = false;
   bool no_timings = false;
   bool print_options = false;
@@ -75,6 +77,9 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   cmd->add_option("--options", args->options,
                   "Planner options YAML (DmpPlannerOptions fields, docs/bench-format.md); "
                   "absent keys keep their defaults");
+  cmd->add_option("--threads", args->threads,
+                  "Threads that draw the samples, 1 to 64 (overrides the options' `threads`, "
+                  "default 1); the plan is the same for any number");
   cmd->add_option("--html", args->html,
                   "Also write the plan viewer here: one self-contained HTML page (docs/viewer.md)");
   cmd->add_flag("--print-options", args->print_options,
@@ -98,8 +103,15 @@ void AddPlanCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
       throw InputError(fmt::format("--optimise-rounds: expected a count >= 0, got {}",
                                    args->optimise_rounds));
     }
-    const DmpPlannerOptions options =
+    DmpPlannerOptions options =
         args->options.empty() ? DmpPlannerOptions{} : LoadDmpPlannerOptions(args->options);
+    if (args->threads) {
+      if (*args->threads < 1 || *args->threads > 64) {
+        throw InputError(
+            fmt::format("--threads: expected an integer in [1, 64], got {}", *args->threads));
+      }
+      options.threads = *args->threads;
+    }
     if (args->print_options) {
       out << WriteDmpPlannerOptions(options);
       return;

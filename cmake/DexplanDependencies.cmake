@@ -2,6 +2,7 @@
 # Every dependency is a Debian 12 package installed by scripts/setup.sh.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)            # target: Threads::Threads (the planner's sample threads)
 find_package(yaml-cpp REQUIRED)           # target: yaml-cpp (0.7)
 find_package(fmt REQUIRED)                # target: fmt::fmt
 find_package(fcl REQUIRED)                # target: fcl (use the target: fcl.pc forces -std=c++11)

@@ -28,10 +28,12 @@ dexplan_add_library(planning
     node_sampler.cc
     plan_postprocess.cc
     planner.cc
+    sample_pool.cc
     planner_options.cc
     planner_options_io.cc
     problem_checks.cc
     roadmap.cc
     validity.cc
   PUBLIC_DEPS dexplan::grasp dexplan::plan
-  PRIVATE_DEPS dexplan::plan_validator fcl dexplan_ompl nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS dexplan::plan_validator fcl dexplan_ompl nlohmann_json::nlohmann_json
+    Threads::Threads)

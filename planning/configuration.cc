@@ -48,4 +48,13 @@ PlanningCounters& PlanningCounters::operator+=(const PlanningCounters& other) {
   return *this;
 }
 
+PlanningCounters& PlanningCounters::operator-=(const PlanningCounters& other) {
+  ik_solves -= other.ik_solves;
+  fc_tests -= other.fc_tests;
+  collision_checks -= other.collision_checks;
+  return *this;
+}
+
+PlanningCounters operator-(PlanningCounters a, const PlanningCounters& b) { return a -= b; }
+
 }  // namespace dexplan

@@ -57,6 +57,9 @@ struct PlanningCounters {
   std::int64_t collision_checks = 0;
 
   PlanningCounters& operator+=(const PlanningCounters& other);
+  PlanningCounters& operator-=(const PlanningCounters& other);
 };
+
+PlanningCounters operator-(PlanningCounters a, const PlanningCounters& b);
 
 }  // namespace dexplan

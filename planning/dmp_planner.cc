@@ -21,6 +21,7 @@
 #include "planning/plan_validator.h"
 #include "planning/problem_checks.h"
 #include "planning/roadmap.h"
+#include "planning/sample_pool.h"
 #include "planning/validity.h"
 #include "solvers/allocator_tuning.h"
 #include "solvers/gs_projection.h"
@@ -34,6 +35,14 @@ constexpr int kMinOptimiseIterations = 10;
 // A goal region or a goal without a grasp: the fraction of explore() samples that are goal
 // configurations (GsNodeSampler::SampleGoal).
 constexpr double kGoalSampleFraction = 0.1;
+
+// Sample k of a query comes from the stream DeriveSeed(DeriveSeed(seed ^ kSampleStreams, 0),
+// k) (SamplePool): apart from the query's own stream, RandomGenerator(seed), and the regrasp
+// seeds, DeriveSeed(seed, i).
+constexpr std::uint64_t kSampleStreams = 0x73616d706c657321;  // "samples!"
+
+// With threads, the samples drawn ahead of the graph: this many per thread.
+constexpr int kSampleLookahead = 8;
 // Tries for the first goal configuration of such a goal before the query starts.
 constexpr int kFirstGoalTries = 1000;
 // Anytime improvement: the largest random factor on an edge's cost beyond 1.
@@ -66,6 +75,8 @@ struct Query {
         local(&checker, &paths, o.local),
         projector(p.hand, p.object, o.projection),
         sampler(p, o.sampler_options(), &projector, &checker),
+        pool(p, o, DeriveSeed(seed ^ kSampleStreams, 0), &sampler, &checker, o.threads,
+             kSampleLookahead * o.threads),
         roadmap(o.metric, o.regrasp_cost),
         sequencer(&local, seed, [this] { return TimeUp(); }),
         decomposer(&roadmap, &sequencer, o.decomposition, o.min_decomposition_fraction,
@@ -89,6 +100,7 @@ struct Query {
   LocalPlanner local;
   GsProjector projector;
   GsNodeSampler sampler;
+  SamplePool pool;
   Roadmap roadmap;
   MotionSequencer sequencer;
   EdgeDecomposer decomposer;
@@ -168,16 +180,12 @@ struct Query {
 
   void Explore() {
     const double sampling_start = now();
-    // A goal that is a region or any grasp is sampled as the graph grows: a
-    // kGoalSampleFraction of the samples are goal configurations.
-    const bool goal = sample_goals && rng.Uniform01() < kGoalSampleFraction;
-    std::optional<ManipulationConfiguration> sample =
-        goal ? sampler.SampleGoal(&rng) : sampler.Sample(&rng);
+    SampleDraw draw = pool.Next([this] { return TimeUp(); });
     ++samples;
     time_sampling += now() - sampling_start;
-    if (!sample) return;
-    const int id = graph.AddNode(std::move(*sample));
-    if (goal) goal_nodes.push_back(id);
+    if (!draw.configuration) return;
+    const int id = graph.AddNode(std::move(*draw.configuration));
+    if (draw.goal) goal_nodes.push_back(id);
     const std::vector<int> nearest = graph.Nearest(graph.node(id), options.neighbors + 1);
     if (strategy == ConnectionStrategy::kTransferRegrasp) {
       ConnectByTransferRegrasp(id, nearest);
@@ -345,7 +353,10 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     stats.components = graph.num_components();
     stats.samples = m.samples;
     stats.time_sampling = m.time_sampling;
-    stats.counters = m.checker.counters();
+    // The checks of the samples the graph got, wherever they were drawn, and the rest of the
+    // query's checker's.
+    stats.counters = m.checker.counters() - m.pool.caller_counters();
+    stats.counters += m.pool.consumed_counters();
     stats.time_total = m.Elapsed();
     if (result.plan) result.plan->stats = stats;
     return result;
@@ -370,6 +381,9 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
     return finish(PlannerStatus::kInvalidStart, "invalid start: " + r.Describe(problem_.hand));
   }
   m.sample_goals = any_goal_grasp || !problem_.goal_region.exact();
+  // A goal that is a region or any grasp is sampled as the graph grows: a
+  // kGoalSampleFraction of the samples are goal configurations.
+  if (m.sample_goals) m.pool.set_goal_fraction(kGoalSampleFraction);
   m.decomposer.set_goal_contacts_free(any_goal_grasp);
   if (any_goal_grasp) {
     // The first goal node: a goal configuration sampled at a goal pose.

@@ -84,7 +84,8 @@ struct PlanResult {
 /// run in two threads at once, not even with a planner per thread: Ipopt 3.11 with the
 /// sequential MUMPS keeps solver state in process-wide Fortran module variables (two
 /// concurrent projections crash in MUMPS). Run queries in parallel in processes (`dexplan
-/// bench --jobs`) or one at a time (the Python module holds a lock). Building a DMP or classic
+/// bench --jobs`) or one at a time (the Python module holds a lock). One query may use
+/// threads itself (DmpPlannerOptions::threads): its samplers call Ipopt under one mutex. Building a DMP or classic
 /// planner with DmpPlannerOptions::tune_allocator (the default) changes process-wide glibc
 /// malloc settings (TuneAllocatorForSolvers).
 class Planner {

@@ -46,6 +46,7 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
                   NonNegativeOrInfinity("a number of seconds >= 0 (or inf)"))
           .Flag("validate_plan", &O::validate_plan)
           .Flag("tune_allocator", &O::tune_allocator)
+          .Integer("threads", &O::threads, Interval(1.0, true, 64.0, true, "an integer in [1, 64]"))
           .Struct("metric", &O::metric, NodeMetricTable())
           .Struct("validity", &O::validity, ValidityOptionsTable())
           .Struct("local", &O::local, LocalPlannerOptionsTable())

@@ -118,6 +118,13 @@ struct DmpPlannerOptions {
   /// per-solve workspaces in the heap) when the planner is built. Process-wide: it affects
   /// every later allocation of the process.
   bool tune_allocator = true;
+  /// Threads of one query (1 to 64). Algorithm 1's samples (the random draws, their projection
+  /// onto GS_n and their validity checks) are drawn by this many threads, each with its own
+  /// solvers (SamplePool, planning/sample_pool.h); the graph, the local paths, the search and
+  /// the post-processing stay in the query's thread. The plan does not depend on it: sample
+  /// k comes from its own random stream whichever thread draws it, so a seed gives the same
+  /// plan with any number of threads.
+  int threads = 1;
   NodeMetric metric;
   ValidityOptions validity;
   LocalPlannerOptions local;

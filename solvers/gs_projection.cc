@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include <Eigen/Cholesky>
@@ -424,6 +425,11 @@ bool GsProjectionNlp::OnIteration(int, double, double, double) {
 }
 
 struct GsProjector::Impl {
+  // The application's solver structures go with it (MUMPS' among them): under the lock.
+  ~Impl() {
+    const std::lock_guard<std::mutex> lock(internal::IpoptMutex());
+    app = nullptr;
+  }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
 
@@ -484,10 +490,13 @@ GsProjectionResult GsProjector::Project(const GsSample& sample) {
   Ipopt::SmartPtr<internal::IpoptBridge> bridge = new internal::IpoptBridge(&nlp);
   bridge->set_starting_point(x0);
   nlp.set_stop(&stop_);
+  std::unique_lock<std::mutex> lock(internal::IpoptMutex());
   const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(bridge);
-  GsProjectionResult result = ResultAt(nlp, sample, bridge->x());
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
-  result.iterations = IsValid(stats) ? stats->IterationCount() : 0;
+  const int iterations = IsValid(stats) ? stats->IterationCount() : 0;
+  lock.unlock();
+  GsProjectionResult result = ResultAt(nlp, sample, bridge->x());
+  result.iterations = iterations;
   result.converged = internal::ToSolverStatus(status) == SolverStatus::kSuccess;
   result.status = internal::ResidualStatus(status, result.residual, options_.tolerance);
   result.newton_iterations = newton_iterations;

@@ -2,6 +2,7 @@
 #include "solvers/ipopt_finger_ik.h"
 
 #include <limits>
+#include <mutex>
 
 #include <coin/IpSolveStatistics.hpp>
 
@@ -111,6 +112,12 @@ class FingerIkTargetNlp final : public DenseNlp {
 
 struct IpoptFingerIk::Impl {
   Impl(const HandModel& hand, int finger) : nlp(hand, finger) {}
+  // The application's solver structures go with it (MUMPS' among them): under the lock.
+  ~Impl() {
+    const std::lock_guard<std::mutex> lock(internal::IpoptMutex());
+    app = nullptr;
+    bridge = nullptr;
+  }
   FingerIkTargetNlp nlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<internal::IpoptBridge> bridge;
@@ -155,6 +162,7 @@ FingerIkResult IpoptFingerIk::Solve(const Eigen::Vector3d& p_WT_target,
   o.SetNumericValue("mu_init", warm ? 1e-6 : 0.1);
   // ReOptimizeTNLP reuses the adapter and the linear solver's structures; it is only valid
   // after a first OptimizeTNLP on the same TNLP object (DESIGN.md §5).
+  std::unique_lock<std::mutex> lock(internal::IpoptMutex());
   const Ipopt::ApplicationReturnStatus status = impl_->solved_once
                                                     ? impl_->app->ReOptimizeTNLP(impl_->bridge)
                                                     : impl_->app->OptimizeTNLP(impl_->bridge);
@@ -164,6 +172,7 @@ FingerIkResult IpoptFingerIk::Solve(const Eigen::Vector3d& p_WT_target,
   result.q = impl_->bridge->x().cwiseMax(lower).cwiseMin(upper);
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
   result.iterations = IsValid(stats) ? stats->IterationCount() : 0;
+  lock.unlock();
   result.attempts = 1;
   result.residual = (FingertipPosition(*hand_, finger_, result.q) - p_WT_target).norm();
   result.status = internal::ResidualStatus(status, result.residual, options_.tolerance);

@@ -181,8 +181,14 @@ void IpoptBridge::Load(Index n, const Number* x) {
   for (Index k = 0; k < n; ++k) x_work_[k] = x[k];
 }
 
+std::mutex& IpoptMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication(const IpoptOptions& options,
                                                                std::string_view owner) {
+  const std::lock_guard<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   Ipopt::OptionsList& o = *app->Options();
   o.SetIntegerValue("print_level", 0);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <mutex>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -88,7 +89,15 @@ class IpoptBridge final : public Ipopt::TNLP {
   Ipopt::SolverReturn solver_return_ = Ipopt::UNASSIGNED;
 };
 
+/// The mutex every call of dexplan into Ipopt holds: creating, running and destroying an
+/// IpoptApplication. Ipopt 3.11 with the sequential MUMPS keeps solver state in
+/// process-wide Fortran module variables, so two solves at once, in two threads, crash in
+/// MUMPS (DESIGN.md §5); with the mutex, planner threads (DmpPlannerOptions::threads) may
+/// each own solvers. Not recursive: code that holds it must not call MakeIpoptApplication.
+std::mutex& IpoptMutex();
+
 /// A quiet (`print_level 0`, no banner) IpoptApplication with `options`, initialised.
+/// Takes IpoptMutex() while it builds the application.
 /// @param owner names the caller in the error message.
 /// @throws std::runtime_error "<owner>: Ipopt failed to initialise" if Initialize() fails.
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication(const IpoptOptions& options,

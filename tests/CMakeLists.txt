@@ -69,6 +69,7 @@ dexplan_add_tests(dexplan_planning_tests
     planning/planner_status_test.cc
     planning/planner_test.cc
     planning/problem_checks_test.cc
+    planning/sample_pool_test.cc
     planning/validity_test.cc
   DEPS dexplan::planning dexplan::plan_validator fmt::fmt)
 

@@ -187,7 +187,7 @@ def test_options_as_keywords_and_dict(sphere):
 
 def test_options_change_the_plan(sphere):
     base = dexplan.plan(sphere, seed=1).plan.to_json(timings=False)
-    other = dexplan.plan(sphere, seed=1, options={"alpha_start": 0.5})
+    other = dexplan.plan(sphere, seed=1, options={"neighbors": 2})
     assert other.solved and other.plan.to_json(timings=False) != base
 
 
