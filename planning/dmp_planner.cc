@@ -224,12 +224,35 @@ struct Query {
   }
 
   // Joins node `id` by GS_n linear paths to those `candidates` that are Connectable().
+  // With threads, the paths are checked in waves of up to `threads` candidates at once
+  // (SamplePool::CheckLinearPaths), each wave the next candidates that are Connectable();
+  // a path is used, and its work counted, only if its candidate is still Connectable() after
+  // the edges of the candidates before it in the wave (an edge can join it to `id`'s
+  // component). That is the one-by-one loop's outcome: Connectable() only turns false as
+  // edges are added, and a path's check does not depend on when or where it runs.
   void ConnectByLinearPaths(int id, const std::vector<int>& candidates) {
-    for (int other : candidates) {
-      if (!Connectable(id, other)) continue;
-      LocalPathResult path = local.CheckLinearPath(graph.node(other), graph.node(id));
-      if (!path.valid) continue;
-      roadmap.AddGsPathEdge(other, id, std::move(path.configurations));
+    const std::size_t width = static_cast<std::size_t>(options.threads);
+    std::size_t next = 0;
+    while (next < candidates.size()) {
+      std::vector<int> wave;
+      std::vector<std::pair<const ManipulationConfiguration*, const ManipulationConfiguration*>>
+          pairs;
+      for (; next < candidates.size() && wave.size() < width; ++next) {
+        const int other = candidates[next];
+        if (!Connectable(id, other)) continue;
+        wave.push_back(other);
+        pairs.emplace_back(&graph.node(other), &graph.node(id));
+      }
+      if (wave.empty()) return;
+      std::vector<LocalPathResult> paths = pool.CheckLinearPaths(&local, pairs, [this] {
+        return TimeUp();
+      });
+      for (std::size_t i = 0; i < wave.size(); ++i) {
+        if (i > 0 && !Connectable(id, wave[i])) continue;
+        pool.Consume(paths[i].spent);
+        if (!paths[i].valid) continue;
+        roadmap.AddGsPathEdge(wave[i], id, std::move(paths[i].configurations));
+      }
     }
   }
 

@@ -14,10 +14,14 @@ struct SamplePool::Context {
   Context(const Problem& problem, const DmpPlannerOptions& options)
       : checker(problem.hand, problem.object, options.validity),
         projector(problem.hand, problem.object, options.projection),
-        sampler(problem, options.sampler_options(), &projector, &checker) {}
+        sampler(problem, options.sampler_options(), &projector, &checker),
+        paths(problem.object),
+        local(&checker, &paths, options.local) {}
   ValidityChecker checker;
   GsProjector projector;
   GsNodeSampler sampler;
+  SurfacePathFactory paths;
+  LocalPlanner local;
 };
 
 SamplePool::SamplePool(const Problem& problem, const DmpPlannerOptions& options,
@@ -86,13 +90,29 @@ void SamplePool::Work() {
     // Built here, in parallel with the caller's work: a checker's collision models take a
     // while on large meshes.
     Context context(problem_, options_);
-    // The destructor gives up the samples in progress.
-    context.projector.SetStop([this] { return abort_.load(std::memory_order_relaxed); });
-    context.sampler.SetStop([this] { return abort_.load(std::memory_order_relaxed); });
+    // The destructor, or the caller's clock, gives up the work in progress.
+    const auto aborted = [this] { return abort_.load(std::memory_order_relaxed); };
+    context.projector.SetStop(aborted);
+    context.sampler.SetStop(aborted);
+    context.local.SetStop(aborted);
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
-      work_.wait(lock, [this] { return stopping_ || FirstFree() >= 0; });
+      work_.wait(lock, [this] {
+        return stopping_ || next_task_ < tasks_.size() || FirstFree() >= 0;
+      });
       if (stopping_) return;
+      if (next_task_ < tasks_.size()) {
+        // A local path the caller waits for comes before samples drawn ahead.
+        const std::size_t t = next_task_++;
+        const auto [a, b] = tasks_[t];
+        lock.unlock();
+        LocalPathResult result = context.local.CheckLinearPath(*a, *b);
+        lock.lock();
+        task_results_[t] = std::move(result);
+        ++tasks_done_;
+        done_.notify_all();
+        continue;
+      }
       const int i = FirstFree();
       slots_[i].state = SlotState::kDrawing;
       const std::uint64_t k = next_ + static_cast<std::uint64_t>(i);
@@ -144,9 +164,61 @@ SampleDraw SamplePool::Next(const std::function<bool()>& stop) {
       DrawInCaller(i, &lock);
       continue;
     }
-    if (stop()) return {};
+    if (stop()) {
+      abort_.store(true, std::memory_order_relaxed);
+      return {};
+    }
     done_.wait_for(lock, std::chrono::milliseconds(5));
   }
+}
+
+std::vector<LocalPathResult> SamplePool::CheckLinearPaths(
+    LocalPlanner* local,
+    const std::vector<std::pair<const ManipulationConfiguration*,
+                                const ManipulationConfiguration*>>& pairs,
+    const std::function<bool()>& stop) {
+  auto check_in_caller = [&](const std::pair<const ManipulationConfiguration*,
+                                             const ManipulationConfiguration*>& pair) {
+    LocalPathResult result = local->CheckLinearPath(*pair.first, *pair.second);
+    caller_ += result.spent;
+    return result;
+  };
+  if (threads_ == 1 || pairs.size() < 2) {
+    std::vector<LocalPathResult> results;
+    results.reserve(pairs.size());
+    for (const auto& pair : pairs) results.push_back(check_in_caller(pair));
+    return results;
+  }
+  if (workers_.empty()) StartWorkers();
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (error_) std::rethrow_exception(error_);
+  tasks_ = pairs;
+  task_results_.assign(pairs.size(), LocalPathResult{});
+  next_task_ = 0;
+  tasks_done_ = 0;
+  lock.unlock();
+  work_.notify_all();
+  lock.lock();
+  while (tasks_done_ < tasks_.size()) {
+    if (error_) std::rethrow_exception(error_);
+    if (next_task_ < tasks_.size()) {
+      const std::size_t t = next_task_++;
+      lock.unlock();
+      LocalPathResult result = check_in_caller(tasks_[t]);
+      lock.lock();
+      task_results_[t] = std::move(result);
+      ++tasks_done_;
+      continue;
+    }
+    if (stop()) abort_.store(true, std::memory_order_relaxed);
+    done_.wait_for(lock, std::chrono::milliseconds(5));
+  }
+  std::vector<LocalPathResult> results = std::move(task_results_);
+  tasks_.clear();
+  task_results_.clear();
+  next_task_ = 0;
+  tasks_done_ = 0;
+  return results;
 }
 
 }  // namespace dexplan

@@ -14,6 +14,7 @@
 
 #include "core/problem.h"
 #include "planning/configuration.h"
+#include "planning/local_paths.h"
 #include "planning/node_sampler.h"
 #include "planning/planner_options.h"
 #include "planning/validity.h"
@@ -41,7 +42,8 @@ struct SampleDraw {
 /// projector and sampler (Ipopt serialises on internal::IpoptMutex()), draw samples ahead of
 /// the caller, at most `lookahead` beyond the next one to return; while the next one is still
 /// being drawn, the caller draws another of the window itself. The samples drawn ahead and
-/// never returned are the price (they are not counted in consumed_counters()).
+/// never returned are the price (they are not counted in consumed_counters()). The workers
+/// also check local paths for the caller (CheckLinearPaths()), before they draw samples.
 ///
 /// Not thread-safe itself: one caller thread.
 class SamplePool {
@@ -64,10 +66,26 @@ class SamplePool {
   /// consumed. Rethrows an exception a worker threw.
   SampleDraw Next(const std::function<bool()>& stop);
 
-  /// The checks of the samples Next() returned.
+  /// The linear paths LocalPlanner::CheckLinearPath(*a, *b) of `pairs`, in order, checked at
+  /// once: by the caller with `local` (which must be built on the caller's checker) and by
+  /// the workers with their own local planners, before they draw more samples. A path's
+  /// outcome does not depend on who checks it. Each result's `spent` is its work; count what
+  /// the query uses with Consume(). With one thread the caller checks them one by one.
+  /// `stop` as for Next(): when it returns true, the checks in progress are given up.
+  std::vector<LocalPathResult> CheckLinearPaths(
+      LocalPlanner* local,
+      const std::vector<std::pair<const ManipulationConfiguration*,
+                                  const ManipulationConfiguration*>>& pairs,
+      const std::function<bool()>& stop);
+
+  /// Counts work done through the pool (a CheckLinearPaths() result's `spent`) as used by
+  /// the query.
+  void Consume(const PlanningCounters& counters) { consumed_ += counters; }
+
+  /// The checks of the samples Next() returned and of what Consume() was given.
   const PlanningCounters& consumed_counters() const { return consumed_; }
-  /// The checks of the samples drawn with the caller's checker (returned or not): the part
-  /// of that checker's counters that sampling added.
+  /// The checks done through the pool with the caller's checker (used or not): the part of
+  /// that checker's counters that the pool added.
   const PlanningCounters& caller_counters() const { return caller_; }
 
  private:
@@ -106,6 +124,13 @@ class SamplePool {
   std::condition_variable work_;  // a slot became free, or stopping_
   std::condition_variable done_;  // a slot became kDone, or a worker failed
   std::deque<Slot> slots_;
+  // The paths of the CheckLinearPaths() call in progress: tasks_[i] is checked once
+  // next_task_ > i and done once task_results_[i] is set (tasks_done_ of them).
+  std::vector<std::pair<const ManipulationConfiguration*, const ManipulationConfiguration*>>
+      tasks_;
+  std::vector<LocalPathResult> task_results_;
+  std::size_t next_task_ = 0;
+  std::size_t tasks_done_ = 0;
   bool stopping_ = false;
   std::exception_ptr error_;
   // Set by the destructor, polled by the workers' draws (GsNodeSampler::SetStop).
