@@ -4,6 +4,7 @@ dexplan_add_library(grasp
   SOURCES
     contact_model.cc
     force_closure.cc
+    force_closure_lp.cc
     grasp_io.cc
     quality.cc
     wrench.cc

@@ -32,7 +32,9 @@ void ForceClosureOptions::Validate(const std::string& where) const {
 }
 
 ForceClosureWorkspace::ForceClosureWorkspace(int max_wrenches, ForceClosureOptions options)
-    : options_(options), lp_(6, std::max(max_wrenches, 1), options.lp) {
+    : options_(options),
+      fast_lp_(std::max(max_wrenches, 1), options.lp),
+      lp_(6, std::max(max_wrenches, 1), options.lp) {
   if (max_wrenches < 1) {
     throw InputError(
         fmt::format("ForceClosureWorkspace: max_wrenches: expected >= 1, got {}", max_wrenches));
@@ -50,6 +52,7 @@ void ForceClosureWorkspace::Reserve(int num_wrenches) {
   W_.conservativeResize(6, num_wrenches);
   A_.resize(6, num_wrenches);
   c_.setOnes(num_wrenches);
+  fast_lp_ = ForceClosureLp(num_wrenches, options_.lp);
   lp_ = DenseLpSolver(6, num_wrenches, options_.lp);
 }
 
@@ -72,14 +75,12 @@ double CriticalFriction(std::span<const PointContact> contacts, const ContactMod
   return hi;
 }
 
-int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
-  if (W.cols() == 0) return 0;
-  Eigen::Matrix<double, 6, 6> gram;
-  // lazyProduct: a coefficient-wise 6 x 6 product; the GEMM path costs more at this size.
-  gram.noalias() = W.lazyProduct(W.transpose());
-  // Diagonally pivoted LDL^T of the Gram matrix: its pivots reveal the rank of a positive
-  // semidefinite matrix at a fraction of the cost of an eigen-decomposition
-  // (BM_WrenchRank_4x8; docs/BENCHMARKS.md).
+namespace {
+
+// The rank from the pivots of the diagonally pivoted LDL^T of the Gram matrix W W^T: they
+// reveal the rank of a positive semidefinite matrix at a fraction of the cost of an
+// eigen-decomposition (BM_WrenchRank_4x8; docs/BENCHMARKS.md).
+int GramRank(const Eigen::Matrix<double, 6, 6>& gram, double rank_tolerance) {
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(gram);
   const Eigen::Matrix<double, 6, 1> pivots = ldlt.vectorD().cwiseAbs();
   const double largest = pivots.maxCoeff();
@@ -88,6 +89,31 @@ int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
   int rank = 0;
   for (int i = 0; i < 6; ++i) rank += pivots(i) > threshold ? 1 : 0;
   return rank;
+}
+
+// WrenchRank() as it was: W W^T as a coefficient-wise (lazy) product, whose entries are
+// dot products of the strided rows of W. For TestForceClosureReference().
+int WrenchRankReference(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
+  if (W.cols() == 0) return 0;
+  Eigen::Matrix<double, 6, 6> gram;
+  gram.noalias() = W.lazyProduct(W.transpose());
+  return GramRank(gram, rank_tolerance);
+}
+
+}  // namespace
+
+int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
+  if (W.cols() == 0) return 0;
+  // W W^T as a sum of the outer products of W's (contiguous, 6-entry) columns, in column
+  // order: each entry is accumulated in the same order as the row-by-row dot products of
+  // the lazy product (WrenchRankReference), so the Gram matrix, and the rank, are the same,
+  // but every step is a fixed-size 6 x 6 update that vectorises.
+  Eigen::Matrix<double, 6, 6> gram = Eigen::Matrix<double, 6, 6>::Zero();
+  for (Eigen::Index k = 0; k < W.cols(); ++k) {
+    const Eigen::Matrix<double, 6, 1> w = W.col(k);
+    gram.noalias() += w * w.transpose();
+  }
+  return GramRank(gram, rank_tolerance);
 }
 
 ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
@@ -109,12 +135,10 @@ ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
   result.rank = WrenchRank(W, options.rank_tolerance);
 
   // λ = μ + d 1 with μ >= 0; 1'λ = 1 gives d = (1 - 1'μ)/N, and W λ = 0 becomes
-  // (W - w̄ 1') μ = -w̄. Maximising d is minimising 1'μ.
+  // (W - w̄ 1') μ = -w̄. Maximising d is minimising 1'μ. ForceClosureLp builds that LP's
+  // tableau from W and w̄ directly.
   const Eigen::Matrix<double, 6, 1> mean = W.rowwise().mean();
-  auto A = workspace->A_.leftCols(n);
-  A = W.colwise() - mean;
-  workspace->b_ = -mean;
-  const DenseLpResult lp = workspace->lp_.Solve(A, workspace->b_, workspace->c_.head(n));
+  const DenseLpResult lp = workspace->fast_lp_.Solve(W, mean);
   result.status = lp.status;
   result.lp_iterations = lp.iterations;
   if (lp.status != SolverStatus::kSuccess) return result;
@@ -130,6 +154,49 @@ ForceClosureResult TestForceClosure(std::span<const PointContact> contacts,
   workspace->Reserve(n);
   ComputePrimitiveWrenches(contacts, model, scale, &workspace->W_);
   return TestForceClosure(workspace->W_.leftCols(n), workspace);
+}
+
+ForceClosureResult TestForceClosureReference(const Eigen::Ref<const WrenchMatrix>& W,
+                                             ForceClosureWorkspace* workspace) {
+  ForceClosureResult result;
+  const int n = static_cast<int>(W.cols());
+  result.num_wrenches = n;
+  result.d_star = kMinusInfinity;
+  if (n == 0) {
+    result.status = SolverStatus::kInfeasible;
+    return result;
+  }
+  if (!W.allFinite()) {
+    result.status = SolverStatus::kNumericalFailure;
+    return result;
+  }
+  workspace->Reserve(n);
+  const ForceClosureOptions& options = workspace->options_;
+  result.rank = WrenchRankReference(W, options.rank_tolerance);
+
+  // λ = μ + d 1 with μ >= 0; 1'λ = 1 gives d = (1 - 1'μ)/N, and W λ = 0 becomes
+  // (W - w̄ 1') μ = -w̄. Maximising d is minimising 1'μ.
+  const Eigen::Matrix<double, 6, 1> mean = W.rowwise().mean();
+  auto A = workspace->A_.leftCols(n);
+  A = W.colwise() - mean;
+  workspace->b_ = -mean;
+  const DenseLpResult lp = workspace->lp_.Solve(A, workspace->b_, workspace->c_.head(n));
+  result.status = lp.status;
+  result.lp_iterations = lp.iterations;
+  if (lp.status != SolverStatus::kSuccess) return result;
+  result.d_star = (1.0 - lp.objective) / n;
+  result.force_closure = result.rank == 6 && result.d_star > options.margin_tolerance;
+  return result;
+}
+
+ForceClosureResult TestForceClosureReference(std::span<const PointContact> contacts,
+                                             const ContactModelOptions& model,
+                                             const WrenchScale& scale,
+                                             ForceClosureWorkspace* workspace) {
+  const int n = static_cast<int>(contacts.size()) * PrimitiveWrenchesPerContact(model);
+  workspace->Reserve(n);
+  ComputePrimitiveWrenches(contacts, model, scale, &workspace->W_);
+  return TestForceClosureReference(workspace->W_.leftCols(n), workspace);
 }
 
 }  // namespace dexplan

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "grasp/contact_model.h"
+#include "grasp/force_closure_lp.h"
 #include "grasp/wrench.h"
 #include "solvers/dense_lp.h"
 #include "solvers/solver_status.h"
@@ -76,10 +77,19 @@ class ForceClosureWorkspace {
                                              const ContactModelOptions& model,
                                              const WrenchScale& scale,
                                              ForceClosureWorkspace* workspace);
+  friend ForceClosureResult TestForceClosureReference(const Eigen::Ref<const WrenchMatrix>& W,
+                                                      ForceClosureWorkspace* workspace);
+  friend ForceClosureResult TestForceClosureReference(std::span<const PointContact> contacts,
+                                                      const ContactModelOptions& model,
+                                                      const WrenchScale& scale,
+                                                      ForceClosureWorkspace* workspace);
   void Reserve(int num_wrenches);
 
   ForceClosureOptions options_;
   WrenchMatrix W_;
+  // The 6-row simplex of TestForceClosure().
+  ForceClosureLp fast_lp_;
+  // The general simplex and its problem data, for TestForceClosureReference().
   Eigen::MatrixXd A_;
   Eigen::VectorXd b_;
   Eigen::VectorXd c_;
@@ -89,11 +99,12 @@ class ForceClosureWorkspace {
 /// Force-closure test of the primitive wrenches W (6 x N), DESIGN.md §3: solves
 /// d* = max d s.t. W λ = 0, 1'λ = 1, λ >= d (substituting λ = μ + d 1 and eliminating d, as
 /// min 1'μ s.t. (W - w̄ 1') μ = -w̄, μ >= 0 with w̄ the mean wrench; d* = (1 - 1'μ*)/N) with
-/// the workspace's dense simplex, and computes rank(W). Force closure iff rank(W) = 6 and
-/// d* > tolerance: the rank check is what rejects two antipodal point contacts (d* > 0, rank
-/// 5). N = 0 gives not force closure with status kInfeasible. Allocation-free when N <=
-/// workspace->max_wrenches(). Non-finite entries give status kNumericalFailure, not force
-/// closure.
+/// the workspace's 6-row simplex (ForceClosureLp: DenseLpSolver's pivots and roundings, so
+/// the result equals TestForceClosureReference()'s bit for bit), and computes rank(W).
+/// Force closure iff rank(W) = 6 and d* > tolerance: the rank check is what rejects two
+/// antipodal point contacts (d* > 0, rank 5). N = 0 gives not force closure with status
+/// kInfeasible. Allocation-free when N <= workspace->max_wrenches(). Non-finite entries give
+/// status kNumericalFailure, not force closure.
 ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
                                     ForceClosureWorkspace* workspace);
 
@@ -122,5 +133,16 @@ double CriticalFriction(std::span<const PointContact> contacts, const ContactMod
 /// Numerical rank of W (6 x N) with relative tolerance `rank_tolerance` (see
 /// ForceClosureOptions::rank_tolerance). Allocation-free.
 int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance);
+
+/// The general implementation that TestForceClosure() replaced, kept as its reference for
+/// the tests and the benchmarks: the LP solved by DenseLpSolver on A = W - w̄ 1' (copied into
+/// the workspace) and the rank from W W^T formed as a coefficient-wise product. Same
+/// contract and same results as TestForceClosure(); slower.
+ForceClosureResult TestForceClosureReference(const Eigen::Ref<const WrenchMatrix>& W,
+                                             ForceClosureWorkspace* workspace);
+ForceClosureResult TestForceClosureReference(std::span<const PointContact> contacts,
+                                             const ContactModelOptions& model,
+                                             const WrenchScale& scale,
+                                             ForceClosureWorkspace* workspace);
 
 }  // namespace dexplan

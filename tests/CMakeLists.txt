@@ -43,6 +43,7 @@ dexplan_add_tests(dexplan_solvers_tests
 dexplan_add_tests(dexplan_grasp_tests
   SOURCES
     grasp/contact_model_test.cc
+    grasp/force_closure_lp_test.cc
     grasp/force_closure_test.cc
     grasp/grasp_io_test.cc
     grasp/quality_test.cc

@@ -2,6 +2,7 @@
 // Inner-loop cost of grasp analysis: the force-closure test (wrenches + rank + dense LP), as
 // the planner calls it at every sampled path step, and the qhull-based eps_L1.
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -44,7 +45,12 @@ std::vector<std::vector<PointContact>> ForceClosureGrasps(int k, int edges) {
   return grasps;
 }
 
-void BM_ForceClosure(benchmark::State& state, int k, int edges) {
+using ForceClosureFunction = ForceClosureResult (*)(std::span<const PointContact>,
+                                                    const ContactModelOptions&,
+                                                    const WrenchScale&, ForceClosureWorkspace*);
+
+void BM_ForceClosure(benchmark::State& state, int k, int edges,
+                     ForceClosureFunction test = &TestForceClosure) {
   const auto grasps = ForceClosureGrasps(k, edges);
   ContactModelOptions model;
   model.cone_edges = edges;
@@ -54,7 +60,7 @@ void BM_ForceClosure(benchmark::State& state, int k, int edges) {
   std::size_t i = 0;
   long iterations = 0;
   for (auto _ : state) {
-    const ForceClosureResult r = TestForceClosure(grasps[i++ % kGrasps], model, scale, &workspace);
+    const ForceClosureResult r = test(grasps[i++ % kGrasps], model, scale, &workspace);
     iterations += r.lp_iterations;
     benchmark::DoNotOptimize(r.d_star);
   }
@@ -71,6 +77,13 @@ BENCHMARK(BM_ForceClosure_3x8);
 BENCHMARK(BM_ForceClosure_4x8);
 BENCHMARK(BM_ForceClosure_5x8);
 BENCHMARK(BM_ForceClosure_4x16);
+
+// The implementation TestForceClosure() replaced (DenseLpSolver, lazy-product Gram), on the
+// same grasps: old and new timed in one run, under the same machine load.
+void BM_ForceClosureReference_4x8(benchmark::State& state) {
+  BM_ForceClosure(state, 4, 8, &TestForceClosureReference);
+}
+BENCHMARK(BM_ForceClosureReference_4x8);
 
 // The rank part alone (W W^T and its eigenvalues), to see its share of the test.
 void BM_WrenchRank_4x8(benchmark::State& state) {
