@@ -6,6 +6,10 @@
 #include <cstddef>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/errors.h"
 
 namespace dexplan {
@@ -16,6 +20,25 @@ constexpr int kRows = ForceClosureLp::kRows;
 // Row stride for n + 1 columns: a multiple of 4 doubles (32 bytes), so every row starts on
 // the same alignment as the first and the rows of a small problem are packed together.
 int StrideFor(int n) { return (n + 1 + 3) & ~3; }
+
+// GCC: the rows of one tableau are distinct, which it cannot see through the one base
+// pointer (it would otherwise add a run-time overlap check and a scalar fallback per row).
+#if defined(__GNUC__) && !defined(__clang__)
+#define DEXPLAN_NO_OVERLAP _Pragma("GCC ivdep")
+#else
+#define DEXPLAN_NO_OVERLAP
+#endif
+
+// True iff t[0..4 * blocks) are all finite: t * 0 is 0 for a finite t and NaN otherwise, and
+// a sum of such terms is NaN iff one of them is, in whatever order it is summed, so four
+// independent lanes (which vectorise) give the exact answer.
+bool AllFinite(const double* t, int blocks) {
+  double lane[4] = {0.0, 0.0, 0.0, 0.0};
+  for (int b = 0; b < blocks; ++b) {
+    for (int k = 0; k < 4; ++k) lane[k] += t[4 * b + k] * 0.0;
+  }
+  return (lane[0] + lane[1]) + (lane[2] + lane[3]) == 0.0;
+}
 
 }  // namespace
 
@@ -45,15 +68,22 @@ namespace {
 #define DEXPLAN_PIVOT_CLONES
 #endif
 DEXPLAN_PIVOT_CLONES void PivotTableau(double* tableau, int stride, int row, int col) {
-  double* __restrict pivot_row = tableau + static_cast<std::ptrdiff_t>(row) * stride;
+  // The stride is a multiple of 4: loops over blocks of 4 have no remainder to handle.
+  const int blocks = stride / 4;
+  double* pivot_row = tableau + static_cast<std::ptrdiff_t>(row) * stride;
   const double inverse = 1.0 / pivot_row[col];
-  for (int j = 0; j < stride; ++j) pivot_row[j] *= inverse;
+  for (int b = 0; b < blocks; ++b) {
+    for (int k = 0; k < 4; ++k) pivot_row[4 * b + k] *= inverse;
+  }
   for (int i = 0; i <= kRows; ++i) {
     if (i == row) continue;
-    double* __restrict t = tableau + static_cast<std::ptrdiff_t>(i) * stride;
+    double* t = tableau + static_cast<std::ptrdiff_t>(i) * stride;
     const double factor = t[col];
     // Not skipped when factor == 0: 0 * inf would be NaN there too.
-    for (int j = 0; j < stride; ++j) t[j] -= factor * pivot_row[j];
+    DEXPLAN_NO_OVERLAP
+    for (int b = 0; b < blocks; ++b) {
+      for (int k = 0; k < 4; ++k) t[4 * b + k] -= factor * pivot_row[4 * b + k];
+    }
     t[col] = 0.0;
   }
   pivot_row[col] = 1.0;
@@ -103,14 +133,38 @@ int EnteringColumn(const double* __restrict cost, int n, double threshold, bool 
     }
     return -1;
   }
-  // The minimum ignoring NaN entries (never taken there either); Eigen computes it with
-  // packed minimum instructions, and a minimum is exact in any order.
-  const double least =
-      Eigen::Map<const Eigen::ArrayXd>(cost, n).minCoeff<Eigen::PropagateNumbers>();
+#if defined(__SSE2__)
+  // The minimum by packed minimum instructions: _mm_min_pd(a, m) is a < m ? a : m per lane,
+  // so, as there, a NaN entry is never taken (m starts at the finite threshold and never
+  // becomes NaN). A minimum is exact in any order.
+  __m128d m0 = _mm_set1_pd(threshold);
+  __m128d m1 = m0;
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    m0 = _mm_min_pd(_mm_loadu_pd(cost + j), m0);
+    m1 = _mm_min_pd(_mm_loadu_pd(cost + j + 2), m1);
+  }
+  m0 = _mm_min_pd(m0, m1);
+  double least = _mm_cvtsd_f64(m0);
+  const double high = _mm_cvtsd_f64(_mm_unpackhi_pd(m0, m0));
+  least = high < least ? high : least;
+  for (; j < n; ++j) least = cost[j] < least ? cost[j] : least;
+  if (!(least < threshold)) return -1;
+  // Its first column, two at a time.
+  const __m128d target = _mm_set1_pd(least);
+  for (j = 0; j + 2 <= n; j += 2) {
+    const int equal = _mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(cost + j), target));
+    if (equal != 0) return (equal & 1) != 0 ? j : j + 1;
+  }
+  if (j < n && cost[j] == least) return j;
+#else
+  double least = threshold;
+  for (int j = 0; j < n; ++j) least = cost[j] < least ? cost[j] : least;
   if (!(least < threshold)) return -1;
   for (int j = 0; j < n; ++j) {
     if (cost[j] == least) return j;
   }
+#endif
   return -1;  // not reached
 }
 
@@ -143,62 +197,66 @@ DenseLpResult ForceClosureLp::Solve(const Eigen::Ref<const WrenchMatrix>& W,
 
   // Phase 1 tableau: row i is sign_i [W(i, :) - w̄_i, -w̄_i] with sign_i = -1 where
   // b_i = -w̄_i < 0 (DenseLpSolver's sign * A.row(i), A = W.colwise() - w̄: the same
-  // subtraction, and a sign change is exact). Artificial a_i basic in row i. Filled column by
-  // column: W is column-major, so each step reads one contiguous wrench.
+  // subtraction, and a sign change is exact). Artificial a_i basic in row i.
   std::array<double, kRows> sign;
-  std::array<double*, kRows> rows;
-  // DenseLpSolver rejects a non-finite A or b before it starts. W is finite here, but
-  // W - w̄ can still overflow; probe_i = sum_j T(i, j) * 0 is NaN iff row i has a
-  // non-finite entry (in whatever order it is summed), and costs no more than the fill.
-  std::array<double, kRows> probe;
   double b_norm = 0.0;  // |b|_inf, as b.lpNorm<Eigen::Infinity>()
   for (int i = 0; i < kRows; ++i) {
     const double b = -mean(i);
     sign[i] = b < 0.0 ? -1.0 : 1.0;
-    rows[i] = Row(i);
-    rows[i][n] = sign[i] * b;
-    std::fill(rows[i] + n + 1, rows[i] + stride_, 0.0);
-    probe[i] = rows[i][n] * 0.0;
+    double* t = Row(i);
+    t[n] = sign[i] * b;
+    std::fill(t + n + 1, t + stride_, 0.0);
     basis_[i] = n + i;
     b_norm = std::max(b_norm, std::abs(b));
   }
-  for (int j = 0; j < n; ++j) {
-    const double* w = W.col(j).data();
-    for (int i = 0; i < kRows; ++i) {
-      const double t = sign[i] * (w[i] - mean(i));
-      rows[i][j] = t;
-      probe[i] += t * 0.0;
-    }
-  }
-  bool finite = true;
-  for (int i = 0; i < kRows; ++i) finite = finite && probe[i] == 0.0;
-  if (!finite) {
-    result.status = SolverStatus::kNumericalFailure;
-    return result;
-  }
-
-  // Phase 1 reduced costs: T(6, j) = -sum_i T(i, j), summed in the order in which
-  // DenseLpSolver's -T.topRows(6).colwise().sum() sums (Eigen 3.4 on its row-major tableau,
-  // whose row 6 is 16-byte aligned): columns in pairs by the vectorised partial reduction,
-  // (t0 + ((t1 + t2) + (t3 + t4))) + t5; a last unpaired column by the scalar one, in row
+  // The phase 1 reduced costs T(6, j) = -sum_i T(i, j), in the loop that fills column j,
+  // summed in the order in which DenseLpSolver's -T.topRows(6).colwise().sum() sums (Eigen
+  // 3.4 on its row-major tableau, whose row 6 is 16-byte aligned): the columns of whole
+  // packet pairs by the vectorised partial reduction, (t0 + ((t1 + t2) + (t3 + t4))) + t5,
+  // a last unpaired column (the right-hand side, when N + 1 is odd) by the scalar one, in row
   // order. The order only matters for reduced costs that tie to the last bit, but then it
   // picks the entering column, so it is kept.
-  {
-    double* __restrict cost = Row(kRows);
-    const double* t0 = Row(0);
-    const double* t1 = Row(1);
-    const double* t2 = Row(2);
-    const double* t3 = Row(3);
-    const double* t4 = Row(4);
-    const double* t5 = Row(5);
-    const int paired = ((n + 1) / 2) * 2;
-    for (int j = 0; j < paired; ++j) {
-      cost[j] = -((t0[j] + ((t1[j] + t2[j]) + (t3[j] + t4[j]))) + t5[j]);
+  double* t0 = Row(0);
+  double* t1 = Row(1);
+  double* t2 = Row(2);
+  double* t3 = Row(3);
+  double* t4 = Row(4);
+  double* t5 = Row(5);
+  double* cost = Row(kRows);
+  const double* w = W.data();
+  const Eigen::Index w_stride = W.outerStride();
+  DEXPLAN_NO_OVERLAP
+  for (int j = 0; j < n; ++j) {
+    const double* c = w + j * w_stride;
+    const double a0 = sign[0] * (c[0] - mean(0));
+    const double a1 = sign[1] * (c[1] - mean(1));
+    const double a2 = sign[2] * (c[2] - mean(2));
+    const double a3 = sign[3] * (c[3] - mean(3));
+    const double a4 = sign[4] * (c[4] - mean(4));
+    const double a5 = sign[5] * (c[5] - mean(5));
+    t0[j] = a0;
+    t1[j] = a1;
+    t2[j] = a2;
+    t3[j] = a3;
+    t4[j] = a4;
+    t5[j] = a5;
+    cost[j] = -((a0 + ((a1 + a2) + (a3 + a4))) + a5);
+  }
+  cost[n] = (n + 1) % 2 == 0
+                ? -((t0[n] + ((t1[n] + t2[n]) + (t3[n] + t4[n]))) + t5[n])
+                : -(((((t0[n] + t1[n]) + t2[n]) + t3[n]) + t4[n]) + t5[n]);
+  std::fill(cost + n + 1, cost + stride_, 0.0);
+
+  // DenseLpSolver rejects a non-finite A or b before it starts. W is finite here, but
+  // W - w̄ can still overflow. A non-finite entry makes its column's sum non-finite, so a
+  // finite cost row clears the whole tableau; only otherwise are the rows checked.
+  if (!AllFinite(cost, stride_ / 4)) {
+    for (int i = 0; i < kRows; ++i) {
+      if (!AllFinite(Row(i), stride_ / 4)) {
+        result.status = SolverStatus::kNumericalFailure;
+        return result;
+      }
     }
-    for (int j = paired; j <= n; ++j) {
-      cost[j] = -(((((t0[j] + t1[j]) + t2[j]) + t3[j]) + t4[j]) + t5[j]);
-    }
-    std::fill(cost + n + 1, cost + stride_, 0.0);
   }
 
   PhaseOutcome outcome = RunPhase(n, &result.iterations);
@@ -261,11 +319,15 @@ DenseLpResult ForceClosureLp::Solve(const Eigen::Ref<const WrenchMatrix>& W,
     result.unbounded = true;
     return result;
   }
+  bool x_finite = true;  // x.allFinite(): x is 0 but for the basic values
   for (int i = 0; i < kRows; ++i) {
-    if (basis_[i] >= 0) x_(basis_[i]) = std::max(Row(i)[n], 0.0);
+    if (basis_[i] < 0) continue;
+    const double value = std::max(Row(i)[n], 0.0);  // NaN stays NaN
+    x_(basis_[i]) = value;
+    x_finite = x_finite && std::isfinite(value);
   }
   const double objective = ones_.head(n).dot(x_.head(n));
-  if (!std::isfinite(objective) || !x_.head(n).allFinite()) {
+  if (!std::isfinite(objective) || !x_finite) {
     x_.head(n).setZero();
     result.status = SolverStatus::kNumericalFailure;
     return result;
