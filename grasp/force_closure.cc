@@ -106,12 +106,19 @@ int WrenchRank(const Eigen::Ref<const WrenchMatrix>& W, double rank_tolerance) {
   if (W.cols() == 0) return 0;
   // W W^T as a sum of the outer products of W's (contiguous, 6-entry) columns, in column
   // order: each entry is accumulated in the same order as the row-by-row dot products of
-  // the lazy product (WrenchRankReference), so the Gram matrix, and the rank, are the same,
-  // but every step is a fixed-size 6 x 6 update that vectorises.
+  // the lazy product (WrenchRankReference), so the Gram matrix, and the rank, are the same.
+  // Only what the LDL^T reads is formed: its lower triangle (Eigen's LDLT<., Lower> never
+  // reads above the diagonal), in whole 2-row packets, 24 of the 36 entries; the rest stays
+  // 0. Every step is a fixed-size update that vectorises.
   Eigen::Matrix<double, 6, 6> gram = Eigen::Matrix<double, 6, 6>::Zero();
   for (Eigen::Index k = 0; k < W.cols(); ++k) {
     const Eigen::Matrix<double, 6, 1> w = W.col(k);
-    gram.noalias() += w * w.transpose();
+    gram.col(0) += w * w(0);
+    gram.col(1) += w * w(1);
+    gram.col(2).tail<4>() += w.tail<4>() * w(2);
+    gram.col(3).tail<4>() += w.tail<4>() * w(3);
+    gram.col(4).tail<2>() += w.tail<2>() * w(4);
+    gram.col(5).tail<2>() += w.tail<2>() * w(5);
   }
   return GramRank(gram, rank_tolerance);
 }
@@ -126,7 +133,10 @@ ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
     result.status = SolverStatus::kInfeasible;
     return result;
   }
-  if (!W.allFinite()) {
+  // A non-finite entry makes its row's mean non-finite, so a finite mean clears W; only
+  // otherwise (a non-finite entry, or finite entries whose sum overflows) is W checked.
+  const Eigen::Matrix<double, 6, 1> mean = W.rowwise().mean();
+  if (!mean.allFinite() && !W.allFinite()) {
     result.status = SolverStatus::kNumericalFailure;
     return result;
   }
@@ -137,7 +147,6 @@ ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
   // λ = μ + d 1 with μ >= 0; 1'λ = 1 gives d = (1 - 1'μ)/N, and W λ = 0 becomes
   // (W - w̄ 1') μ = -w̄. Maximising d is minimising 1'μ. ForceClosureLp builds that LP's
   // tableau from W and w̄ directly.
-  const Eigen::Matrix<double, 6, 1> mean = W.rowwise().mean();
   const DenseLpResult lp = workspace->fast_lp_.Solve(W, mean);
   result.status = lp.status;
   result.lp_iterations = lp.iterations;

@@ -17,9 +17,10 @@ namespace {
 
 constexpr int kRows = ForceClosureLp::kRows;
 
-// Row stride for n + 1 columns: a multiple of 4 doubles (32 bytes), so every row starts on
-// the same alignment as the first and the rows of a small problem are packed together.
-int StrideFor(int n) { return (n + 1 + 3) & ~3; }
+// Row stride for n + 1 columns: a multiple of 8 doubles (64 bytes, one AVX-512 register),
+// so every row starts on the same alignment as the first and the rows of a small problem
+// are packed together.
+int StrideFor(int n) { return (n + 1 + 7) & ~7; }
 
 // GCC: the rows of one tableau are distinct, which it cannot see through the one base
 // pointer (it would otherwise add a run-time overlap check and a scalar fallback per row).
@@ -55,25 +56,25 @@ namespace {
 // The pivot update of DenseLpSolver::Pivot() on the 7-row tableau: the pivot row is divided
 // by the pivot (as a multiplication by its reciprocal), every other row i loses T(i, col)
 // times it, and the entering column is set to the exact unit vector; each entry sees the
-// same two roundings as there. Rows are updated over the whole stride (a multiple of 4, so
+// same two roundings as there. Rows are updated over the whole stride (a multiple of 8, so
 // the loops have no remainder; the padding beyond column n stays 0 - f * 0 = 0).
 //
-// Two copies are compiled (GCC/Clang function multi-versioning, chosen once at load time by
-// the CPU): AVX2, 4 doubles per instruction, and the x86-64 baseline SSE2, 2 per
-// instruction. AVX2 brings no fused multiply-add (that is the separate FMA extension, not
-// enabled here), so both copies round exactly as DenseLpSolver does.
+// Three copies are compiled (GCC/Clang function multi-versioning, chosen once at load time
+// by the CPU): AVX-512, 8 doubles per instruction, AVX2, 4, and the x86-64 baseline SSE2, 2.
+// This file is compiled with -ffp-contract=off (grasp/CMakeLists.txt), so no copy fuses a
+// multiply and an add (the avx512f target implies FMA): all round exactly as DenseLpSolver.
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
-#define DEXPLAN_PIVOT_CLONES __attribute__((target_clones("avx2", "default")))
+#define DEXPLAN_PIVOT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define DEXPLAN_PIVOT_CLONES
 #endif
 DEXPLAN_PIVOT_CLONES void PivotTableau(double* tableau, int stride, int row, int col) {
-  // The stride is a multiple of 4: loops over blocks of 4 have no remainder to handle.
-  const int blocks = stride / 4;
+  // The stride is a multiple of 8: loops over blocks of 8 have no remainder to handle.
+  const int blocks = stride / 8;
   double* pivot_row = tableau + static_cast<std::ptrdiff_t>(row) * stride;
   const double inverse = 1.0 / pivot_row[col];
   for (int b = 0; b < blocks; ++b) {
-    for (int k = 0; k < 4; ++k) pivot_row[4 * b + k] *= inverse;
+    for (int k = 0; k < 8; ++k) pivot_row[8 * b + k] *= inverse;
   }
   for (int i = 0; i <= kRows; ++i) {
     if (i == row) continue;
@@ -82,7 +83,7 @@ DEXPLAN_PIVOT_CLONES void PivotTableau(double* tableau, int stride, int row, int
     // Not skipped when factor == 0: 0 * inf would be NaN there too.
     DEXPLAN_NO_OVERLAP
     for (int b = 0; b < blocks; ++b) {
-      for (int k = 0; k < 4; ++k) t[4 * b + k] -= factor * pivot_row[4 * b + k];
+      for (int k = 0; k < 8; ++k) t[8 * b + k] -= factor * pivot_row[8 * b + k];
     }
     t[col] = 0.0;
   }

@@ -20,12 +20,16 @@ namespace dexplan {
 /// A = W - w̄ 1', b = -w̄, c = 1 (the same pivots in the same order, the same roundings, so
 /// the same objective, status and pivot count, bit for bit; tests/grasp/force_closure_lp_test.cc
 /// checks that against DenseLpSolver). What differs is only how the work is laid out:
-///  - the 7-row tableau is filled straight from W and w̄ (no copy of A, no sign pass);
-///  - its rows are stored with a stride of N + 1 rounded up to a multiple of 4, so the whole
-///    tableau of a typical call (N = 32) is 7 x 36 doubles in consecutive memory;
+///  - the 7-row tableau is filled straight from W and w̄ (no copy of A, no sign pass), with
+///    the phase 1 reduced costs summed in the same loop;
+///  - its rows are stored with a stride of N + 1 rounded up to a multiple of 8, so the whole
+///    tableau of a typical call (N = 32) is 7 x 40 doubles in consecutive memory and the
+///    pivot update runs over whole vector registers (AVX-512, AVX2 or SSE2, whichever the
+///    CPU has, all without fused multiply-add);
 ///  - the row count is a compile-time 6, so the pivot update, the ratio test and the cost
 ///    rows are plain loops the compiler unrolls and vectorises, with none of the block and
-///    expression bookkeeping of the general m x n solver.
+///    expression bookkeeping of the general m x n solver; the Dantzig scan is a packed
+///    minimum followed by a search for its first column.
 /// Like DenseLpSolver: allocation-free within max_cols, never NaN, never hangs.
 class ForceClosureLp {
  public:
