@@ -59,11 +59,16 @@ namespace {
 // same two roundings as there. Rows are updated over the whole stride (a multiple of 8, so
 // the loops have no remainder; the padding beyond column n stays 0 - f * 0 = 0).
 //
-// Three copies are compiled (GCC/Clang function multi-versioning, chosen once at load time
+// Three copies are compiled (GCC function multi-versioning, chosen once at load time
 // by the CPU): AVX-512, 8 doubles per instruction, AVX2, 4, and the x86-64 baseline SSE2, 2.
 // This file is compiled with -ffp-contract=off (grasp/CMakeLists.txt), so no copy fuses a
 // multiply and an add (the avx512f target implies FMA): all round exactly as DenseLpSolver.
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__)
+// GCC only (the Release build's compiler; the clang builds are the sanitizer and fuzzer
+// ones), and not in GCC sanitizer builds: the clones' resolver runs while the dynamic loader
+// relocates the program, before a sanitizer's runtime is set up. Those builds get the
+// baseline copy.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__) && \
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define DEXPLAN_PIVOT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define DEXPLAN_PIVOT_CLONES
