@@ -42,9 +42,12 @@ constexpr double kGoalSampleFraction = 0.1;
 constexpr std::uint64_t kSampleStreams = 0x73616d706c657321;  // "samples!"
 
 // With threads, the samples drawn ahead of the graph: this many per thread.
-constexpr int kSampleLookahead = 8;
+constexpr int kSampleLookahead = 32;
 // Tries for the first goal configuration of such a goal before the query starts.
 constexpr int kFirstGoalTries = 1000;
+
+// First plans that fail the final check (validate_plan) before the query gives up.
+constexpr int kFirstPlanAttempts = 3;
 // Anytime improvement: the largest random factor on an edge's cost beyond 1.
 constexpr double kPathPerturbation = 1.0;
 
@@ -569,25 +572,42 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
   auto grow_to_plan = [&] {
     while (!steps && !m.TimeUp() && grow()) steps = search_and_decompose(&path);
   };
-  grow_to_plan();
-  if (!steps) {
-    return m.TimeUp() ? stopped()
-                      : finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
-  }
-  Candidate best = post_process(std::move(*steps));
-  switch (validate(&best)) {
-    case Verdict::kPassed:
-      break;
-    case Verdict::kInterrupted:
+  // A first plan that fails its final check is dropped, and a new roadmap is grown to
+  // another (as an anytime restart), up to kFirstPlanAttempts plans while time is left: the
+  // check samples the motions more densely than the planner's own checks, and a plan it
+  // rejects (e.g. a link sweeping into the object between two checked configurations of a
+  // transfer) says little about the next one. If every attempt fails, the status is
+  // invalid_plan with the last failure.
+  std::optional<Candidate> first;
+  for (int attempt = 0; attempt < kFirstPlanAttempts; ++attempt) {
+    if (attempt > 0) {
+      if (m.TimeUp()) return stopped();
+      m.Restart(start, goal);
+      path.clear();
+      steps.reset();
+    }
+    grow_to_plan();
+    if (!steps) {
+      return m.TimeUp() ? stopped()
+                        : finish(PlannerStatus::kGraphLimit, "the graph reached max_nodes");
+    }
+    Candidate candidate = post_process(std::move(*steps));
+    const Verdict verdict = validate(&candidate);
+    if (verdict == Verdict::kInterrupted) {
       // An unchecked plan is never returned, and the limit bounds the check too.
       return m.Stopped()
                  ? finish(PlannerStatus::kInterrupted, "stopped during the final check of a plan")
                  : finish(PlannerStatus::kTimeout,
                           "the time limit ran out during the final check of a plan "
                           "(validate_plan); a longer limit would let it finish");
-    case Verdict::kFailed:
-      return finish(PlannerStatus::kInvalidPlan, failure);
+    }
+    if (verdict == Verdict::kPassed) {
+      first = std::move(candidate);
+      break;
+    }
   }
+  if (!first) return finish(PlannerStatus::kInvalidPlan, failure);
+  Candidate best = std::move(*first);
   stats.first_cost = best.cost;
   stats.first_cost_time = checked_at;
   stats.cost_history.push_back({stats.first_cost_time, best.cost});

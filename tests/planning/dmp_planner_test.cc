@@ -232,6 +232,26 @@ TEST(DmpPlannerTest, SameSeedSamePlan) {
   EXPECT_EQ(ra.stats.nodes, rb.stats.nodes);
 }
 
+// A first plan that fails the final check is not the end of the query: on this box seed
+// the first plan's transfer sweeps a link 0.01 mm into the object between two checked
+// configurations (the south finger's joints jump 7 degrees there), the final check rejects
+// it, and a new roadmap gives a plan that passes (before kFirstPlanAttempts the query ended
+// as invalid_plan). Tied to this seed's random streams: it checks the retry only as long as
+// the seed's first plan is the rejected one.
+TEST(DmpPlannerTest, AFirstPlanThatFailsTheFinalCheckIsReplaced) {
+  const Problem problem = SeedProblem("box_reorientation");
+  const std::uint64_t seed = 14863465652308409173ull;
+  DmpPlannerOptions unchecked;
+  unchecked.validate_plan = false;
+  const PlanResult first = DmpPlanner(problem, unchecked, seed).Solve(ScaledLimit(60.0));
+  ASSERT_EQ(first.status, PlannerStatus::kSolved) << first.message;
+  EXPECT_FALSE(ValidatePlan(problem, *first.plan).passed);
+  const PlanResult checked = DmpPlanner(problem, {}, seed).Solve(ScaledLimit(60.0));
+  ASSERT_EQ(checked.status, PlannerStatus::kSolved) << checked.message;
+  EXPECT_TRUE(ValidatePlan(problem, *checked.plan).passed);
+  EXPECT_GT(checked.stats.nodes, first.stats.nodes);  // the dropped roadmap counts
+}
+
 // The anytime improvement, bounded by a count of rounds: the first plan is the plan found
 // without it, the cost only falls, the plan returned is the cheapest found and passes the
 // validator, and the result does not depend on the clock.
