@@ -233,7 +233,11 @@ def test_solve_releases_the_gil(sphere):
     pencil = dexplan.load_problem(PROBLEMS / "pencil_inverting.yaml")
     planner = dexplan.Planner(pencil, seed=2)
     done = threading.Event()
-    worker = threading.Thread(target=lambda: (planner.solve(time_limit=1.5), done.set()))
+    # The anytime improvement keeps the solve going to its limit (about 1.45 s), however
+    # soon the first plan comes: a solve of a few tenths of a second on a loaded machine
+    # left too few ticks.
+    worker = threading.Thread(
+        target=lambda: (planner.solve(time_limit=1.5, optimise_time=1.5), done.set()))
     worker.start()
     ticks = 0
     while not done.is_set():
