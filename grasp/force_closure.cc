@@ -16,6 +16,17 @@ namespace {
 
 constexpr double kMinusInfinity = -std::numeric_limits<double>::infinity();
 
+// The LP's outcome in `result` (whose rank is set): d* = (1 - 1'μ*)/N when it was solved, and
+// force closure iff rank(W) = 6 and d* > margin_tolerance.
+void SetVerdict(const DenseLpResult& lp, int n, double margin_tolerance,
+                ForceClosureResult* result) {
+  result->status = lp.status;
+  result->lp_iterations = lp.iterations;
+  if (lp.status != SolverStatus::kSuccess) return;
+  result->d_star = (1.0 - lp.objective) / n;
+  result->force_closure = result->rank == 6 && result->d_star > margin_tolerance;
+}
+
 }  // namespace
 
 const OptionTable<ForceClosureOptions>& ForceClosureOptionsTable() {
@@ -148,11 +159,7 @@ ForceClosureResult TestForceClosure(const Eigen::Ref<const WrenchMatrix>& W,
   // (W - w̄ 1') μ = -w̄. Maximising d is minimising 1'μ. ForceClosureLp builds that LP's
   // tableau from W and w̄ directly.
   const DenseLpResult lp = workspace->fast_lp_.Solve(W, mean);
-  result.status = lp.status;
-  result.lp_iterations = lp.iterations;
-  if (lp.status != SolverStatus::kSuccess) return result;
-  result.d_star = (1.0 - lp.objective) / n;
-  result.force_closure = result.rank == 6 && result.d_star > options.margin_tolerance;
+  SetVerdict(lp, n, options.margin_tolerance, &result);
   return result;
 }
 
@@ -190,11 +197,7 @@ ForceClosureResult TestForceClosureReference(const Eigen::Ref<const WrenchMatrix
   A = W.colwise() - mean;
   workspace->b_ = -mean;
   const DenseLpResult lp = workspace->lp_.Solve(A, workspace->b_, workspace->c_.head(n));
-  result.status = lp.status;
-  result.lp_iterations = lp.iterations;
-  if (lp.status != SolverStatus::kSuccess) return result;
-  result.d_star = (1.0 - lp.objective) / n;
-  result.force_closure = result.rank == 6 && result.d_star > options.margin_tolerance;
+  SetVerdict(lp, n, options.margin_tolerance, &result);
   return result;
 }
 
