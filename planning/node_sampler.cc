@@ -151,10 +151,11 @@ SurfacePoint DisambiguateContact(const ObjectModel& object, const SurfacePoint& 
   return InsetIntoFace(object, point);
 }
 
-bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f) {
+bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f,
+                         IkEffort effort) {
   const HandModel& hand = checker->hand();
   for (int step = 0; step < kGoalProjectionSteps; ++step) {
-    const ValidityReport r = checker->SolveFinger(config, f);
+    const ValidityReport r = checker->SolveFinger(config, f, effort);
     if (r.valid()) return true;
     if (r.failure != ValidityFailure::kIk) {
       return false;  // reached from inside the object: another contact will not help
@@ -168,9 +169,10 @@ bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* co
   return false;
 }
 
-bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config) {
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config,
+                   IkEffort effort) {
   for (int f : config->GraspingFingers()) {
-    if (!ProjectFingerAtPose(checker, config, f)) return false;
+    if (!ProjectFingerAtPose(checker, config, f, effort)) return false;
   }
   return true;
 }
@@ -237,7 +239,7 @@ bool GsNodeSampler::DrawFingerAtPose(int f, ManipulationConfiguration* node,
     node->contacts[f] = SampleContact(f, node->X_WO, rng, &q);
     if (!node->contacts[f]) continue;
     if (options_.contact_sampling == ContactSampling::kReachable) node->q[f] = q;
-    if (ProjectFingerAtPose(checker_, node, f)) return true;
+    if (ProjectFingerAtPose(checker_, node, f, options_.ik_effort)) return true;
   }
   node->contacts[f].reset();
   return false;

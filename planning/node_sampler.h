@@ -66,6 +66,13 @@ struct NodeSamplerOptions {
   /// "Current figures: the default node sampler").
   ContactSampling contact_sampling = ContactSampling::kReachable;
   NodeProjection node_projection = NodeProjection::kFixedPose;
+  /// kFixedPose: the effort of each IK solve of the projection (IkEffort). The projection
+  /// starts IK where the sample's joints put the fingertip and draws the finger again when
+  /// IK fails, so the IK's restarts from other postures mostly repeat a failure: on the
+  /// Allegro-like cube they were 92 % of a query's sampling time (a failed solve 184 us, a
+  /// successful one 18 us), for 5 % of the fingers placed. `kSingleDescent` (the default)
+  /// gives each solve one descent; `kFull` the IK's restarts (the behaviour before it).
+  IkEffort ik_effort = IkEffort::kSingleDescent;
 };
 
 /// kFixedPose: draws of one finger's contact before the sample is given up ...
@@ -97,10 +104,13 @@ Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng);
 /// the fingertip IK reached (InsetIntoFace), up to kGoalProjectionSteps times, until IK
 /// reaches it. True if
 /// every grasping finger reaches its contact (joints in config->q).
-bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config);
+/// `effort` is each IK solve's (IkEffort).
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config,
+                   IkEffort effort = IkEffort::kFull);
 
 /// ProjectAtPose of finger f alone (it must grasp in `config`).
-bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f);
+bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f,
+                         IkEffort effort = IkEffort::kFull);
 
 /// Alternations of ProjectAtPose per finger.
 inline constexpr int kGoalProjectionSteps = 6;

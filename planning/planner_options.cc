@@ -27,6 +27,8 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Choice("node_projection", &O::node_projection,
                   {{"free_pose", NodeProjection::kFreePose},
                    {"fixed_pose", NodeProjection::kFixedPose}})
+          .Choice("sample_ik", &O::sample_ik,
+                  {{"single_descent", IkEffort::kSingleDescent}, {"full", IkEffort::kFull}})
           .Integer("max_nodes", &O::max_nodes, AtLeast(2, ">= 2"))
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
           .Number("regrasp_weight", &O::regrasp_weight, NonNegative("a number >= 0"))

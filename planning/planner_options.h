@@ -62,8 +62,10 @@ struct DmpPlannerOptions {
   double informed_slack = NodeSamplerOptions{}.informed_slack;
   /// ... NodeSamplerOptions::contact_sampling (`facing_bases` or `reachable`) ...
   ContactSampling contact_sampling = NodeSamplerOptions{}.contact_sampling;
-  /// ... and NodeSamplerOptions::node_projection (`free_pose` or `fixed_pose`).
+  /// ... NodeSamplerOptions::node_projection (`free_pose` or `fixed_pose`) ...
   NodeProjection node_projection = NodeSamplerOptions{}.node_projection;
+  /// ... and NodeSamplerOptions::ik_effort (`single_descent` or `full`).
+  IkEffort sample_ik = NodeSamplerOptions{}.ik_effort;
   /// Cap on graph nodes (memory bound); planning stops with kGraphLimit beyond it. The
   /// default is high enough that the time limit, not the cap, ends long queries on the seed
   /// tasks (docs/BENCHMARKS.md); the planner's choices do not depend on the cap until it is
@@ -133,7 +135,7 @@ struct DmpPlannerOptions {
   /// The sampler's options (position_margin, contact_cone_angle, informed_*).
   NodeSamplerOptions sampler_options() const {
     return {position_margin, contact_cone_angle, informed_fraction, informed_slack,
-            contact_sampling, node_projection};
+            contact_sampling, node_projection, sample_ik};
   }
   /// Smooth()'s options (smoothing_*, metric.length_scale).
   SmoothingOptions smoothing_options() const {

@@ -226,10 +226,22 @@ ValidityChecker::ValidityChecker(const HandModel& hand, const ObjectModel& objec
 ValidityChecker::~ValidityChecker() = default;
 
 ValidityReport ValidityChecker::SolveFingertip(ManipulationConfiguration* config, int finger,
-                                              const Eigen::Vector3d& p_WT) {
+                                              const Eigen::Vector3d& p_WT, IkEffort effort) {
   ValidityReport report;
   ++counters_.ik_solves;
-  const FingerIkResult ik = ik_[finger]->Solve(p_WT, config->q[finger]);
+  FingerIkSolver* solver = ik_[finger].get();
+  if (effort == IkEffort::kSingleDescent) {
+    if (single_descent_ik_.empty()) {
+      FingerIkOptions single = options_.ik;
+      single.max_restarts = 0;
+      single.descent_damping = 0.0;
+      for (int f = 0; f < hand_->num_fingers(); ++f) {
+        single_descent_ik_.push_back(std::make_unique<FastFingerIk>(*hand_, f, single));
+      }
+    }
+    solver = single_descent_ik_[finger].get();
+  }
+  const FingerIkResult ik = solver->Solve(p_WT, config->q[finger]);
   config->q[finger] = ik.q;
   if (ik.residual > options_.ik_tolerance || !hand_->WithinLimits(finger, ik.q, 1e-9)) {
     report.failure = ValidityFailure::kIk;
@@ -239,11 +251,13 @@ ValidityReport ValidityChecker::SolveFingertip(ManipulationConfiguration* config
   return report;
 }
 
-ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, int finger) {
+ValidityReport ValidityChecker::SolveFinger(ManipulationConfiguration* config, int finger,
+                                           IkEffort effort) {
   DEXPLAN_DEMAND(config->contacts[finger].has_value());
   const SurfacePoint& contact = *config->contacts[finger];
   ValidityReport report = SolveFingertip(
-      config, finger, config->X_WO * hand_->finger(finger).TipCentreAt(contact.p_OS, contact.n_O));
+      config, finger, config->X_WO * hand_->finger(finger).TipCentreAt(contact.p_OS, contact.n_O),
+      effort);
   if (!report.valid()) return report;
   if (options_.max_approach_angle < std::numbers::pi) {
     FingerData& data = data_.fingers[finger];

@@ -20,6 +20,19 @@ namespace dexplan {
 template <typename Options>
 class OptionTable;
 
+/// How much work a fingertip IK solve may spend (ValidityChecker::SolveFinger).
+enum class IkEffort {
+  /// The IK as `ValidityOptions::ik` configures it: a damped Gauss-Newton descent from the
+  /// warm start, then restarts and gradient-like descents while the target looks out of
+  /// reach (FastFingerIk).
+  kFull,
+  /// One damped Gauss-Newton descent from the warm start, no restarts: for callers that
+  /// draw the warm start themselves and draw again when it fails (the node sampler). A
+  /// target out of reach then costs one descent instead of up to 1 + 3 (max_restarts + 1)
+  /// of them.
+  kSingleDescent,
+};
+
 /// Options of the validity check of one configuration.
 struct ValidityOptions {
   /// Contact model of the force-closure test (point contact with friction, mu = 0.8, 8 cone
@@ -148,9 +161,10 @@ class ValidityChecker {
   ValidityReport Check(ManipulationConfiguration* config);
 
   /// IK of one grasping finger (warm-started from config->q[finger], written back), with the
-  /// approach check.
+  /// approach check, with the IK's full effort or a single descent (IkEffort).
   /// @pre the finger grasps in `config`.
-  ValidityReport SolveFinger(ManipulationConfiguration* config, int finger);
+  ValidityReport SolveFinger(ManipulationConfiguration* config, int finger,
+                             IkEffort effort = IkEffort::kFull);
   /// Force closure of the grasping contacts of `config` (depends only on the contacts).
   ValidityReport CheckForceClosure(const ManipulationConfiguration& config);
   /// Force closure of an explicit set of contacts (object frame, outward normals).
@@ -165,7 +179,7 @@ class ValidityChecker {
   /// IK of finger `finger` to the world point p_WT, warm-started from config->q[finger]
   /// (written back); no approach check. kIk if it is out of reach.
   ValidityReport SolveFingertip(ManipulationConfiguration* config, int finger,
-                                const Eigen::Vector3d& p_WT);
+                                const Eigen::Vector3d& p_WT, IkEffort effort = IkEffort::kFull);
   /// Puts the configuration into the collision world (object pose, every finger).
   void PlaceInWorld(const ManipulationConfiguration& config);
 
@@ -185,6 +199,9 @@ class ValidityChecker {
   const ObjectModel* object_;
   ValidityOptions options_;
   std::vector<std::unique_ptr<FingerIkSolver>> ik_;
+  // IkEffort::kSingleDescent's solvers: FastFingerIk with no restarts and no descent phase,
+  // made on first use.
+  std::vector<std::unique_ptr<FingerIkSolver>> single_descent_ik_;
   ForceClosureWorkspace fc_workspace_;
   WrenchScale wrench_scale_;
   CollisionWorld world_;

@@ -21,17 +21,19 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 class TimeLimitTest : public ::testing::TestWithParam<double> {};
 
-TEST_P(TimeLimitTest, PencilStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50Ms) {
+TEST_P(TimeLimitTest, UnsolvableTaskStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50Ms) {
   const double limit = GetParam();
-  const Problem problem = test::SeedProblem("pencil_inverting");
+  // The Allegro-like hand cannot turn the 6 cm cube about the vertical under the method's
+  // model (the thumb can never let go; its file gives the numbers), so every limit ends in
+  // timeout, however fast the planner gets; the query samples, connects and decomposes
+  // all the while.
+  const Problem problem = test::SeedProblem("allegro_cube_vertical");
   DmpPlanner planner(problem, DmpPlannerOptions{}, 22);
   Termination termination;
   termination.time_limit = limit;
   const auto t0 = std::chrono::steady_clock::now();
   const PlanResult result = planner.Solve(termination);
   const double elapsed = Seconds(t0);
-  // Pencil seed 22 needs about 10 s in Release (seed 1 solves in under 1 s since the
-  // changes of issue J): these limits end in timeout.
   EXPECT_EQ(result.status, PlannerStatus::kTimeout) << result.message;
   // The issue's bound; under the sanitizers (test::TimeScale() > 1) its slack is scaled.
   EXPECT_LE(elapsed, limit + test::Scaled(limit * 0.05 + 0.05))

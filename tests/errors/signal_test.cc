@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // SIGINT and SIGTERM stop `dexplan plan` cleanly (docs/errors.md, "Limits and signals"):
-// the real executable is started on the pencil, signalled after 1 s, and must exit within
+// the real executable is started on a task it cannot solve, signalled after 1 s, and must exit within
 // about a second with status interrupted, exit code 1, and no --out file.
 #include <fcntl.h>
 #include <signal.h>
@@ -29,7 +29,9 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kDexplan = DEXPLAN_BINARY_DIR "/dexplan";
-const std::string kPencil = dexplan::test::SeedProblemFile("pencil_inverting");
+// The Allegro-like hand cannot turn the 6 cm cube about the vertical under the method's
+// model (its file gives the numbers): a query of it runs until it is stopped.
+const std::string kUnsolvable = dexplan::test::SeedProblemFile("allegro_cube_vertical");
 
 std::string ReadFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -102,10 +104,10 @@ TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
   const int signal_number = GetParam();
   const std::filesystem::path dir = TestDirectory(fmt::format("dexplan_signal_{}", signal_number));
   const std::filesystem::path plan_file = dir / "plan.json";
-  // Seed 22 needs about 10 s in Release: the signal, a second in, finds it building the
-  // graph.
+  // The task has no plan under the method's model (kUnsolvable): the signal, a second in,
+  // finds the query at work, whatever its speed.
   SignalledRun run;
-  ASSERT_NO_FATAL_FAILURE(RunAndSignal({"plan", kPencil, "--seed", "22", "--time-limit", "120",
+  ASSERT_NO_FATAL_FAILURE(RunAndSignal({"plan", kUnsolvable, "--seed", "22", "--time-limit", "120",
                                         "--quiet", "--out", plan_file.string()},
                                        dir, 1.0, signal_number, &run));
   const int status = run.status;

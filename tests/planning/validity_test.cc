@@ -210,6 +210,53 @@ TEST(ApproachAngleTest, IsTheAngleBetweenTheDistalLinkAndTheInwardNormal) {
   EXPECT_NEAR(ApproachAngle(hand, 0, q, X_WO, c), std::numbers::pi / 4.0, 1e-12);
 }
 
+// IkEffort: a single descent is the full IK's first attempt. Where it reaches the target the
+// full IK does too (the same joints, unless the descent ended within the check's tolerance
+// but outside the IK's, where the restarts look for a closer solution); where it does not,
+// the full IK's restarts reach targets that descent missed. Targets are fingertip positions of random joints (reachable),
+// each from another random posture, on a 4-joint finger of the Allegro-like hand.
+TEST(ValidityIkEffortTest, ASingleDescentIsTheFullIksFirstAttempt) {
+  const Problem problem = SeedProblem("allegro_ball_horizontal");
+  const HandModel& hand = problem.hand;
+  ValidityChecker checker(hand, problem.object);
+  RandomGenerator rng(7);
+  const int f = 0;
+  const FingerJointVector lower = hand.LowerLimits(f), upper = hand.UpperLimits(f);
+  auto random_joints = [&] {
+    FingerJointVector q(lower.size());
+    for (int k = 0; k < q.size(); ++k) q[k] = rng.Uniform(lower[k], upper[k]);
+    return q;
+  };
+  int full_solved = 0, single_solved = 0;
+  const int trials = 400;
+  ManipulationConfiguration config = MakeConfiguration(hand, problem.X_WO_start, Grasp{});
+  for (int i = 0; i < trials; ++i) {
+    const Eigen::Vector3d p_WT = FingertipPosition(hand, f, random_joints());
+    const FingerJointVector warm = random_joints();
+    config.q[f] = warm;
+    const bool full = checker.SolveFingertip(&config, f, p_WT, IkEffort::kFull).valid();
+    const FingerJointVector q_full = config.q[f];
+    const double error_full = (FingertipPosition(hand, f, q_full) - p_WT).norm();
+    config.q[f] = warm;
+    const bool single = checker.SolveFingertip(&config, f, p_WT, IkEffort::kSingleDescent).valid();
+    full_solved += full;
+    single_solved += single;
+    if (single) {
+      EXPECT_TRUE(full) << "trial " << i;
+      const double error_single = (FingertipPosition(hand, f, config.q[f]) - p_WT).norm();
+      if (error_single > 1e-9) {
+        EXPECT_LE(error_full, error_single) << "trial " << i;
+      } else {
+        EXPECT_EQ(config.q[f], q_full) << "trial " << i;
+      }
+    }
+  }
+  EXPECT_GE(full_solved, trials * 99 / 100);
+  EXPECT_LT(single_solved, full_solved);
+  EXPECT_GT(single_solved, trials / 2);
+  EXPECT_EQ(checker.counters().ik_solves, 2 * trials);
+}
+
 TEST(ValidityOptionsTest, RejectsNonsense) {
   ValidityOptions options;
   EXPECT_NO_THROW(options.Validate("v"));
