@@ -23,11 +23,11 @@ class TimeLimitTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(TimeLimitTest, UnsolvableTaskStopsWithTimeoutWithinTheLimitPlusFivePercentPlus50Ms) {
   const double limit = GetParam();
-  // The Allegro-like hand cannot turn the 6 cm cube about the vertical under the method's
-  // model (the thumb can never let go; its file gives the numbers), so every limit ends in
-  // timeout, however fast the planner gets; the query samples, connects and decomposes
-  // all the while.
-  const Problem problem = test::SeedProblem("allegro_cube_vertical");
+  // The task has no plan under the method's model (the thumb's contact would have to move on
+  // a cube it can never let go of; the file says why), so every limit ends in timeout,
+  // however fast the planner gets; the query samples and connects all the while.
+  const Problem problem =
+      LoadProblem(DEXPLAN_SOURCE_DIR "/tests/data/problems/allegro_cube_thumb_moves.yaml");
   DmpPlanner planner(problem, DmpPlannerOptions{}, 22);
   Termination termination;
   termination.time_limit = limit;

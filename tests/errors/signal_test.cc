@@ -29,9 +29,10 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kDexplan = DEXPLAN_BINARY_DIR "/dexplan";
-// The Allegro-like hand cannot turn the 6 cm cube about the vertical under the method's
-// model (its file gives the numbers): a query of it runs until it is stopped.
-const std::string kUnsolvable = dexplan::test::SeedProblemFile("allegro_cube_vertical");
+// A task with no plan under the method's model (the thumb's contact would have to move on a
+// cube it can never let go of; the file says why): a query of it runs until it is stopped.
+const std::string kUnsolvable =
+    DEXPLAN_SOURCE_DIR "/tests/data/problems/allegro_cube_thumb_moves.yaml";
 
 std::string ReadFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
