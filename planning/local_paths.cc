@@ -319,7 +319,11 @@ bool LocalPlanner::FingertipLine(ManipulationConfiguration* config, int finger,
   const std::size_t first = path->size();
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector3d p = from + (to - from) * (static_cast<double>(i) / n);
-    *reason = checker_->SolveFingertip(config, finger, p);
+    // Each step starts IK from the joints of the step before, one fingertip_step away: one
+    // descent reaches it or nothing near does (the IK's restarts would land on another
+    // posture, a jump that the deviation check below rejects anyway).
+    *reason = checker_->SolveFingertip(config, finger, p,
+                                       i == 0 ? IkEffort::kFull : IkEffort::kSingleDescent);
     if (!reason->valid()) return false;
     *reason = checker_->CheckFingerCollision(*config, finger, /*exclude_tip=*/true);
     if (!reason->valid()) return false;
