@@ -169,10 +169,9 @@ bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* co
   return false;
 }
 
-bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config,
-                   IkEffort effort) {
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config) {
   for (int f : config->GraspingFingers()) {
-    if (!ProjectFingerAtPose(checker, config, f, effort)) return false;
+    if (!ProjectFingerAtPose(checker, config, f)) return false;
   }
   return true;
 }

@@ -68,10 +68,10 @@ struct NodeSamplerOptions {
   NodeProjection node_projection = NodeProjection::kFixedPose;
   /// kFixedPose: the effort of each IK solve of the projection (IkEffort). The projection
   /// starts IK where the sample's joints put the fingertip and draws the finger again when
-  /// IK fails, so the IK's restarts from other postures mostly repeat a failure: on the
-  /// Allegro-like cube they were 92 % of a query's sampling time (a failed solve 184 us, a
-  /// successful one 18 us), for 5 % of the fingers placed. `kSingleDescent` (the default)
-  /// gives each solve one descent; `kFull` the IK's restarts (the behaviour before it).
+  /// IK fails, so the IK's restarts from other postures mostly repeat a failure at a far
+  /// higher cost than a new draw (docs/BENCHMARKS.md, "one IK descent per projection
+  /// step"). `kSingleDescent` (the default) gives each solve one descent; `kFull` the IK's
+  /// restarts.
   IkEffort ik_effort = IkEffort::kSingleDescent;
 };
 
@@ -104,11 +104,10 @@ Eigen::Isometry3d SampleGoalPose(const Problem& problem, RandomGenerator* rng);
 /// the fingertip IK reached (InsetIntoFace), up to kGoalProjectionSteps times, until IK
 /// reaches it. True if
 /// every grasping finger reaches its contact (joints in config->q).
-/// `effort` is each IK solve's (IkEffort).
-bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config,
-                   IkEffort effort = IkEffort::kFull);
+bool ProjectAtPose(ValidityChecker* checker, ManipulationConfiguration* config);
 
-/// ProjectAtPose of finger f alone (it must grasp in `config`).
+/// ProjectAtPose of finger f alone (it must grasp in `config`), each IK solve with `effort`
+/// (IkEffort).
 bool ProjectFingerAtPose(ValidityChecker* checker, ManipulationConfiguration* config, int f,
                          IkEffort effort = IkEffort::kFull);
 

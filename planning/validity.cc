@@ -209,7 +209,11 @@ ValidityChecker::ValidityChecker(const HandModel& hand, const ObjectModel& objec
       world_(hand, object),
       data_(hand) {
   options_.Validate("validity");
+  FingerIkOptions single_descent = options_.ik;
+  single_descent.max_restarts = 0;
+  single_descent.descent_damping = 0.0;
   for (int f = 0; f < hand.num_fingers(); ++f) {
+    single_descent_ik_.push_back(std::make_unique<FastFingerIk>(hand, f, single_descent));
     const bool fallback =
         options_.ik_fallback == ValidityOptions::IkFallback::kAlways ||
         (options_.ik_fallback == ValidityOptions::IkFallback::kRedundantFingers &&
@@ -229,19 +233,9 @@ ValidityReport ValidityChecker::SolveFingertip(ManipulationConfiguration* config
                                               const Eigen::Vector3d& p_WT, IkEffort effort) {
   ValidityReport report;
   ++counters_.ik_solves;
-  FingerIkSolver* solver = ik_[finger].get();
-  if (effort == IkEffort::kSingleDescent) {
-    if (single_descent_ik_.empty()) {
-      FingerIkOptions single = options_.ik;
-      single.max_restarts = 0;
-      single.descent_damping = 0.0;
-      for (int f = 0; f < hand_->num_fingers(); ++f) {
-        single_descent_ik_.push_back(std::make_unique<FastFingerIk>(*hand_, f, single));
-      }
-    }
-    solver = single_descent_ik_[finger].get();
-  }
-  const FingerIkResult ik = solver->Solve(p_WT, config->q[finger]);
+  FingerIkSolver& solver =
+      effort == IkEffort::kSingleDescent ? *single_descent_ik_[finger] : *ik_[finger];
+  const FingerIkResult ik = solver.Solve(p_WT, config->q[finger]);
   config->q[finger] = ik.q;
   if (ik.residual > options_.ik_tolerance || !hand_->WithinLimits(finger, ik.q, 1e-9)) {
     report.failure = ValidityFailure::kIk;

@@ -27,9 +27,9 @@ enum class IkEffort {
   /// reach (FastFingerIk).
   kFull,
   /// One damped Gauss-Newton descent from the warm start, no restarts: for callers that
-  /// draw the warm start themselves and draw again when it fails (the node sampler). A
-  /// target out of reach then costs one descent instead of up to 1 + 3 (max_restarts + 1)
-  /// of them.
+  /// draw the warm start themselves and draw again when it fails (the node sampler), or
+  /// that follow a path in small steps. A target out of reach then costs one descent
+  /// instead of up to 3 (max_restarts + 1) of them.
   kSingleDescent,
 };
 
@@ -199,8 +199,7 @@ class ValidityChecker {
   const ObjectModel* object_;
   ValidityOptions options_;
   std::vector<std::unique_ptr<FingerIkSolver>> ik_;
-  // IkEffort::kSingleDescent's solvers: FastFingerIk with no restarts and no descent phase,
-  // made on first use.
+  // IkEffort::kSingleDescent's solvers: FastFingerIk with no restarts and no descent phase.
   std::vector<std::unique_ptr<FingerIkSolver>> single_descent_ik_;
   ForceClosureWorkspace fc_workspace_;
   WrenchScale wrench_scale_;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // SIGINT and SIGTERM stop `dexplan plan` cleanly (docs/errors.md, "Limits and signals"):
-// the real executable is started on a task it cannot solve, signalled after 1 s, and must exit within
-// about a second with status interrupted, exit code 1, and no --out file.
+// the real executable is started on a task it cannot solve, signalled after 1 s, and must
+// exit within about a second with status interrupted, exit code 1, and no --out file.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -108,8 +108,8 @@ TEST_P(SignalTest, PlanStopsWithinASecondAsInterruptedAndWritesNothing) {
   // The task has no plan under the method's model (kUnsolvable): the signal, a second in,
   // finds the query at work, whatever its speed.
   SignalledRun run;
-  ASSERT_NO_FATAL_FAILURE(RunAndSignal({"plan", kUnsolvable, "--seed", "22", "--time-limit", "120",
-                                        "--quiet", "--out", plan_file.string()},
+  ASSERT_NO_FATAL_FAILURE(RunAndSignal({"plan", kUnsolvable, "--seed", "22", "--time-limit",
+                                        "120", "--quiet", "--out", plan_file.string()},
                                        dir, 1.0, signal_number, &run));
   const int status = run.status;
   const double waited = run.waited;

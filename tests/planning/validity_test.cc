@@ -213,8 +213,9 @@ TEST(ApproachAngleTest, IsTheAngleBetweenTheDistalLinkAndTheInwardNormal) {
 // IkEffort: a single descent is the full IK's first attempt. Where it reaches the target the
 // full IK does too (the same joints, unless the descent ended within the check's tolerance
 // but outside the IK's, where the restarts look for a closer solution); where it does not,
-// the full IK's restarts reach targets that descent missed. Targets are fingertip positions of random joints (reachable),
-// each from another random posture, on a 4-joint finger of the Allegro-like hand.
+// the full IK's restarts reach targets that descent missed. Targets are fingertip positions
+// of random joints (reachable), each from another random posture, on a 4-joint finger of
+// the Allegro-like hand.
 TEST(ValidityIkEffortTest, ASingleDescentIsTheFullIksFirstAttempt) {
   const Problem problem = SeedProblem("allegro_ball_horizontal");
   const HandModel& hand = problem.hand;
@@ -238,7 +239,8 @@ TEST(ValidityIkEffortTest, ASingleDescentIsTheFullIksFirstAttempt) {
     const FingerJointVector q_full = config.q[f];
     const double error_full = (FingertipPosition(hand, f, q_full) - p_WT).norm();
     config.q[f] = warm;
-    const bool single = checker.SolveFingertip(&config, f, p_WT, IkEffort::kSingleDescent).valid();
+    const bool single =
+        checker.SolveFingertip(&config, f, p_WT, IkEffort::kSingleDescent).valid();
     full_solved += full;
     single_solved += single;
     if (single) {
