@@ -160,7 +160,9 @@ const OptionTable<LocalPlannerOptions>& LocalPlannerOptionsTable() {
           .Number("lift_height", &O::lift_height, Positive("a positive distance (m)"))
           .Struct("finger_motion", &O::finger_motion, FingerMotionOptionsTable())
           .Number("max_tip_deviation", &O::max_tip_deviation,
-                  Positive("a positive distance (m)"));
+                  Positive("a positive distance (m)"))
+          .Choice("transfer_ik", &O::transfer_ik,
+                  {{"single_descent", IkEffort::kSingleDescent}, {"full", IkEffort::kFull}});
   return table;
 }
 
@@ -273,7 +275,7 @@ LocalPathResult LocalPlanner::CheckTransfer(const ManipulationConfiguration& a,
   };
   auto check = [&](ManipulationConfiguration* c) {
     for (int f : c->GraspingFingers()) {
-      const ValidityReport ik = checker_->SolveFinger(c, f);
+      const ValidityReport ik = checker_->SolveFinger(c, f, options_.transfer_ik);
       if (!ik.valid()) return ik;
     }
     return checker_->CheckCollision(*c);

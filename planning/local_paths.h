@@ -66,6 +66,14 @@ struct LocalPlannerOptions {
   /// step that fails here fails validation. (Steps of sharp 3-joint fingers on the seed
   /// tasks deviate up to 0.35 mm at their midpoints: the chord of the joint interpolation.)
   double max_tip_deviation = 5e-4;
+  /// Transfers: how much work each IK solve of a fingertip at a checked object pose may
+  /// spend. kSingleDescent (`single_descent`) is one damped Gauss-Newton descent from the
+  /// warm start (the transfer's start for its end, a checked neighbour inside): the full
+  /// IK's first attempt. kFull (`full`) adds the restarts and descents from other postures,
+  /// which rarely succeed where the first descent failed and multiply the cost of every
+  /// failure, where a decomposition's transfer checks spent most of their time
+  /// (docs/BENCHMARKS.md, "one IK descent per transfer step").
+  IkEffort transfer_ik = IkEffort::kSingleDescent;
 
   /// @throws InputError naming the bad field under `where` if a field is out of range.
   void Validate(const std::string& where) const;
