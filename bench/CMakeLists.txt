@@ -19,7 +19,8 @@ if(DEXPLAN_BUILD_BENCHMARKS)
     micro/ik_benchmark.cc
     micro/kinematics_benchmark.cc
     micro/planning_benchmark.cc)
-  target_link_libraries(dexplan_micro PRIVATE dexplan::planning benchmark::benchmark
+  target_link_libraries(dexplan_micro PRIVATE dexplan::planning dexplan::plan_validator
+                                              benchmark::benchmark
                                               ${orocos_kdl_LIBRARIES} dexplan_compile_options)
   target_include_directories(dexplan_micro SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_compile_definitions(dexplan_micro PRIVATE

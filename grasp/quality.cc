@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "grasp/quality.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -56,7 +59,67 @@ std::string FirstLines(const std::string& text) {
 
 }  // namespace
 
-HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compute_volume) {
+namespace {
+
+// One qhull run with `flags`; kSuccess only if qhull succeeded and, when `verify`, every
+// input point lies on or below every facet plane within qhull's own roundoff bound for a
+// distance (so that each facet's offset is the hull's support value in its normal's
+// direction, not an artefact of a precision problem that went unreported).
+HullSummary RunQhull(int n, coordT* coordinates, bool compute_volume, const char* flag_text,
+                     bool verify) {
+  HullSummary summary;
+  MemoryFile errors;
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, errors.get());
+  std::string flag_copy(flag_text);  // qh_new_qhull takes a mutable string
+  const int exit_code = qh_new_qhull(qh, 6, n, coordinates, False, flag_copy.data(), nullptr,
+                                     errors.get());
+  if (exit_code == 0) {
+    double min_distance = std::numeric_limits<double>::infinity();
+    double worst_excess = 0.0;
+    int count = 0;
+    facetT* facet;
+    FORALLfacets {
+      min_distance = std::min(min_distance, -facet->offset);
+      ++count;
+      if (verify) {
+        for (int i = 0; i < n; ++i) {
+          const coordT* p = coordinates + 6 * static_cast<std::size_t>(i);
+          double d = facet->offset;
+          for (int k = 0; k < 6; ++k) d += facet->normal[k] * p[k];
+          worst_excess = std::max(worst_excess, d);
+        }
+      }
+    }
+    summary.min_facet_distance = min_distance;
+    summary.num_facets = count;
+    if (verify && !(worst_excess <= 10.0 * qh->DISTround)) {
+      summary.message = fmt::format(
+          "qhull {}: a point lies {:.3g} above a facet (roundoff bound {:.3g})", flag_text,
+          worst_excess, qh->DISTround);
+    } else {
+      if (compute_volume) {
+        qh_getarea(qh, qh->facet_list);
+        summary.volume = qh->totvol;
+      }
+      summary.status = SolverStatus::kSuccess;
+      summary.options = flag_text;
+    }
+  } else {
+    summary.message = FirstLines(errors.Text());
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int current_long = 0;
+  int total_long = 0;
+  qh_memfreeshort(qh, &current_long, &total_long);
+  return summary;
+}
+
+}  // namespace
+
+HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compute_volume,
+                        HullMerging merging) {
   HullSummary summary;
   const int n = static_cast<int>(points.cols());
   if (n < 7) {
@@ -68,41 +131,26 @@ HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compu
     return summary;
   }
   // qhull wants a mutable row-per-point array; a 6 x N column-major matrix is exactly that.
+  // qhull does not write to it, so both runs below read the same copy.
   std::vector<coordT> coordinates(points.data(), points.data() + 6 * static_cast<std::size_t>(n));
   if (points.outerStride() != 6) {
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < 6; ++k) coordinates[6 * i + k] = points(k, i);
     }
   }
-  MemoryFile errors;
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  qh_zero(qh, errors.get());
-  char flags[] = "qhull Qx Pp";
-  const int exit_code =
-      qh_new_qhull(qh, 6, n, coordinates.data(), False, flags, nullptr, errors.get());
-  if (exit_code == 0) {
-    double min_distance = std::numeric_limits<double>::infinity();
-    int count = 0;
-    facetT* facet;
-    FORALLfacets {
-      min_distance = std::min(min_distance, -facet->offset);
-      ++count;
-    }
-    summary.min_facet_distance = min_distance;
-    summary.num_facets = count;
-    if (compute_volume) {
-      qh_getarea(qh, qh->facet_list);
-      summary.volume = qh->totvol;
-    }
-    summary.status = SolverStatus::kSuccess;
-  } else {
-    summary.message = FirstLines(errors.Text());
+  // `Q0` (no facet merging) first: on the wrench sets of grasps it builds the same hull as
+  // `Qx` (the minimum facet distances agree to 4e-13 relative over 1,300 hulls of the grasp
+  // tests and of plans) in about 40 % of the time, because the merges are most of Qx's
+  // work (docs/BENCHMARKS.md, "the validator's hull"). Without merging, qhull stops with a
+  // precision error on some nearly degenerate sets (about 1 in 6 pencil grasps); those,
+  // and any run whose facets fail the check against the points, are computed again with
+  // `Qx`.
+  if (merging == HullMerging::kUnmergedFirst) {
+    summary = RunQhull(n, coordinates.data(), compute_volume, "qhull Q0 Pp", /*verify=*/true);
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int current_long = 0;
-  int total_long = 0;
-  qh_memfreeshort(qh, &current_long, &total_long);
+  if (summary.status != SolverStatus::kSuccess) {
+    summary = RunQhull(n, coordinates.data(), compute_volume, "qhull Qx Pp", /*verify=*/false);
+  }
   if (summary.status == SolverStatus::kSuccess &&
       (!std::isfinite(summary.min_facet_distance) || !std::isfinite(summary.volume))) {
     summary.status = SolverStatus::kNumericalFailure;
@@ -189,7 +237,9 @@ QualityResult EvaluateGraspQuality(std::span<const PointContact> contacts,
       index[i] = 0;
     }
   }
-  const HullSummary minkowski = ComputeHull(sums, /*compute_volume=*/false);
+  // Without merging, qhull stops with a precision error on every Minkowski-sum hull (42 of
+  // 42 in a batch of random 3- and 4-contact grasps): straight to Qx.
+  const HullSummary minkowski = ComputeHull(sums, /*compute_volume=*/false, HullMerging::kMerged);
   if (minkowski.status != SolverStatus::kSuccess) {
     result.status = minkowski.status;
     result.message = "eps_linf: " + minkowski.message;

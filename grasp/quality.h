@@ -26,13 +26,27 @@ struct HullSummary {
   int num_facets = 0;
   /// qhull's message when it failed, empty otherwise.
   std::string message;
+  /// The qhull options of the run that succeeded ("qhull Q0 Pp" or "qhull Qx Pp").
+  std::string options;
 };
 
-/// Convex hull of the columns of `points` (6 x N) with reentrant qhull, options `Qx` (exact
-/// pre-merge of coplanar facets, as GraspIt! does; no joggle, so facets are those of the
-/// exact input) and `Pp`. qhull's messages are captured into HullSummary::message, never
+/// How ComputeHull() runs qhull.
+enum class HullMerging {
+  /// `Q0 Pp` (no facet merging) first, checked by testing every point against every facet
+  /// plane; if qhull reports a precision error or the check fails, `Qx Pp`. For the wrench
+  /// sets of grasps, which the unmerged run usually builds in well under half the time.
+  kUnmergedFirst,
+  /// `Qx Pp` (exact pre-merge of coplanar facets, as GraspIt! does) only: for point sets so
+  /// degenerate that the unmerged run fails on them (Minkowski sums of contact hulls).
+  kMerged,
+};
+
+/// Convex hull of the columns of `points` (6 x N) with reentrant qhull, no joggle (so facets
+/// are those of the exact input), run as `merging` says; HullSummary::options names the run
+/// that gave the result. qhull's messages are captured into HullSummary::message, never
 /// printed. Thread-safe (one qhull instance per call). Allocates.
-HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compute_volume);
+HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compute_volume,
+                        HullMerging merging = HullMerging::kUnmergedFirst);
 
 /// Options of EvaluateGraspQuality().
 struct QualityOptions {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Planning primitives on the seed sphere task: validity of one GS_4 configuration, GS_4
-// linear paths, regrasp plans.
+// linear paths, regrasp plans, the final check of a whole plan.
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -12,7 +12,9 @@
 #include "core/problem.h"
 #include "core/random.h"
 #include "core/se3.h"
+#include "planning/dmp_planner.h"
 #include "planning/local_paths.h"
+#include "planning/plan_validator.h"
 
 namespace dexplan {
 namespace {
@@ -142,6 +144,28 @@ void BM_RegraspPlan(benchmark::State& state) {
   state.counters["success_rate"] = static_cast<double>(solved) / static_cast<double>(total);
 }
 BENCHMARK(BM_RegraspPlan)->Unit(benchmark::kMillisecond);
+
+// The planner's final check (ValidatePlan with the planner's contact options) of the
+// sphere plan of seed 1, which dexplan plan runs once per plan returned.
+void BM_ValidateSpherePlan(benchmark::State& state) {
+  const SphereSetup& s = Setup();
+  const DmpPlannerOptions options;
+  DmpPlanner planner(s.problem, options, /*seed=*/1);
+  const PlanResult result = planner.Solve(Termination{});
+  if (!result.plan) {
+    state.SkipWithError("the sphere task did not plan");
+    return;
+  }
+  PlanValidationOptions validation;
+  validation.contact = options.validity.contact;
+  for (auto _ : state) {
+    const PlanValidationReport report = ValidatePlan(s.problem, *result.plan, validation);
+    if (!report.passed) state.SkipWithError("the plan failed its check");
+    benchmark::DoNotOptimize(report);
+  }
+  state.counters["steps"] = static_cast<double>(result.plan->steps.size());
+}
+BENCHMARK(BM_ValidateSpherePlan)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dexplan
