@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "core/problem.h"
+#include "core/random.h"
 #include "core/se3.h"
 #include "tests/test_utils.h"
 
@@ -108,6 +109,43 @@ TEST_F(SphereLocalPathTest, TransferKeepsContactsFixedInTheObjectFrame) {
       EXPECT_EQ(c.contacts[f]->p_OS, start_.contacts[f]->p_OS);
     }
   }
+}
+
+TEST_F(SphereLocalPathTest, ASingleDescentTransferPassesOnlyWhereTheFullIkPasses) {
+  // Transfers from the start to random poses up to 3 cm and 90 degrees away, checked with
+  // each IkEffort (LocalPlannerOptions::transfer_ik) on its own checker. The single descent
+  // is the full IK's first attempt: a transfer it passes, the full IK passes with the same
+  // joints at every step; the full IK's restarts may pass more.
+  ValidityChecker full_checker(problem_.hand, problem_.object);
+  LocalPlannerOptions full_options;
+  full_options.transfer_ik = IkEffort::kFull;
+  LocalPlanner full(&full_checker, &paths_, full_options);
+  ASSERT_EQ(planner_.options().transfer_ik, IkEffort::kSingleDescent);  // the default
+  RandomGenerator rng(7);
+  int single_valid = 0;
+  int full_valid = 0;
+  constexpr int kTransfers = 200;
+  for (int i = 0; i < kTransfers; ++i) {
+    const Eigen::Isometry3d X_end = RandomPoseNear(start_.X_WO, 0.03, 90 * kDeg, &rng);
+    const LocalPathResult a = planner_.CheckTransfer(start_, X_end);
+    const LocalPathResult b = full.CheckTransfer(start_, X_end);
+    single_valid += a.valid;
+    full_valid += b.valid;
+    if (!a.valid) continue;
+    ASSERT_TRUE(b.valid) << "transfer " << i;
+    ASSERT_EQ(a.configurations.size(), b.configurations.size());
+    for (std::size_t k = 0; k < a.configurations.size(); ++k) {
+      for (int f : start_.GraspingFingers()) {
+        EXPECT_LT((a.configurations[k].q[f] - b.configurations[k].q[f]).norm(), 1e-9)
+            << "transfer " << i << ", step " << k << ", finger " << f;
+      }
+    }
+  }
+  // The sample holds both outcomes, and the option takes effect: on these transfers the
+  // restarts pass at least one that one descent does not (61 against 62 when written).
+  EXPECT_GT(single_valid, kTransfers / 10);
+  EXPECT_LT(full_valid, kTransfers);
+  EXPECT_GT(full_valid, single_valid);
 }
 
 TEST_F(SphereLocalPathTest, TransferIntoThePalmIsRejected) {
