@@ -58,7 +58,13 @@ struct ValidityOptions {
   /// its distal link (from the last joint to the tip) and the inward surface normal must be
   /// below this (rad, in (0, pi]). The collision check ignores the fingertip stretch, so
   /// without this a thin object could be touched from its far side through itself. pi
-  /// disables the check.
+  /// disables the check. The default, 90 degrees, is where a rounded fingertip's cap ends:
+  /// a fingertip sphere touches the surface at the point of the sphere whose direction from
+  /// its centre is the inward normal, which lies on the hemisphere in front of the distal
+  /// link exactly when this angle is at most 90 degrees; beyond it the link's side would
+  /// touch. A tighter bound costs regrasps (70 degrees: 26 %, 19 % and 7 % more on the
+  /// sphere, the box and the pencil; docs/BENCHMARKS.md, "How steeply fingertips meet the
+  /// surface").
   double max_approach_angle = 1.5707963267948966;
   /// A grasp is force closure only if it stays so with the friction coefficient reduced by
   /// this fraction (in [0, 1)), both with the cone's edges where `contact` puts them and
