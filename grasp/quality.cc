@@ -138,13 +138,10 @@ HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compu
       for (int k = 0; k < 6; ++k) coordinates[6 * i + k] = points(k, i);
     }
   }
-  // `Q0` (no facet merging) first: on the wrench sets of grasps it builds the same hull as
-  // `Qx` (the minimum facet distances agree to 4e-13 relative over 1,300 hulls of the grasp
-  // tests and of plans) in about 40 % of the time, because the merges are most of Qx's
-  // work (docs/BENCHMARKS.md, "the validator's hull"). Without merging, qhull stops with a
-  // precision error on some nearly degenerate sets (about 1 in 6 pencil grasps); those,
-  // and any run whose facets fail the check against the points, are computed again with
-  // `Qx`.
+  // `Q0` (no facet merging) first: merging is most of Qx's work, and on grasp wrench sets
+  // the unmerged hull has the same facet distances (docs/BENCHMARKS.md, "the validator's
+  // hull"). qhull stops with a precision error on some nearly degenerate sets; those, and
+  // any run whose facets fail the check against the points, are computed again with `Qx`.
   if (merging == HullMerging::kUnmergedFirst) {
     summary = RunQhull(n, coordinates.data(), compute_volume, "qhull Q0 Pp", /*verify=*/true);
   }
@@ -237,8 +234,8 @@ QualityResult EvaluateGraspQuality(std::span<const PointContact> contacts,
       index[i] = 0;
     }
   }
-  // Without merging, qhull stops with a precision error on every Minkowski-sum hull (42 of
-  // 42 in a batch of random 3- and 4-contact grasps): straight to Qx.
+  // Without merging, qhull stops with a precision error on Minkowski-sum hulls (too
+  // degenerate): straight to Qx.
   const HullSummary minkowski = ComputeHull(sums, /*compute_volume=*/false, HullMerging::kMerged);
   if (minkowski.status != SolverStatus::kSuccess) {
     result.status = minkowski.status;
