@@ -85,9 +85,20 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
   // Relocations in a row without moving on: each finger may be relocated back and forth
   // between the targets below, so this bounds the loop.
   int stalls = 0;
+  // The grasps the plan has had at pose k. A relocation at pose k that would return to one
+  // of them is not tried: it would only repeat the transfers that failed from there (a
+  // finger that blocks every transfer and cannot move used to let another finger move back
+  // and forth between two targets until the stall bound).
+  std::vector<ManipulationConfiguration> seen;
+  int seen_at = -1;
   while (k < n) {
     if (sequencer_->TimeUp()) return false;
     const int k_before = k;
+    if (seen_at != k) {
+      seen.clear();
+      seen_at = k;
+    }
+    seen.push_back(*current);
     int furthest = k;
     int blocking = -1;
     LocalPathResult transfer;
@@ -122,9 +133,17 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         int moves = 0;
         std::vector<PlanStep> relocation;
         ManipulationConfiguration relocated = at;
-        sequencer_->Relocate(&relocated,
-                             WithUnambiguousContacts(sequencer_->object(), configs[target]),
-                             blocking, 1, &relocation, &moves);
+        const ManipulationConfiguration to =
+            WithUnambiguousContacts(sequencer_->object(), configs[target]);
+        auto repeats = [&](const ManipulationConfiguration& before, int f) {
+          if (stop != k) return false;
+          ManipulationConfiguration after = before;
+          after.contacts[f] = to.contacts[f];
+          return std::any_of(seen.begin(), seen.end(), [&](const ManipulationConfiguration& had) {
+            return SameContacts(had, after);
+          });
+        };
+        sequencer_->Relocate(&relocated, to, blocking, 1, &relocation, &moves, repeats);
         if (moves == 0) continue;
         steps->insert(steps->end(), motions.begin(), motions.end());
         steps->insert(steps->end(), relocation.begin(), relocation.end());

@@ -49,7 +49,8 @@ RegraspResult MotionSequencer::PlanRegrasp(const ManipulationConfiguration& a, i
 
 bool MotionSequencer::Relocate(ManipulationConfiguration* current,
                                const ManipulationConfiguration& target, int first,
-                               int max_moves, std::vector<PlanStep>* steps, int* moves) {
+                               int max_moves, std::vector<PlanStep>* steps, int* moves,
+                               const std::function<bool(const ManipulationConfiguration&, int)>& skip) {
   std::vector<int> pending;
   for (int f = 0; f < current->num_fingers(); ++f) {
     if (!current->contacts[f] || !target.contacts[f]) continue;
@@ -66,6 +67,7 @@ bool MotionSequencer::Relocate(ManipulationConfiguration* current,
     for (std::size_t k = 0; k < pending.size() && !moved; ++k) {
       if (TimeUp()) break;
       const int f = pending[k];
+      if (skip && skip(*current, f)) continue;
       const RegraspResult r = PlanRegrasp(*current, f, *target.contacts[f]);
       if (!r.valid) continue;
       steps->push_back(RegraspStep(*current, r));

@@ -57,13 +57,16 @@ class MotionSequencer {
   /// works: at each turn the first pending finger whose regrasp succeeds moves, `first` (if
   /// pending; -1 for none) tried before the others, which go in ascending order (the others'
   /// contacts, old or new, may be what keeps the grasp force closure). Stops after
-  /// `max_moves` relocations or when no pending finger can move.
+  /// `max_moves` relocations or when no pending finger can move. A finger for which `skip`
+  /// (if set) returns true, given the configuration before its move and the finger, is not
+  /// tried at that turn: its regrasp is not planned.
   /// @param[in,out] current the configuration, updated by every relocation made.
   /// @param[out] steps the regrasps made are appended.
   /// @param[out] moves if not null, the number of relocations made.
   /// @return true if no finger is left pending.
   bool Relocate(ManipulationConfiguration* current, const ManipulationConfiguration& target,
-                int first, int max_moves, std::vector<PlanStep>* steps, int* moves = nullptr);
+                int first, int max_moves, std::vector<PlanStep>* steps, int* moves = nullptr,
+                const std::function<bool(const ManipulationConfiguration&, int)>& skip = {});
 
   /// Transfer from a's pose to b's with a's contacts, then relocate every finger whose
   /// contact differs to b's (or, with `transfer_first` false, the relocations first, at a's

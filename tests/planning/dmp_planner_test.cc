@@ -180,8 +180,9 @@ TEST(DmpPlannerTest, BothDecompositionsSolveTheBoxTask) {
   }
 }
 
-// Shortcutting keeps the plan valid and never lengthens the object path; on this seed it
-// shortens it. The reported lengths match a recount from the plan's own waypoints.
+// Shortcutting keeps the plan valid and never lengthens the object path; on most of these
+// seeds it shortens it (whether a seed's plan has a window to shortcut depends on the
+// decomposition). The reported lengths match a recount from the plan's own waypoints.
 TEST(DmpPlannerTest, SmoothingShortensTheObjectPath) {
   const Problem problem = SeedProblem("sphere_reorientation");
   auto length_of = [](const Plan& plan) {
@@ -195,23 +196,30 @@ TEST(DmpPlannerTest, SmoothingShortensTheObjectPath) {
     }
     return length;
   };
-  DmpPlannerOptions rough;
-  rough.smoothing_attempts = 0;
-  DmpPlanner unsmoothed(problem, rough, 1);
-  const PlanResult a = unsmoothed.Solve(ScaledLimit(60.0));
-  ASSERT_EQ(a.status, PlannerStatus::kSolved) << a.message;
-  EXPECT_EQ(a.stats.path_length, a.stats.path_length_before_smoothing);
+  constexpr int kSeeds = 6;
+  int shortened = 0;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    DmpPlannerOptions rough;
+    rough.smoothing_attempts = 0;
+    DmpPlanner unsmoothed(problem, rough, seed);
+    const PlanResult a = unsmoothed.Solve(ScaledLimit(60.0));
+    ASSERT_EQ(a.status, PlannerStatus::kSolved) << a.message;
+    EXPECT_EQ(a.stats.path_length, a.stats.path_length_before_smoothing);
 
-  DmpPlanner smoothed(problem, {}, 1);
-  const PlanResult b = smoothed.Solve(ScaledLimit(60.0));
-  ASSERT_EQ(b.status, PlannerStatus::kSolved) << b.message;
-  EXPECT_NEAR(b.stats.path_length, length_of(*b.plan), 1e-9);
-  EXPECT_NEAR(b.stats.path_length_before_smoothing, length_of(*a.plan), 1e-9);
-  EXPECT_LT(b.stats.path_length, b.stats.path_length_before_smoothing - 1e-4);
-  EXPECT_EQ(b.stats.regrasps, a.stats.regrasps);  // the same relocations
-  ExpectChained(problem, *b.plan);
-  const PlanValidationReport report = ValidatePlan(problem, *b.plan);
-  EXPECT_TRUE(report.passed) << report.DescribeFailures();
+    DmpPlanner smoothed(problem, {}, seed);
+    const PlanResult b = smoothed.Solve(ScaledLimit(60.0));
+    ASSERT_EQ(b.status, PlannerStatus::kSolved) << b.message;
+    EXPECT_NEAR(b.stats.path_length, length_of(*b.plan), 1e-9);
+    EXPECT_NEAR(b.stats.path_length_before_smoothing, length_of(*a.plan), 1e-9);
+    EXPECT_LE(b.stats.path_length, b.stats.path_length_before_smoothing);
+    if (b.stats.path_length < b.stats.path_length_before_smoothing - 1e-4) ++shortened;
+    EXPECT_EQ(b.stats.regrasps, a.stats.regrasps);  // the same relocations
+    ExpectChained(problem, *b.plan);
+    const PlanValidationReport report = ValidatePlan(problem, *b.plan);
+    EXPECT_TRUE(report.passed) << report.DescribeFailures();
+  }
+  EXPECT_GE(2 * shortened, kSeeds);
 }
 
 TEST(DmpPlannerTest, SameSeedSamePlan) {

@@ -187,7 +187,8 @@ def test_options_as_keywords_and_dict(sphere):
 
 def test_options_change_the_plan(sphere):
     base = dexplan.plan(sphere, seed=1).plan.to_json(timings=False)
-    other = dexplan.plan(sphere, seed=1, options={"neighbors": 2})
+    # The seed's sampler draws other contacts, so the roadmap and the plan differ.
+    other = dexplan.plan(sphere, seed=1, options={"contact_sampling": "facing_bases"})
     assert other.solved and other.plan.to_json(timings=False) != base
 
 
