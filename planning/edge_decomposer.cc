@@ -101,6 +101,10 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
     seen.push_back(*current);
     int furthest = k;
     int blocking = -1;
+    // Whether the blocking finger failed on its own (its IK, limits or approach side, not a
+    // collision with another body): then no other finger's move lets the transfer go on
+    // unless the blocking finger can move next, which needs the others in force closure.
+    bool blocked_alone = false;
     LocalPathResult transfer;
     for (int m = n; m > k; m = k + (m - k) / 2) {
       transfer = sequencer_->CheckTransfer(*current, configs[m].X_WO);
@@ -109,6 +113,8 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         break;
       }
       blocking = transfer.reason.finger;
+      blocked_alone = blocking >= 0 && transfer.reason.failure != ValidityFailure::kCollision &&
+                      transfer.reason.failure != ValidityFailure::kForceClosure;
       if (sequencer_->TimeUp()) return false;
     }
     if (furthest == n) {
@@ -135,15 +141,21 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         ManipulationConfiguration relocated = at;
         const ManipulationConfiguration to =
             WithUnambiguousContacts(sequencer_->object(), configs[target]);
-        auto repeats = [&](const ManipulationConfiguration& before, int f) {
-          if (stop != k) return false;
+        // Moves not worth planning: one that returns to a grasp already had at this pose,
+        // and, where the blocking finger failed alone, another finger's move after which
+        // the blocking finger still could not let go.
+        auto futile = [&](const ManipulationConfiguration& before, int f) {
           ManipulationConfiguration after = before;
           after.contacts[f] = to.contacts[f];
+          if (blocked_alone && f != blocking && !sequencer_->Releasable(after, blocking)) {
+            return true;
+          }
+          if (stop != k) return false;
           return std::any_of(seen.begin(), seen.end(), [&](const ManipulationConfiguration& had) {
             return SameContacts(had, after);
           });
         };
-        sequencer_->Relocate(&relocated, to, blocking, 1, &relocation, &moves, repeats);
+        sequencer_->Relocate(&relocated, to, blocking, 1, &relocation, &moves, futile);
         if (moves == 0) continue;
         steps->insert(steps->end(), motions.begin(), motions.end());
         steps->insert(steps->end(), relocation.begin(), relocation.end());

@@ -47,6 +47,12 @@ RegraspResult MotionSequencer::PlanRegrasp(const ManipulationConfiguration& a, i
   return local_->PlanRegrasp(a, finger, new_contact, DeriveSeed(seed_, ++regrasp_counter_));
 }
 
+bool MotionSequencer::Releasable(const ManipulationConfiguration& c, int finger) {
+  ManipulationConfiguration held = c;
+  held.contacts[finger].reset();
+  return local_->checker().CheckForceClosure(held).valid();
+}
+
 bool MotionSequencer::Relocate(ManipulationConfiguration* current,
                                const ManipulationConfiguration& target, int first,
                                int max_moves, std::vector<PlanStep>* steps, int* moves,

@@ -48,6 +48,10 @@ class MotionSequencer {
   LocalPathResult CheckTransfer(const ManipulationConfiguration& a,
                                 const Eigen::Isometry3d& X_WO_end);
 
+  /// True if the grasping contacts of `c` other than finger `finger`'s are force closure:
+  /// the condition for that finger to let go (a regrasp's first check).
+  bool Releasable(const ManipulationConfiguration& c, int finger);
+
   /// LocalPlanner::PlanRegrasp with the next regrasp seed.
   RegraspResult PlanRegrasp(const ManipulationConfiguration& a, int finger,
                             const SurfacePoint& new_contact);

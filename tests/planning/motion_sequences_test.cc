@@ -53,6 +53,69 @@ TEST(MotionSequencerTest, RelocateMovesOnlyTheFingersWhoseContactsDiffer) {
   EXPECT_TRUE(none.empty());
 }
 
+// A finger the skip predicate rejects is not tried (no regrasp planned for it): the next
+// pending finger moves instead, and with every finger rejected nothing moves.
+TEST(MotionSequencerTest, RelocateDoesNotTryTheFingersSkipRejects) {
+  QueryFixture q("sphere_reorientation");
+  ManipulationConfiguration target = q.WithContact(q.start, 0, q.TurnedDirection(0, 0.15));
+  target = q.WithContact(target, 1, q.TurnedDirection(1, 0.15));
+  std::vector<int> asked;
+  auto skip_finger_0 = [&](const ManipulationConfiguration& before, int f) {
+    EXPECT_TRUE(SameContacts(before, q.start));
+    asked.push_back(f);
+    return f == 0;
+  };
+  ManipulationConfiguration current = q.start;
+  std::vector<PlanStep> steps;
+  int moves = -1;
+  const std::int64_t checks_before = q.checker.counters().collision_checks;
+  EXPECT_FALSE(q.sequencer.Relocate(&current, target, 0, 1, &steps, &moves, skip_finger_0));
+  EXPECT_EQ(asked, (std::vector<int>{0, 1}));  // finger 0 first, as `first`
+  EXPECT_EQ(moves, 1);
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_EQ(steps[0].finger, 1);
+  EXPECT_TRUE(SameContact(*current.contacts[1], *target.contacts[1]));
+  EXPECT_TRUE(SameContact(*current.contacts[0], *q.start.contacts[0]));
+  EXPECT_GT(q.checker.counters().collision_checks, checks_before);
+
+  ManipulationConfiguration unmoved = q.start;
+  std::vector<PlanStep> none;
+  const std::int64_t checks_skipped = q.checker.counters().collision_checks;
+  EXPECT_FALSE(q.sequencer.Relocate(&unmoved, target, -1, 10, &none, &moves,
+                                    [](const ManipulationConfiguration&, int) { return true; }));
+  EXPECT_EQ(moves, 0);
+  EXPECT_TRUE(none.empty());
+  EXPECT_TRUE(SameContacts(unmoved, q.start));
+  EXPECT_EQ(q.checker.counters().collision_checks, checks_skipped);  // nothing planned
+}
+
+// Releasable() is the regrasp's own first check: where it says a finger cannot let go,
+// PlanRegrasp fails with "the other fingers are not force closure", and where it says the
+// finger can, PlanRegrasp gets past that check. At the seed tasks' starts every one of the
+// four fingers can let go; with one of them already lifted, none of the other three can
+// (two point contacts do not hold the object).
+TEST(MotionSequencerTest, ReleasableAgreesWithTheRegraspsForceClosureCheck) {
+  for (const char* name : {"sphere_reorientation", "box_reorientation", "pencil_inverting"}) {
+    SCOPED_TRACE(name);
+    QueryFixture q(name);
+    ManipulationConfiguration three = q.start;
+    const int lifted = three.num_fingers() - 1;
+    three.contacts[lifted].reset();
+    for (const ManipulationConfiguration* c : {&q.start, &three}) {
+      int releasable = 0;
+      for (int f = 0; f < c->num_fingers(); ++f) {
+        if (!c->grasping(f)) continue;
+        const ManipulationConfiguration target = q.WithContact(*c, f, q.TurnedDirection(f, 0.1));
+        const RegraspResult r = q.sequencer.PlanRegrasp(*c, f, *target.contacts[f]);
+        const bool not_fc = !r.valid && r.message == "the other fingers are not force closure";
+        EXPECT_EQ(q.sequencer.Releasable(*c, f), !not_fc) << "finger " << f;
+        releasable += q.sequencer.Releasable(*c, f) ? 1 : 0;
+      }
+      EXPECT_EQ(releasable, c == &q.start ? 4 : 0);
+    }
+  }
+}
+
 TEST(MotionSequencerTest, TimeUpLeavesTheSequenceIncompleteAfterItsTransfer) {
   QueryFixture q("sphere_reorientation");
   ManipulationConfiguration b = q.WithContact(q.start, 2, q.TurnedDirection(2, 0.15));
