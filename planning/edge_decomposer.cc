@@ -82,8 +82,11 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
                                      std::vector<PlanStep>* steps) {
   const int n = static_cast<int>(configs.size()) - 1;
   int k = 0;
-  // Relocations in a row without moving on: each finger may be relocated back and forth
-  // between the targets below, so this bounds the loop.
+  // Relocations in a row without moving on, at most one per finger: a relocation never
+  // returns to a grasp already had at the pose (below), but each one that does not let the
+  // transfer go on adds a regrasp the plan may keep (with 2 x fingers, the Allegro-like
+  // ball's plans had 18 % more regrasps; docs/BENCHMARKS.md, "relocations that cannot
+  // help").
   int stalls = 0;
   // The grasps the plan has had at pose k. A relocation at pose k that would return to one
   // of them is not tried: it would only repeat the transfers that failed from there (a
@@ -167,7 +170,7 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
     }
     if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
     stalls = k == k_before ? stalls + 1 : 0;
-    if (stalls > 2 * current->num_fingers()) return false;
+    if (stalls > current->num_fingers()) return false;
   }
   return true;
 }
