@@ -16,6 +16,7 @@ extern "C" {
 }
 
 #include "core/errors.h"
+#include "grasp/quality_internal.h"
 
 namespace dexplan {
 namespace {
@@ -59,18 +60,25 @@ std::string FirstLines(const std::string& text) {
 
 }  // namespace
 
-namespace {
+namespace internal {
 
-// One qhull run with `flags`; kSuccess only if qhull succeeded and, when `verify`, every
-// input point lies on or below every facet plane within qhull's own roundoff bound for a
-// distance (so that each facet's offset is the hull's support value in its normal's
-// direction, not an artefact of a precision problem that went unreported).
-HullSummary RunQhull(int n, coordT* coordinates, bool compute_volume, const char* flag_text,
-                     bool verify) {
+HullSummary RunQhull(int n, double* coordinates, bool compute_volume, const char* flag_text,
+                     double max_excess_roundoffs) {
+  const bool verify = !std::isinf(max_excess_roundoffs);
   HullSummary summary;
   MemoryFile errors;
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
+  // Frees qhull's memory on every way out, exceptions included (the formatting below may
+  // throw before the end).
+  struct Session {
+    qhT storage;
+    ~Session() {
+      qh_freeqhull(&storage, !qh_ALL);
+      int current_long = 0;
+      int total_long = 0;
+      qh_memfreeshort(&storage, &current_long, &total_long);
+    }
+  } session;
+  qhT* qh = &session.storage;
   qh_zero(qh, errors.get());
   std::string flag_copy(flag_text);  // qh_new_qhull takes a mutable string
   const int exit_code = qh_new_qhull(qh, 6, n, coordinates, False, flag_copy.data(), nullptr,
@@ -94,10 +102,9 @@ HullSummary RunQhull(int n, coordT* coordinates, bool compute_volume, const char
     }
     summary.min_facet_distance = min_distance;
     summary.num_facets = count;
-    if (verify && !(worst_excess <= 10.0 * qh->DISTround)) {
-      summary.message = fmt::format(
-          "qhull {}: a point lies {:.3g} above a facet (roundoff bound {:.3g})", flag_text,
-          worst_excess, qh->DISTround);
+    if (verify && !(worst_excess <= max_excess_roundoffs * qh->DISTround)) {
+      summary.message = fmt::format("{}: a point lies {:.3g} above a facet (roundoff bound {:.3g})",
+                                    flag_text, worst_excess, qh->DISTround);
     } else {
       if (compute_volume) {
         qh_getarea(qh, qh->facet_list);
@@ -109,14 +116,10 @@ HullSummary RunQhull(int n, coordT* coordinates, bool compute_volume, const char
   } else {
     summary.message = FirstLines(errors.Text());
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int current_long = 0;
-  int total_long = 0;
-  qh_memfreeshort(qh, &current_long, &total_long);
   return summary;
 }
 
-}  // namespace
+}  // namespace internal
 
 HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compute_volume,
                         HullMerging merging) {
@@ -143,10 +146,12 @@ HullSummary ComputeHull(const Eigen::Ref<const WrenchMatrix>& points, bool compu
   // hull"). qhull stops with a precision error on some nearly degenerate sets; those, and
   // any run whose facets fail the check against the points, are computed again with `Qx`.
   if (merging == HullMerging::kUnmergedFirst) {
-    summary = RunQhull(n, coordinates.data(), compute_volume, "qhull Q0 Pp", /*verify=*/true);
+    summary = internal::RunQhull(n, coordinates.data(), compute_volume, "qhull Q0 Pp",
+                                 internal::kUnmergedHullRoundoffs);
   }
   if (summary.status != SolverStatus::kSuccess) {
-    summary = RunQhull(n, coordinates.data(), compute_volume, "qhull Qx Pp", /*verify=*/false);
+    summary = internal::RunQhull(n, coordinates.data(), compute_volume, "qhull Qx Pp",
+                                 std::numeric_limits<double>::infinity());
   }
   if (summary.status == SolverStatus::kSuccess &&
       (!std::isfinite(summary.min_facet_distance) || !std::isfinite(summary.volume))) {

@@ -23,10 +23,13 @@ struct HullSummary {
   double min_facet_distance = 0.0;
   /// 6-volume of the hull (0 unless requested and qhull succeeded).
   double volume = 0.0;
+  /// Facets of the hull qhull built: simplicial ones from a `Q0` run, merged ones (fewer)
+  /// from a `Qx` run, so counts are comparable only between runs with the same `options`.
   int num_facets = 0;
   /// qhull's message when it failed, empty otherwise.
   std::string message;
-  /// The qhull options of the run that succeeded ("qhull Q0 Pp" or "qhull Qx Pp").
+  /// The qhull options of the run that succeeded ("qhull Q0 Pp" or "qhull Qx Pp"); empty
+  /// when none did.
   std::string options;
 };
 

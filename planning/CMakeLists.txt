@@ -34,6 +34,6 @@ dexplan_add_library(planning
     problem_checks.cc
     roadmap.cc
     validity.cc
-  PUBLIC_DEPS dexplan::grasp dexplan::plan
-  PRIVATE_DEPS dexplan::plan_validator fcl dexplan_ompl nlohmann_json::nlohmann_json
+  PUBLIC_DEPS dexplan::grasp dexplan::plan dexplan::plan_validator
+  PRIVATE_DEPS fcl dexplan_ompl nlohmann_json::nlohmann_json
     Threads::Threads)

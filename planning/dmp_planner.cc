@@ -28,6 +28,12 @@
 
 namespace dexplan {
 
+PlanValidationOptions FinalCheckOptions(const DmpPlannerOptions& options) {
+  PlanValidationOptions validation;
+  validation.contact = options.validity.contact;
+  return validation;
+}
+
 namespace {
 
 // Anytime improvement: the fewest iterations of Algorithm 1's loop per round.
@@ -542,8 +548,7 @@ PlanResult DmpPlanner::Solve(const Termination& termination) {
       return Verdict::kPassed;
     }
     const double validate_start = m.now();
-    PlanValidationOptions validation;
-    validation.contact = options_.validity.contact;
+    PlanValidationOptions validation = FinalCheckOptions(options_);
     validation.stop = [&m] { return m.TimeUp(); };
     Plan plan;
     plan.steps = c->steps;

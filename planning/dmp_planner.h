@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/problem.h"
+#include "planning/plan_validator.h"
 #include "planning/planner.h"
 #include "planning/planner_options.h"
 
@@ -23,6 +24,10 @@ enum class ConnectionStrategy {
   /// decomposition method do not apply).
   kTransferRegrasp,
 };
+
+/// The options of the planner's final check of every plan it returns (ValidatePlan with
+/// the planner's contact model); `stop` is left unset.
+PlanValidationOptions FinalCheckOptions(const DmpPlannerOptions& options);
 
 /// The dexterous manipulation planner of Saut, Sahbani, El-Khoury and Perdereau (IROS 2007):
 /// a PRM-style graph over GS_n built by Algorithm 1 (GsNodeSampler samples, connected by

@@ -162,7 +162,7 @@ const OptionTable<LocalPlannerOptions>& LocalPlannerOptionsTable() {
           .Number("max_tip_deviation", &O::max_tip_deviation,
                   Positive("a positive distance (m)"))
           .Choice("transfer_ik", &O::transfer_ik,
-                  {{"single_descent", IkEffort::kSingleDescent}, {"full", IkEffort::kFull}});
+                  IkEffortNames());
   return table;
 }
 

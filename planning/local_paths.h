@@ -72,7 +72,8 @@ struct LocalPlannerOptions {
   /// IK's first attempt. kFull (`full`) adds the restarts and descents from other postures,
   /// which rarely succeed where the first descent failed and multiply the cost of every
   /// failure, where a decomposition's transfer checks spent most of their time
-  /// (docs/BENCHMARKS.md, "one IK descent per transfer step").
+  /// (docs/BENCHMARKS.md, "one IK descent per transfer step"). With kSingleDescent the
+  /// transfers' IK never falls back to Ipopt, whatever `ValidityOptions::ik_fallback` says.
   IkEffort transfer_ik = IkEffort::kSingleDescent;
 
   /// @throws InputError naming the bad field under `where` if a field is out of range.

@@ -28,7 +28,7 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
                   {{"free_pose", NodeProjection::kFreePose},
                    {"fixed_pose", NodeProjection::kFixedPose}})
           .Choice("sample_ik", &O::sample_ik,
-                  {{"single_descent", IkEffort::kSingleDescent}, {"full", IkEffort::kFull}})
+                  IkEffortNames())
           .Integer("max_nodes", &O::max_nodes, AtLeast(2, ">= 2"))
           .Number("regrasp_cost", &O::regrasp_cost, NonNegative("a number >= 0"))
           .Number("regrasp_weight", &O::regrasp_weight, NonNegative("a number >= 0"))

@@ -13,6 +13,10 @@
 
 namespace dexplan {
 
+std::vector<std::pair<std::string, IkEffort>> IkEffortNames() {
+  return {{"single_descent", IkEffort::kSingleDescent}, {"full", IkEffort::kFull}};
+}
+
 const OptionTable<ValidityOptions>& ValidityOptionsTable() {
   using O = ValidityOptions;
   static const OptionTable<O> table =

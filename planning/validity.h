@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/hand_model.h"
@@ -29,9 +30,15 @@ enum class IkEffort {
   /// One damped Gauss-Newton descent from the warm start, no restarts: for callers that
   /// draw the warm start themselves and draw again when it fails (the node sampler), or
   /// that follow a path in small steps. A target out of reach then costs one descent
-  /// instead of up to 3 (max_restarts + 1) of them.
+  /// instead of up to 3 × (max_restarts + 1) of them (27 with the defaults: the first, one
+  /// from each restart seed, then a damped and a polishing one from q_ref and each seed).
+  /// Only FastFingerIk runs: `ValidityOptions::ik_fallback` does not apply.
   kSingleDescent,
 };
+
+/// The option names of IkEffort (`single_descent`, `full`), for the option tables that
+/// choose one.
+std::vector<std::pair<std::string, IkEffort>> IkEffortNames();
 
 /// Options of the validity check of one configuration.
 struct ValidityOptions {

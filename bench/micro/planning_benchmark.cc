@@ -150,14 +150,13 @@ BENCHMARK(BM_RegraspPlan)->Unit(benchmark::kMillisecond);
 void BM_ValidateSpherePlan(benchmark::State& state) {
   const SphereSetup& s = Setup();
   const DmpPlannerOptions options;
-  DmpPlanner planner(s.problem, options, /*seed=*/1);
-  const PlanResult result = planner.Solve(Termination{});
+  // Planned once: Google Benchmark calls this function several times.
+  static const PlanResult result = DmpPlanner(s.problem, options, /*seed=*/1).Solve({});
   if (!result.plan) {
     state.SkipWithError("the sphere task did not plan");
     return;
   }
-  PlanValidationOptions validation;
-  validation.contact = options.validity.contact;
+  const PlanValidationOptions validation = FinalCheckOptions(options);
   for (auto _ : state) {
     const PlanValidationReport report = ValidatePlan(s.problem, *result.plan, validation);
     if (!report.passed) state.SkipWithError("the plan failed its check");

@@ -15,6 +15,7 @@
 #include "core/errors.h"
 #include "core/object_model.h"
 #include "core/random.h"
+#include "grasp/quality_internal.h"
 #include "tests/grasp/grasp_test_cases.h"
 
 namespace dexplan {
@@ -143,7 +144,7 @@ double MinFacetDistanceByEnumeration(const WrenchMatrix& points) {
 
 TEST(QualityTest, HullFacetDistanceMatchesAnEnumerationOfSupportingPlanes) {
   // Wrench sets of force-closure grasps (3 contacts, 4 cone edges: 12 points in three 3-D
-  // subspaces), random symmetric point sets, a cross-polytope with two more points
+  // subspaces), random symmetric sets of 16 points, a cross-polytope with two more points
   // at the centres of opposite facets (exactly coplanar), and one set from a plan.
   std::vector<WrenchMatrix> sets;
   RandomGenerator rng(11);
@@ -156,11 +157,12 @@ TEST(QualityTest, HullFacetDistanceMatchesAnEnumerationOfSupportingPlanes) {
     }
   }
   for (int k = 0; k < 10; ++k) {
-    // Centrally symmetric, so that the origin is inside.
-    WrenchMatrix points(6, 12);
-    for (int i = 0; i < 6; ++i) {
+    // Centrally symmetric, so that the origin is inside; 8 directions, so that the hull is
+    // not a linear image of the cross-polytope (as with 6).
+    WrenchMatrix points(6, 16);
+    for (int i = 0; i < 8; ++i) {
       for (int r = 0; r < 6; ++r) points(r, i) = rng.Uniform(-1.0, 1.0);
-      points.col(6 + i) = -points.col(i);
+      points.col(8 + i) = -points.col(i);
     }
     sets.push_back(points);
   }
@@ -222,6 +224,40 @@ TEST(QualityTest, HullFacetDistanceMatchesAnEnumerationOfSupportingPlanes) {
   }
   // Both runs of kUnmergedFirst were exercised.
   EXPECT_THAT(runs, ::testing::ElementsAre("qhull Q0 Pp", "qhull Qx Pp"));
+}
+
+// The check that decides whether ComputeHull keeps an unmerged hull: with the bound
+// ComputeHull uses, the cross-polytope's hull (points exactly on facets) passes; with a
+// negative bound no hull can pass (some point lies on each facet), and the run reports it
+// instead of succeeding; an infinite bound skips the check.
+TEST(QualityTest, AnUnmergedHullIsKeptOnlyIfNoPointLiesAboveAFacet) {
+  std::vector<double> cross(6 * 14, 0.0);
+  for (int i = 0; i < 6; ++i) {
+    cross[6 * (2 * i) + i] = 1.0;
+    cross[6 * (2 * i + 1) + i] = -1.0;
+  }
+  for (int r = 0; r < 6; ++r) {
+    cross[6 * 12 + r] = 1.0 / 6.0;  // the centre of a facet
+    cross[6 * 13 + r] = -1.0 / 6.0;
+  }
+  const std::vector<double> original = cross;
+  const HullSummary kept = internal::RunQhull(14, cross.data(), true, "qhull Q0 Pp",
+                                              internal::kUnmergedHullRoundoffs);
+  ASSERT_EQ(kept.status, SolverStatus::kSuccess) << kept.message;
+  EXPECT_EQ(kept.options, "qhull Q0 Pp");
+  EXPECT_NEAR(kept.min_facet_distance, 1.0 / std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(kept.volume, 64.0 / 720.0, 1e-12);  // 2^6 / 6!
+  EXPECT_EQ(cross, original);  // qhull read the points without writing to them
+
+  const HullSummary rejected = internal::RunQhull(14, cross.data(), true, "qhull Q0 Pp", -1.0);
+  EXPECT_NE(rejected.status, SolverStatus::kSuccess);
+  EXPECT_THAT(rejected.message, ::testing::HasSubstr("above a facet"));
+  EXPECT_TRUE(rejected.options.empty());
+
+  const HullSummary unchecked = internal::RunQhull(
+      14, cross.data(), false, "qhull Q0 Pp", std::numeric_limits<double>::infinity());
+  ASSERT_EQ(unchecked.status, SolverStatus::kSuccess) << unchecked.message;
+  EXPECT_EQ(unchecked.min_facet_distance, kept.min_facet_distance);
 }
 
 TEST(QualityTest, FlatHullIsAStatusWithQhullsMessageNotOutput) {

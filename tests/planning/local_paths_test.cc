@@ -115,19 +115,26 @@ TEST_F(SphereLocalPathTest, ASingleDescentTransferPassesOnlyWhereTheFullIkPasses
   // Transfers from the start to random poses up to 3 cm and 90 degrees away, checked with
   // each IkEffort (LocalPlannerOptions::transfer_ik) on its own checker. The single descent
   // is the full IK's first attempt: a transfer it passes, the full IK passes with the same
-  // joints at every step; the full IK's restarts may pass more.
-  ValidityChecker full_checker(problem_.hand, problem_.object);
+  // joints at every step; the full IK's restarts may pass more. Both checkers stop the IK
+  // at the acceptance tolerance: with the defaults a first attempt that ends between the
+  // two (1e-9 and 1e-6) is accepted by the descent while the full IK restarts and may return
+  // other joints (2 of 87,680 transfer ends on the pencil, docs/BENCHMARKS.md).
+  ValidityOptions exact;
+  exact.ik.tolerance = exact.ik_tolerance;
+  ValidityChecker single_checker(problem_.hand, problem_.object, exact);
+  ValidityChecker full_checker(problem_.hand, problem_.object, exact);
+  LocalPlanner single(&single_checker, &paths_);
   LocalPlannerOptions full_options;
   full_options.transfer_ik = IkEffort::kFull;
   LocalPlanner full(&full_checker, &paths_, full_options);
-  ASSERT_EQ(planner_.options().transfer_ik, IkEffort::kSingleDescent);  // the default
+  ASSERT_EQ(single.options().transfer_ik, IkEffort::kSingleDescent);  // the default
   RandomGenerator rng(7);
   int single_valid = 0;
   int full_valid = 0;
   constexpr int kTransfers = 200;
   for (int i = 0; i < kTransfers; ++i) {
     const Eigen::Isometry3d X_end = RandomPoseNear(start_.X_WO, 0.03, 90 * kDeg, &rng);
-    const LocalPathResult a = planner_.CheckTransfer(start_, X_end);
+    const LocalPathResult a = single.CheckTransfer(start_, X_end);
     const LocalPathResult b = full.CheckTransfer(start_, X_end);
     single_valid += a.valid;
     full_valid += b.valid;
