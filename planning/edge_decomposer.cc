@@ -82,25 +82,17 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
                                      std::vector<PlanStep>* steps) {
   const int n = static_cast<int>(configs.size()) - 1;
   int k = 0;
-  // Relocations in a row without moving on, at most one per finger: a relocation never
-  // returns to a grasp already had at the pose (below), but each one that does not let the
-  // transfer go on adds a regrasp the plan may keep (with 2 x fingers, the Allegro-like
-  // ball's plans had 18 % more regrasps; docs/BENCHMARKS.md, "relocations that cannot
-  // help").
+  // Relocations in a row without moving on, at most one per finger: each one that does not
+  // let the transfer go on adds a regrasp the plan may keep (docs/planning.md).
   int stalls = 0;
-  // The grasps the plan has had at pose k. A relocation at pose k that would return to one
-  // of them is not tried: it would only repeat the transfers that failed from there (a
-  // finger that blocks every transfer and cannot move used to let another finger move back
-  // and forth between two targets until the stall bound).
+  // The grasps the plan has had at pose k, since it got there. A relocation at pose k that
+  // would return to one of them is not tried: it would only repeat the transfers that
+  // failed from there (otherwise a finger that blocks every transfer and cannot let go has
+  // another finger move back and forth between two targets).
   std::vector<ManipulationConfiguration> seen;
-  int seen_at = -1;
   while (k < n) {
     if (sequencer_->TimeUp()) return false;
     const int k_before = k;
-    if (seen_at != k) {
-      seen.clear();
-      seen_at = k;
-    }
     seen.push_back(*current);
     int furthest = k;
     int blocking = -1;
@@ -169,7 +161,12 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
       if (stop == k || sequencer_->TimeUp()) break;
     }
     if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
-    stalls = k == k_before ? stalls + 1 : 0;
+    if (k == k_before) {
+      ++stalls;
+    } else {
+      stalls = 0;
+      seen.clear();
+    }
     if (stalls > current->num_fingers()) return false;
   }
   return true;

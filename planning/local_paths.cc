@@ -360,10 +360,10 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   };
 
   // The other fingers hold the object alone while this one moves.
+  result.reason = checker_->CheckForceClosure(a, finger);
+  if (!result.reason.valid()) return finish("the other fingers are not force closure");
   ManipulationConfiguration held = a;
   held.contacts[finger].reset();
-  result.reason = checker_->CheckForceClosure(held);
-  if (!result.reason.valid()) return finish("the other fingers are not force closure");
 
   const SurfacePoint& old_contact = *a.contacts[finger];
   // Fingertip (tip point) positions at the two contacts: the tip sphere's centre.

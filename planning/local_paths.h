@@ -71,8 +71,7 @@ struct LocalPlannerOptions {
   /// warm start (the transfer's start for its end, a checked neighbour inside): the full
   /// IK's first attempt. kFull (`full`) adds the restarts and descents from other postures,
   /// which rarely succeed where the first descent failed and multiply the cost of every
-  /// failure, where a decomposition's transfer checks spent most of their time
-  /// (docs/BENCHMARKS.md, "one IK descent per transfer step"). With kSingleDescent the
+  /// failure (docs/BENCHMARKS.md, "one IK descent per transfer step"). With kSingleDescent the
   /// transfers' IK never falls back to Ipopt, whatever `ValidityOptions::ik_fallback` says.
   IkEffort transfer_ik = IkEffort::kSingleDescent;
 

@@ -48,9 +48,7 @@ RegraspResult MotionSequencer::PlanRegrasp(const ManipulationConfiguration& a, i
 }
 
 bool MotionSequencer::Releasable(const ManipulationConfiguration& c, int finger) {
-  ManipulationConfiguration held = c;
-  held.contacts[finger].reset();
-  return local_->checker().CheckForceClosure(held).valid();
+  return local_->checker().CheckForceClosure(c, finger).valid();
 }
 
 bool MotionSequencer::Relocate(ManipulationConfiguration* current,

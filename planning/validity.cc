@@ -286,10 +286,12 @@ ValidityReport ValidityChecker::CheckForceClosure(const std::vector<SurfacePoint
   return TestContactBuffer();
 }
 
-ValidityReport ValidityChecker::CheckForceClosure(const ManipulationConfiguration& config) {
+ValidityReport ValidityChecker::CheckForceClosure(const ManipulationConfiguration& config,
+                                                  int without) {
   contact_buffer_.clear();
-  for (const auto& c : config.contacts) {
-    if (c) contact_buffer_.push_back({c->p_OS, -c->n_O});
+  for (int f = 0; f < config.num_fingers(); ++f) {
+    const std::optional<SurfacePoint>& c = config.contacts[f];
+    if (c && f != without) contact_buffer_.push_back({c->p_OS, -c->n_O});
   }
   return TestContactBuffer();
 }

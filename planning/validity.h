@@ -178,8 +178,9 @@ class ValidityChecker {
   /// @pre the finger grasps in `config`.
   ValidityReport SolveFinger(ManipulationConfiguration* config, int finger,
                              IkEffort effort = IkEffort::kFull);
-  /// Force closure of the grasping contacts of `config` (depends only on the contacts).
-  ValidityReport CheckForceClosure(const ManipulationConfiguration& config);
+  /// Force closure of the grasping contacts of `config` (depends only on the contacts),
+  /// finger `without`'s left out if it is not -1: whether that finger can let go.
+  ValidityReport CheckForceClosure(const ManipulationConfiguration& config, int without = -1);
   /// Force closure of an explicit set of contacts (object frame, outward normals).
   ValidityReport CheckForceClosure(const std::vector<SurfacePoint>& contacts);
   /// Collision of the whole configuration (joints as given).

@@ -118,7 +118,7 @@ TEST_F(SphereLocalPathTest, ASingleDescentTransferPassesOnlyWhereTheFullIkPasses
   // joints at every step; the full IK's restarts may pass more. Both checkers stop the IK
   // at the acceptance tolerance: with the defaults a first attempt that ends between the
   // two (1e-9 and 1e-6) is accepted by the descent while the full IK restarts and may return
-  // other joints (2 of 87,680 transfer ends on the pencil, docs/BENCHMARKS.md).
+  // other joints.
   ValidityOptions exact;
   exact.ik.tolerance = exact.ik_tolerance;
   ValidityChecker single_checker(problem_.hand, problem_.object, exact);
@@ -149,8 +149,7 @@ TEST_F(SphereLocalPathTest, ASingleDescentTransferPassesOnlyWhereTheFullIkPasses
     }
   }
   // The sample holds both outcomes. The restarts' extra passes are rare and depend on the
-  // compiler's floating point: on these transfers 62 against 61 with GCC 12, none with
-  // clang 14 (the sanitizer build), so only the inequality is asserted.
+  // compiler's floating point, so only the inequality is asserted.
   EXPECT_GT(single_valid, kTransfers / 10);
   EXPECT_LT(full_valid, kTransfers);
   EXPECT_GE(full_valid, single_valid);
