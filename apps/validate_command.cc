@@ -60,10 +60,11 @@ void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
         report.samples, options.translation_step * 1000.0, options.rotation_step * kRadToDeg,
         options.joint_step * kRadToDeg);
     out << fmt::format(
-        "          force closure {} times (qhull eps_L1 > {:g}), joint limits, {} collision "
-        "pair tests, {} fingertip-on-contact checks, regrasp motions, continuity, start, "
-        "goal\n",
-        report.fc_tests, options.min_eps_l1, report.collision_tests, report.contact_checks);
+        "          force closure {} times (qhull eps_L1 > {:g}; {} more transfers implied by "
+        "the regrasp next to them), joint limits, {} collision pair tests, {} "
+        "fingertip-on-contact checks, regrasp motions, continuity, start, goal\n",
+        report.fc_tests, options.min_eps_l1, report.fc_implied, report.collision_tests,
+        report.contact_checks);
     if (report.passed) {
       out << "result    PASSED\n";
       return;

@@ -66,6 +66,8 @@ struct CollisionWorld::Impl {
     std::unique_ptr<fcl::CollisionObjectd> object_short;
     // The object only: its mesh with OBBRSS bounding volumes, for distance queries (FCL's
     // mesh distance needs RSS); `object` holds the mesh with OBBs for collision queries.
+    // Built on the first distance query (EnsureObjectDistance): the planner never asks for
+    // a distance, and the build cost about 6 % of a sphere query.
     std::unique_ptr<fcl::CollisionObjectd> object_distance;
   };
   struct Pair {
@@ -79,6 +81,24 @@ struct CollisionWorld::Impl {
   std::vector<std::vector<int>> finger_pairs;   // pair indices involving each finger
   std::vector<std::vector<int>> finger_bodies;  // body indices of each finger
   std::vector<char> grasping;
+  // The object's mesh, for the distance BVH built on demand.
+  const ObjectModel* object_model = nullptr;
+  std::vector<fcl::Triangle> triangles;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+
+  template <typename Bv>
+  std::unique_ptr<fcl::CollisionObjectd> MakeObjectMesh() const {
+    auto mesh = std::make_shared<fcl::BVHModel<Bv>>();
+    mesh->beginModel();
+    mesh->addSubModel(object_model->mesh().vertices, triangles);
+    mesh->endModel();
+    auto object = std::make_unique<fcl::CollisionObjectd>(mesh, X_WO);
+    object->computeAABB();
+    return object;
+  }
+  void EnsureObjectDistance() {
+    if (!bodies[0].object_distance) bodies[0].object_distance = MakeObjectMesh<fcl::OBBRSSd>();
+  }
 
   fcl::CollisionObjectd* ObjectFor(const Body& body, const Body& other) const {
     // The short variant applies only against the object, and only while grasping.
@@ -142,20 +162,15 @@ CollisionWorld::CollisionWorld(const HandModel& hand, const ObjectModel& object,
   // of a capsule with an OBBRSS mesh makes FCL fit an RSS to the capsule on every query (an
   // eigen-decomposition); with OBBs the capsule's box is closed-form. FCL's mesh distance
   // needs RSS.
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(object.num_triangles());
-  for (const Eigen::Vector3i& t : object.mesh().triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  auto make_mesh = [&](auto mesh) {
-    mesh->beginModel();
-    mesh->addSubModel(object.mesh().vertices, triangles);
-    mesh->endModel();
-    return std::make_unique<fcl::CollisionObjectd>(mesh, Eigen::Isometry3d::Identity());
-  };
+  w.object_model = &object;
+  w.triangles.reserve(object.num_triangles());
+  for (const Eigen::Vector3i& t : object.mesh().triangles) {
+    w.triangles.emplace_back(t[0], t[1], t[2]);
+  }
   {
     Impl::Body body;
     body.id = {BodyId::Type::kObject, -1, -1};
-    body.object = make_mesh(std::make_shared<fcl::BVHModel<fcl::OBBd>>());
-    body.object_distance = make_mesh(std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>());
+    body.object = w.MakeObjectMesh<fcl::OBBd>();
     w.bodies.push_back(std::move(body));
   }
   if (hand.palm().size.minCoeff() > 0.0) {
@@ -238,8 +253,10 @@ CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
 void CollisionWorld::SetObjectPose(const Eigen::Isometry3d& X_WO) {
+  impl_->X_WO = X_WO;
   for (fcl::CollisionObjectd* object :
        {impl_->bodies[0].object.get(), impl_->bodies[0].object_distance.get()}) {
+    if (object == nullptr) continue;
     object->setTransform(X_WO);
     object->computeAABB();
   }
@@ -290,6 +307,7 @@ std::vector<CollisionReport> CollisionWorld::CollidingPairs() {
 
 DistanceReport CollisionWorld::MinimumDistance() {
   ++stats_.queries;
+  impl_->EnsureObjectDistance();
   DistanceReport best;
   best.distance = std::numeric_limits<double>::infinity();
   for (const Impl::Pair& pair : impl_->pairs) impl_->Distance(pair, &best, &stats_);
@@ -299,6 +317,7 @@ DistanceReport CollisionWorld::MinimumDistance() {
 DistanceReport CollisionWorld::FingerObjectDistance(int finger) {
   DEXPLAN_DEMAND(finger >= 0 && finger < hand_->num_fingers());
   ++stats_.queries;
+  impl_->EnsureObjectDistance();
   DistanceReport best;
   best.distance = std::numeric_limits<double>::infinity();
   for (int i : impl_->finger_bodies[finger]) impl_->Distance({i, 0}, &best, &stats_);

@@ -74,7 +74,9 @@ struct CollisionStats {
 /// plan. The margin also makes touching bodies count as colliding (FCL reports slightly
 /// overlapping capsules as free). Distances are measured to the inflated capsules.
 ///
-/// Usage: SetObjectPose(), SetFinger() for every finger, then query. Queries do not allocate.
+/// `hand` and `object` must outlive the world. Usage: SetObjectPose(), SetFinger() for every
+/// finger, then query. Collision queries do not allocate; the first distance query builds the
+/// object's OBBRSS mesh.
 class CollisionWorld {
  public:
   /// Default margin: 0.25 mm, far below the links' radii and the seed grasps' clearances

@@ -357,40 +357,93 @@ class Validator {
     }
   }
 
-  // Force closure of the holding contacts by qhull (eps_L1 > min_eps_l1), once per step: it
-  // depends only on the contacts, which do not change within a step.
-  void CheckForceClosure(const std::vector<std::optional<SurfacePoint>>& contacts) {
+  // eps_L1 of a step's holding contacts by qhull, computed once per step (it depends only on
+  // the contacts, which do not change within a step) and kept for the step's neighbours.
+  struct HullVerdict {
+    bool computed = false;
+    bool spanning = false;  // qhull succeeded: the wrenches span the wrench space
+    double eps_l1 = 0.0;
+  };
+  const HullVerdict& StepHull(int k) {
+    HullVerdict& verdict = hulls_[k];
+    if (verdict.computed) return verdict;
+    verdict.computed = true;
     std::vector<PointContact> points;
-    std::string names;
-    for (int f = 0; f < hand_.num_fingers(); ++f) {
-      if (!contacts[f]) continue;
+    for (const std::optional<SurfacePoint>& contact : plan_.steps[k].contacts) {
+      if (!contact) continue;
       // The normal is the model's (the face closest to the point), not the plan's.
-      const ClosestPoint closest = problem_.object.FindClosestPoint(contacts[f]->p_OS);
-      points.push_back({contacts[f]->p_OS, -closest.point.n_O});
-      names += (names.empty() ? "" : ", ") + Name(f);
+      const ClosestPoint closest = problem_.object.FindClosestPoint(contact->p_OS);
+      points.push_back({contact->p_OS, -closest.point.n_O});
     }
-    if (names.empty()) names = "no finger";
-    if (points.empty()) {
-      Fail(step_, "force_closure", "", "no finger holds the object");
-      return;
-    }
+    if (points.empty()) return verdict;
     ++report_.fc_tests;
     const WrenchMatrix W = GraspWrenchMatrix(points, options_.contact, scale_, "plan contacts");
     const HullSummary hull = ComputeHull(W, /*compute_volume=*/false);
-    if (hull.status == SolverStatus::kSuccess) {
-      report_.min_eps_l1 = std::min(report_.min_eps_l1, hull.min_facet_distance);
-    } else {
-      report_.min_eps_l1 = std::min(report_.min_eps_l1, 0.0);
+    verdict.spanning = hull.status == SolverStatus::kSuccess;
+    verdict.eps_l1 = verdict.spanning ? hull.min_facet_distance : 0.0;
+    return verdict;
+  }
+
+  // Whether step j's holding contacts are some of step k's: the same fingers hold the same
+  // points (bit for bit, so the same normals), and k may have more.
+  bool HoldsSubsetOf(int j, int k) const {
+    const auto& sub = plan_.steps[j].contacts;
+    const auto& super = plan_.steps[k].contacts;
+    if (sub.size() != super.size()) return false;
+    bool any = false;
+    for (std::size_t f = 0; f < sub.size(); ++f) {
+      if (!sub[f]) continue;
+      if (!super[f] || sub[f]->p_OS != super[f]->p_OS) return false;
+      any = true;
     }
-    if (hull.status != SolverStatus::kSuccess) {
+    return any;
+  }
+
+  // Force closure of step k's holding contacts (eps_L1 > min_eps_l1).
+  //
+  // A transfer's grasp holds every contact of the regrasp before or after it and one more,
+  // so its wrench hull contains that regrasp's: conv(W_S) within conv(W_C) for S within C,
+  // and the largest ball about the origin inside the smaller hull lies inside the larger,
+  // so eps_L1(C) >= eps_L1(S). When a neighbouring regrasp's grasp passes, the transfer's
+  // passes too, and its eps_L1 cannot lower the plan's smallest (min_eps_l1 takes the
+  // regrasp's): its hull is not computed. qhull was two thirds of the validator's time, and
+  // a transfer's hull (n contacts) costs more than a regrasp's (n - 1).
+  void CheckForceClosure(int k) {
+    const PlanStep& step = plan_.steps[k];
+    std::string names;
+    for (int f = 0; f < hand_.num_fingers(); ++f) {
+      if (step.contacts[f]) names += (names.empty() ? "" : ", ") + Name(f);
+    }
+    if (names.empty()) {
+      Fail(step_, "force_closure", "", "no finger holds the object");
+      return;
+    }
+    if (step.type == PlanStep::Type::kTransfer) {
+      for (int j : {k - 1, k + 1}) {
+        if (j < 0 || j >= static_cast<int>(plan_.steps.size())) continue;
+        const PlanStep& other = plan_.steps[j];
+        if (other.type != PlanStep::Type::kRegrasp ||
+            !CheckStructure(other, /*report=*/false) || !HoldsSubsetOf(j, k)) {
+          continue;
+        }
+        const HullVerdict& implied = StepHull(j);
+        if (implied.spanning && implied.eps_l1 > options_.min_eps_l1) {
+          ++report_.fc_implied;
+          return;
+        }
+      }
+    }
+    const HullVerdict& hull = StepHull(k);
+    report_.min_eps_l1 = std::min(report_.min_eps_l1, hull.eps_l1);
+    if (!hull.spanning) {
       Fail(step_, "force_closure", "",
            fmt::format("the holding contacts ({}) are not force closure: their wrenches do not "
                        "span the wrench space (qhull failed)",
                        names));
-    } else if (!(hull.min_facet_distance > options_.min_eps_l1)) {
+    } else if (!(hull.eps_l1 > options_.min_eps_l1)) {
       Fail(step_, "force_closure", "",
            fmt::format("the holding contacts ({}) are not force closure: eps_L1 = {:.3g} <= {:.3g}",
-                       names, hull.min_facet_distance, options_.min_eps_l1));
+                       names, hull.eps_l1, options_.min_eps_l1));
     }
   }
 
@@ -411,7 +464,7 @@ class Validator {
       CheckSurface(step.from, "the regrasp's `from` contact");
       CheckSurface(step.to, "the regrasp's `to` contact");
     }
-    CheckForceClosure(step.contacts);
+    CheckForceClosure(step_);
     const PlanWaypoint& w0 = step.waypoints.front();
     const int n = static_cast<int>(step.waypoints.size());
     if (regrasp) {
@@ -670,6 +723,7 @@ class Validator {
   std::vector<std::vector<Segment>> body_;
   PlanValidationReport report_;
   std::map<std::string, std::size_t> seen_;
+  std::map<int, HullVerdict> hulls_;  // StepHull() by step index
   std::vector<double> severity_;
   int step_ = -1;
 };

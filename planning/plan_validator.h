@@ -103,6 +103,9 @@ struct PlanValidationReport {
   int waypoints = 0;
   std::int64_t samples = 0;          ///< configurations checked (waypoints + interpolated)
   std::int64_t fc_tests = 0;         ///< force-closure (qhull) evaluations
+  /// Transfers whose force closure followed from a neighbouring regrasp's (its holding
+  /// contacts are some of the transfer's, and they pass): no hull of their own.
+  std::int64_t fc_implied = 0;
   std::int64_t collision_tests = 0;  ///< body-pair tests that were not culled
   std::int64_t contact_checks = 0;   ///< fingertip-on-contact checks
   /// The smallest eps_L1 of the steps' holding grasps (the plan's force-closure margin, in
@@ -123,6 +126,9 @@ struct PlanValidationReport {
 /// at samples between waypoints (docs/plan-format.md, "Validation"):
 /// - structure: joint and contact counts match the hand; every step has >= 2 waypoints;
 /// - force closure of the holding contacts (eps_L1 of conv{w_ij} by qhull > min_eps_l1);
+///   a transfer whose contacts include those of the regrasp next to it, which pass, passes
+///   without a hull of its own (a larger set's hull contains the smaller's, so its eps_L1
+///   is at least as large; `fc_implied` counts them);
 /// - joint limits; no collision (own geometric tests: capsule segment–segment distances
 ///   between fingers, sphere tracing of capsule axes against the object's signed distance
 ///   and the palm box, object vertices against the palm box);

@@ -15,6 +15,8 @@
 #include "core/errors.h"
 #include "core/problem.h"
 #include "core/random.h"
+#include "grasp/quality.h"
+#include "grasp/wrench.h"
 #include "planning/collision.h"
 #include "planning/local_paths.h"
 #include "planning/plan.h"
@@ -131,7 +133,10 @@ TEST_F(PlanValidatorTest, PlanFromTheLocalPlannersPasses) {
   EXPECT_EQ(report.waypoints, waypoints);
   // Denser than the planner: its 2 mm / 2 deg steps are cut into 0.5 mm / 0.5 deg ones.
   EXPECT_GE(report.samples, 3 * (waypoints - 3));
-  EXPECT_EQ(report.fc_tests, 3);  // one per step: the contacts are fixed within a step
+  // One hull per step at most (the contacts are fixed within a step), and none for the two
+  // transfers: each holds the regrasp's three contacts and one more.
+  EXPECT_EQ(report.fc_tests, 1);
+  EXPECT_EQ(report.fc_implied, 2);
   EXPECT_GT(report.collision_tests, report.samples);
   EXPECT_GT(report.contact_checks, 0);
 
@@ -336,6 +341,48 @@ TEST_F(PlanValidatorTest, GraspThatIsNotForceClosureIsCaught) {
   EXPECT_EQ(failures[0].step, 1);
   EXPECT_THAT(failures[0].message,
               HasSubstr("the holding contacts (west, south) are not force closure"));
+  // A regrasp that fails implies nothing: both transfers get hulls of their own.
+  EXPECT_EQ(report.fc_tests, 3);
+  EXPECT_EQ(report.fc_implied, 0);
+}
+
+// eps_L1 of each step's holding contacts, computed here as the validator defines it.
+std::vector<double> StepEpsL1(const Problem& problem, const Plan& plan) {
+  const PlanValidationOptions options;
+  const WrenchScale scale = WrenchScale::FromObject(problem.object);
+  std::vector<double> eps;
+  for (const PlanStep& step : plan.steps) {
+    std::vector<PointContact> points;
+    for (const std::optional<SurfacePoint>& c : step.contacts) {
+      if (!c) continue;
+      points.push_back({c->p_OS, -problem.object.FindClosestPoint(c->p_OS).point.n_O});
+    }
+    const HullSummary hull =
+        ComputeHull(GraspWrenchMatrix(points, options.contact, scale, "test"), false);
+    eps.push_back(hull.status == SolverStatus::kSuccess ? hull.min_facet_distance : 0.0);
+  }
+  return eps;
+}
+
+TEST_F(PlanValidatorTest, ATransferNextToAPassingRegraspNeedsNoHullOfItsOwn) {
+  // The claim behind it: a transfer holds the regrasp's contacts and one more, and its
+  // eps_L1 is at least the regrasp's, so the plan's smallest eps_L1 is the regrasp's.
+  const std::vector<double> eps = StepEpsL1(problem(), plan());
+  ASSERT_EQ(eps.size(), 3u);
+  EXPECT_GT(eps[1], 0.0);
+  EXPECT_GE(eps[0], eps[1]);
+  EXPECT_GE(eps[2], eps[1]);
+  const PlanValidationReport report = ValidatePlan(problem(), plan());
+  EXPECT_EQ(report.min_eps_l1, *std::min_element(eps.begin(), eps.end()));
+
+  // A transfer whose contacts are not a superset of the regrasp's (west moved by 1 um) gets
+  // a hull of its own; the one before it is still implied.
+  Plan p = plan();
+  const int west = Finger("west");
+  p.steps[2].contacts[west]->p_OS += Eigen::Vector3d(1e-6, 0.0, 0.0);
+  const PlanValidationReport moved = ValidatePlan(problem(), p);
+  EXPECT_EQ(moved.fc_tests, 2);
+  EXPECT_EQ(moved.fc_implied, 1);
 }
 
 TEST_F(PlanValidatorTest, EveryFailureIsReportedNotOnlyTheFirst) {
