@@ -104,7 +104,8 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
                                     const FingerJointVector& q_start,
                                     const FingerJointVector& q_goal, CollisionWorld* world,
                                     std::uint64_t seed, const FingerMotionOptions& options,
-                                    const std::function<bool()>& stop) {
+                                    const std::function<bool()>& stop,
+                                    const std::vector<FingerJointVector>& vias) {
   DEXPLAN_DEMAND(finger >= 0 && finger < hand.num_fingers());
   const int n = hand.num_joints(finger);
   DEXPLAN_DEMAND(q_start.size() == n && q_goal.size() == n);
@@ -153,7 +154,20 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
   } else if (si->checkMotion(start.get(), goal.get())) {
     result.solved = true;  // the straight segment is free: no planning needed
     result.path = {q_start, q_goal};
-  } else {
+  }
+  for (const FingerJointVector& q_via : vias) {
+    if (result.solved || !result.message.empty()) break;
+    DEXPLAN_DEMAND(q_via.size() == n);
+    if ((q_via.array() < lower.array()).any() || (q_via.array() > upper.array()).any()) continue;
+    ob::ScopedState<ob::RealVectorStateSpace> via(space);
+    for (int k = 0; k < n; ++k) via[k] = q_via[k];
+    if (si->isValid(via.get()) && si->checkMotion(start.get(), via.get()) &&
+        si->checkMotion(via.get(), goal.get())) {
+      result.solved = true;
+      result.path = {q_start, q_via, q_goal};
+    }
+  }
+  if (!result.solved && result.message.empty()) {
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(start, goal);
     auto planner = std::make_shared<SeededRrtConnect>(si, Seed32(seed, 1));

@@ -61,6 +61,9 @@ struct FingerMotionResult {
 /// the other fingers; the moving finger is checked as free (its tip included) against the
 /// object, the palm and the other fingers (CollisionWorld::CheckFinger). Random choices are
 /// fixed by `seed`: the same inputs and seed give the same path.
+/// Before RRT-Connect, the straight segment is tried, then each of `vias` in order as a
+/// two-segment path start -> via -> goal (a caller's guess of a detour; vias outside the
+/// joint limits are skipped); the first that is free is the path, unsimplified.
 /// @param stop (optional) polled once per RRT-Connect iteration; returning true ends the
 /// search early (a caller's deadline) and the motion fails.
 /// @pre q_start and q_goal have the finger's joint count and lie within its limits.
@@ -68,7 +71,8 @@ FingerMotionResult PlanFingerMotion(const HandModel& hand, int finger,
                                     const FingerJointVector& q_start,
                                     const FingerJointVector& q_goal, CollisionWorld* world,
                                     std::uint64_t seed, const FingerMotionOptions& options,
-                                    const std::function<bool()>& stop = {});
+                                    const std::function<bool()>& stop = {},
+                                    const std::vector<FingerJointVector>& vias = {});
 
 /// True if the straight joint-space segment from q_a to q_b is collision-free for the free
 /// finger `finger`, checked at `resolution` (rad, max-norm), both ends included.

@@ -345,6 +345,27 @@ bool LocalPlanner::FingertipLine(ManipulationConfiguration* config, int finger,
   return true;
 }
 
+std::optional<FingerJointVector> LocalPlanner::DetourVia(const ManipulationConfiguration& held,
+                                                        int finger, const FingerJointVector& q_a,
+                                                        const FingerJointVector& q_b,
+                                                        double beyond) {
+  const HandModel& hand = checker_->hand();
+  const Eigen::Vector3d c = held.X_WO * checker_->object().reference_point();
+  const Eigen::Vector3d p_a = FingertipPosition(hand, finger, q_a);
+  const Eigen::Vector3d p_b = FingertipPosition(hand, finger, q_b);
+  const Eigen::Vector3d out = 0.5 * (p_a + p_b) - c;
+  if (out.norm() < 1e-9) return std::nullopt;
+  const double radius = std::max((p_a - c).norm(), (p_b - c).norm()) + beyond;
+  ManipulationConfiguration moving = held;
+  moving.q[finger] = 0.5 * (q_a + q_b);
+  if (!checker_->SolveFingertip(&moving, finger, c + radius * out.normalized(),
+                                IkEffort::kSingleDescent)
+           .valid()) {
+    return std::nullopt;
+  }
+  return moving.q[finger];
+}
+
 RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int finger,
                                         const SurfacePoint& new_contact, std::uint64_t seed) {
   DEXPLAN_DEMAND(finger >= 0 && finger < a.num_fingers() && a.grasping(finger));
@@ -461,11 +482,22 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
                   result.reason.Describe(checker_->hand()));
   }
 
-  // The free motion between the two, with the other fingers and the object in place.
+  // The free motion between the two, with the other fingers and the object in place. The
+  // straight joint-space segment mostly fails where the fingertip would cut through the
+  // object on its way round it; before RRT-Connect, the motion tries a detour through the
+  // fingertip above the midpoint of the two lifted fingertips, pushed out from the object's
+  // reference point to the farther one's distance, then lift_height beyond (DetourVia).
+  std::vector<FingerJointVector> vias;
+  for (double beyond : {0.0, options_.lift_height}) {
+    if (std::optional<FingerJointVector> via =
+            DetourVia(held, finger, lift.back(), land.front(), beyond)) {
+      vias.push_back(std::move(*via));
+    }
+  }
   checker_->PlaceInWorld(held);
   const FingerMotionResult motion =
       PlanFingerMotion(checker_->hand(), finger, lift.back(), land.front(),
-                       &checker_->collision_world(), seed, options_.finger_motion, stop_);
+                       &checker_->collision_world(), seed, options_.finger_motion, stop_, vias);
   motion_checks = motion.collision_checks;
   if (!motion.solved) {
     result.reason.failure = ValidityFailure::kCollision;

@@ -164,6 +164,14 @@ class LocalPlanner {
                      const Eigen::Vector3d& to, std::vector<FingerJointVector>* path,
                      ValidityReport* reason);
 
+  // Joints of free finger `finger` (the other fingers as in `held`) whose fingertip lies
+  // above the midpoint of the fingertips at q_a and q_b: that midpoint pushed out from the
+  // object's reference point to the farther fingertip's distance from it plus `beyond` (m).
+  // One IK descent from the joints' midpoint; nullopt if it does not reach.
+  std::optional<FingerJointVector> DetourVia(const ManipulationConfiguration& held, int finger,
+                                             const FingerJointVector& q_a,
+                                             const FingerJointVector& q_b, double beyond);
+
   // Bitwise equality of pose, joints and contacts.
   static bool Identical(const ManipulationConfiguration& a, const ManipulationConfiguration& b);
 

@@ -80,6 +80,34 @@ TEST_F(FingerMotionTest, MotionAroundTheObjectSucceedsAndStaysOutside) {
   ExpectPathFree(r, options.resolution);
 }
 
+TEST_F(FingerMotionTest, ViasAreTriedInOrderBeforeRrtConnect) {
+  const FingerJointVector q_start = Deg(0, -30, 10);
+  const FingerJointVector q_goal = Deg(30, 30, 60);
+  const FingerMotionOptions options;
+  // A detour: abduct while leaning back, then curl beside the cube.
+  const FingerJointVector free_via = Deg(30, -30, 10);
+  ASSERT_TRUE(FingerSegmentIsFree(hand_, east_, q_start, free_via, options.resolution, &world_) &&
+              FingerSegmentIsFree(hand_, east_, free_via, q_goal, options.resolution, &world_))
+      << "the test needs a free detour";
+  const FingerJointVector outside_limits = Deg(0, -30, 400);
+  const FingerJointVector in_palm = Deg(0, 90, 110);
+  const FingerMotionResult r = PlanFingerMotion(hand_, east_, q_start, q_goal, &world_, 7, options,
+                                                {}, {outside_limits, in_palm, free_via});
+  ASSERT_TRUE(r.solved) << r.message;
+  ASSERT_EQ(r.path.size(), 3u);
+  EXPECT_EQ(r.path[0], q_start);
+  EXPECT_EQ(r.path[1], free_via);
+  EXPECT_EQ(r.path[2], q_goal);
+  ExpectPathFree(r, options.resolution);
+
+  // Without a free via, RRT-Connect plans, and more configurations are checked.
+  const FingerMotionResult rrt =
+      PlanFingerMotion(hand_, east_, q_start, q_goal, &world_, 7, options, {}, {in_palm});
+  ASSERT_TRUE(rrt.solved) << rrt.message;
+  EXPECT_NE(rrt.path[1], free_via);
+  EXPECT_GT(rrt.collision_checks, r.collision_checks);
+}
+
 TEST_F(FingerMotionTest, SameSeedSamePath) {
   const FingerMotionOptions options;
   const FingerMotionResult a =
