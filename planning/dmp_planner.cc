@@ -31,6 +31,7 @@ namespace dexplan {
 PlanValidationOptions FinalCheckOptions(const DmpPlannerOptions& options) {
   PlanValidationOptions validation;
   validation.contact = options.validity.contact;
+  validation.threads = options.threads;
   return validation;
 }
 

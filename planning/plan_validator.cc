@@ -7,7 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <atomic>
+#include <exception>
 #include <map>
+#include <memory>
+#include <thread>
 #include <numbers>
 #include <optional>
 
@@ -39,6 +43,10 @@ void PlanValidationOptions::Validate(const std::string& where) const {
   positive(translation_step, "translation_step");
   positive(rotation_step, "rotation_step");
   positive(joint_step, "joint_step");
+  if (threads < 1 || threads > 64) {
+    throw InputError(
+        fmt::format("{}.threads: expected an integer from 1 to 64, got {}", where, threads));
+  }
   if (max_samples_per_segment < 1) {
     throw InputError(fmt::format("{}.max_samples_per_segment: expected an integer >= 1, got {}",
                                  where, max_samples_per_segment));
@@ -100,6 +108,19 @@ struct Segment {
   bool empty = false;
 };
 
+// A failure recorded for Validator::Fail(), replayed later.
+struct FailCall {
+  int step;
+  std::string check, subject, message;
+  int waypoint, segment;
+  double s, severity;
+};
+
+// The failures of one step's checks, in the order the serial check makes them.
+struct StepParts {
+  std::vector<FailCall> pre, fc, post, samples;
+};
+
 class Validator {
  public:
   Validator(const Problem& problem, const Plan& plan, const PlanValidationOptions& options)
@@ -109,7 +130,8 @@ class Validator {
         options_(options),
         object_(problem.object),
         data_(problem.hand),
-        scale_(WrenchScale::FromObject(problem.object)) {
+        scale_(WrenchScale::FromObject(problem.object)),
+        hulls_(plan.steps.size()) {
     X_WBox_ = hand_.X_WH() * hand_.palm().X_HBox;
     half_ = 0.5 * hand_.palm().size;
     has_palm_ = half_.minCoeff() > 0.0;
@@ -144,12 +166,18 @@ class Validator {
     if (plan_.steps.empty()) {
       Fail(-1, "structure", "", "the plan has no steps");
     }
+    // The checks of each step, in the order of the serial check; their failures are
+    // recorded per step and replayed in that order at the end, so that the report does not
+    // depend on the number of threads.
+    std::vector<StepParts> parts(plan_.steps.size());
+    std::vector<char> checked(plan_.steps.size(), 0);  // passed CheckStructure
     // The grasp carried from step to step, starting with the problem's start grasp.
     std::vector<std::optional<SurfacePoint>> grasp(hand_.num_fingers());
     for (const Contact& c : problem_.start_grasp.contacts) grasp[c.finger] = c.point;
-    for (int k = 0; k < report_.steps && !report_.interrupted; ++k) {
+    for (int k = 0; k < report_.steps; ++k) {
       const PlanStep& step = plan_.steps[k];
       step_ = k;
+      sink_ = &parts[k].pre;
       (step.type == PlanStep::Type::kTransfer ? report_.transfers : report_.regrasps) += 1;
       report_.waypoints += static_cast<int>(step.waypoints.size());
       if (!CheckStructure(step)) {
@@ -163,12 +191,51 @@ class Validator {
         }
         continue;
       }
+      checked[k] = 1;
       CheckGraspCarried(step, grasp);
       if (k > 0 && CheckStructure(plan_.steps[k - 1], /*report=*/false)) {
         CheckContinuity(plan_.steps[k - 1].waypoints.back(), step.waypoints.front());
       }
-      CheckStep(step);
+      CheckStep(step, &parts[k]);
       grasp = GraspAfter(step);
+    }
+    sink_ = nullptr;
+
+    // Force closure: the regrasps' hulls first, then those of the transfers that no
+    // neighbouring regrasp implies (CheckForceClosure), then the samples of every step.
+    std::vector<int> regrasps, transfers, all;
+    for (int k = 0; k < report_.steps; ++k) {
+      if (!checked[k]) continue;
+      all.push_back(k);
+      (plan_.steps[k].type == PlanStep::Type::kRegrasp ? regrasps : transfers).push_back(k);
+    }
+    RunInParallel(regrasps, [this](Validator&, int k) { ComputeHull(k); });
+    std::vector<int> own_hulls;
+    for (int k : transfers) {
+      if (ImpliedBy(k) < 0) own_hulls.push_back(k);
+    }
+    RunInParallel(own_hulls, [this](Validator&, int k) { ComputeHull(k); });
+    for (int k : all) {
+      step_ = k;
+      sink_ = &parts[k].fc;
+      CheckForceClosure(k);
+    }
+    sink_ = nullptr;
+    std::atomic<bool> stopped{false};
+    const std::thread::id caller = std::this_thread::get_id();
+    RunInParallel(all, [&](Validator& worker, int k) {
+      worker.step_ = k;
+      worker.sink_ = &parts[k].samples;
+      worker.CheckSamples(plan_.steps[k], std::this_thread::get_id() == caller, &stopped);
+    });
+    report_.interrupted = stopped.load();
+
+    for (int k = 0; k < report_.steps; ++k) {
+      for (const auto* calls : {&parts[k].pre, &parts[k].fc, &parts[k].post, &parts[k].samples}) {
+        for (const FailCall& c : *calls) {
+          Fail(c.step, c.check, c.subject, c.message, c.waypoint, c.segment, c.s, c.severity);
+        }
+      }
     }
     if (report_.interrupted) return std::move(report_);
     CheckEnds(grasp);
@@ -180,9 +247,15 @@ class Validator {
   // Records a failure unless the same (step, check, subject) failed already in this step;
   // then it counts, and keeps the worse of the two (larger `severity`: how far a limit,
   // contact or clearance is violated) as the reported one.
+  // While sink_ is set, the failure is recorded there, to be replayed in the serial order
+  // (Replay()).
   void Fail(int step, const std::string& check, const std::string& subject,
             const std::string& message, int waypoint = -1, int segment = -1, double s = 0.0,
             double severity = 0.0) {
+    if (sink_ != nullptr) {
+      sink_->push_back({step, check, subject, message, waypoint, segment, s, severity});
+      return;
+    }
     const std::string key = fmt::format("{}|{}|{}", step, check, subject);
     const auto it = seen_.find(key);
     if (it != seen_.end()) {
@@ -357,16 +430,16 @@ class Validator {
     }
   }
 
-  // eps_L1 of a step's holding contacts by qhull, computed once per step (it depends only on
-  // the contacts, which do not change within a step) and kept for the step's neighbours.
+  // eps_L1 of a step's holding contacts by qhull (it depends only on the contacts, which do
+  // not change within a step).
   struct HullVerdict {
     bool computed = false;
     bool spanning = false;  // qhull succeeded: the wrenches span the wrench space
     double eps_l1 = 0.0;
   };
-  const HullVerdict& StepHull(int k) {
+  // Computes hulls_[k] (each k from one thread at a time; hulls_ is sized beforehand).
+  void ComputeHull(int k) {
     HullVerdict& verdict = hulls_[k];
-    if (verdict.computed) return verdict;
     verdict.computed = true;
     std::vector<PointContact> points;
     for (const std::optional<SurfacePoint>& contact : plan_.steps[k].contacts) {
@@ -375,13 +448,11 @@ class Validator {
       const ClosestPoint closest = problem_.object.FindClosestPoint(contact->p_OS);
       points.push_back({contact->p_OS, -closest.point.n_O});
     }
-    if (points.empty()) return verdict;
-    ++report_.fc_tests;
+    if (points.empty()) return;
     const WrenchMatrix W = GraspWrenchMatrix(points, options_.contact, scale_, "plan contacts");
-    const HullSummary hull = ComputeHull(W, /*compute_volume=*/false);
+    const HullSummary hull = dexplan::ComputeHull(W, /*compute_volume=*/false);
     verdict.spanning = hull.status == SolverStatus::kSuccess;
     verdict.eps_l1 = verdict.spanning ? hull.min_facet_distance : 0.0;
-    return verdict;
   }
 
   // Whether step j's holding contacts are some of step k's: the same fingers hold the same
@@ -399,15 +470,29 @@ class Validator {
     return any;
   }
 
-  // Force closure of step k's holding contacts (eps_L1 > min_eps_l1).
-  //
-  // A transfer's grasp holds every contact of the regrasp before or after it and one more,
-  // so its wrench hull contains that regrasp's: conv(W_S) within conv(W_C) for S within C,
-  // and the largest ball about the origin inside the smaller hull lies inside the larger,
-  // so eps_L1(C) >= eps_L1(S). When a neighbouring regrasp's grasp passes, the transfer's
-  // passes too, and its eps_L1 cannot lower the plan's smallest (min_eps_l1 takes the
-  // regrasp's): its hull is not computed. qhull was two thirds of the validator's time, and
-  // a transfer's hull (n contacts) costs more than a regrasp's (n - 1).
+  // The regrasp before or after transfer k (in that order) that implies its force closure,
+  // or -1. A transfer's grasp holds every contact of the regrasp next to it and one more, so
+  // its wrench hull contains that regrasp's: conv(W_S) within conv(W_C) for S within C, and
+  // the largest ball about the origin inside the smaller hull lies inside the larger, so
+  // eps_L1(C) >= eps_L1(S). When that regrasp's grasp passes, the transfer's passes too,
+  // and its eps_L1 cannot lower the plan's smallest (min_eps_l1 takes the regrasp's): its
+  // hull is not computed. qhull was two thirds of the validator's time, and a transfer's
+  // hull (n contacts) costs more than a regrasp's (n - 1). Needs the regrasps' hulls.
+  int ImpliedBy(int k) const {
+    for (int j : {k - 1, k + 1}) {
+      if (j < 0 || j >= static_cast<int>(plan_.steps.size())) continue;
+      const PlanStep& other = plan_.steps[j];
+      if (other.type != PlanStep::Type::kRegrasp || !hulls_[j].computed ||
+          !HoldsSubsetOf(j, k)) {
+        continue;
+      }
+      if (hulls_[j].spanning && hulls_[j].eps_l1 > options_.min_eps_l1) return j;
+    }
+    return -1;
+  }
+
+  // Force closure of step k's holding contacts (eps_L1 > min_eps_l1), from its hull or the
+  // neighbouring regrasp's (ImpliedBy).
   void CheckForceClosure(int k) {
     const PlanStep& step = plan_.steps[k];
     std::string names;
@@ -418,22 +503,12 @@ class Validator {
       Fail(step_, "force_closure", "", "no finger holds the object");
       return;
     }
-    if (step.type == PlanStep::Type::kTransfer) {
-      for (int j : {k - 1, k + 1}) {
-        if (j < 0 || j >= static_cast<int>(plan_.steps.size())) continue;
-        const PlanStep& other = plan_.steps[j];
-        if (other.type != PlanStep::Type::kRegrasp ||
-            !CheckStructure(other, /*report=*/false) || !HoldsSubsetOf(j, k)) {
-          continue;
-        }
-        const HullVerdict& implied = StepHull(j);
-        if (implied.spanning && implied.eps_l1 > options_.min_eps_l1) {
-          ++report_.fc_implied;
-          return;
-        }
-      }
+    if (!hulls_[k].computed) {
+      ++report_.fc_implied;  // a transfer ImpliedBy() a regrasp
+      return;
     }
-    const HullVerdict& hull = StepHull(k);
+    ++report_.fc_tests;
+    const HullVerdict& hull = hulls_[k];
     report_.min_eps_l1 = std::min(report_.min_eps_l1, hull.eps_l1);
     if (!hull.spanning) {
       Fail(step_, "force_closure", "",
@@ -447,6 +522,40 @@ class Validator {
     }
   }
 
+  // Runs job(worker, k) for every k of `items`, on options_.threads threads (the caller's
+  // among them), each with a worker Validator of its own for its geometry state; the
+  // workers' counters are added to this report. Which thread runs which item does not
+  // change any result.
+  template <typename Job>
+  void RunInParallel(const std::vector<int>& items, const Job& job) {
+    if (items.empty()) return;
+    const int threads = std::min<int>(options_.threads, static_cast<int>(items.size()));
+    std::atomic<std::size_t> next{0};
+    std::vector<std::unique_ptr<Validator>> workers(threads);
+    std::vector<std::exception_ptr> errors(threads);
+    auto work = [&](int t) {
+      try {
+        workers[t] = std::make_unique<Validator>(problem_, plan_, options_);
+        for (std::size_t i = next++; i < items.size(); i = next++) job(*workers[t], items[i]);
+      } catch (...) {
+        errors[t] = std::current_exception();
+        next = items.size();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (std::thread& thread : pool) thread.join();
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    for (const std::unique_ptr<Validator>& w : workers) {
+      report_.samples += w->report_.samples;
+      report_.collision_tests += w->report_.collision_tests;
+      report_.contact_checks += w->report_.contact_checks;
+    }
+  }
+
   void CheckSurface(const SurfacePoint& point, const std::string& what) {
     const double d = problem_.object.FindClosestPoint(point.p_OS).distance;
     if (d > options_.surface_tolerance) {
@@ -455,8 +564,11 @@ class Validator {
     }
   }
 
-  void CheckStep(const PlanStep& step) {
+  // The checks of a step but its force closure and its samples: the surface checks into
+  // parts->pre, those of a regrasp's motion into parts->post.
+  void CheckStep(const PlanStep& step, StepParts* parts) {
     const bool regrasp = step.type == PlanStep::Type::kRegrasp;
+    sink_ = &parts->pre;
     for (int f = 0; f < hand_.num_fingers(); ++f) {
       if (step.contacts[f]) CheckSurface(*step.contacts[f], fmt::format("{}'s contact", Name(f)));
     }
@@ -464,7 +576,7 @@ class Validator {
       CheckSurface(step.from, "the regrasp's `from` contact");
       CheckSurface(step.to, "the regrasp's `to` contact");
     }
-    CheckForceClosure(step_);
+    sink_ = &parts->post;
     const PlanWaypoint& w0 = step.waypoints.front();
     const int n = static_cast<int>(step.waypoints.size());
     if (regrasp) {
@@ -509,7 +621,13 @@ class Validator {
              n - 1);
       }
     }
-    // Samples: every waypoint, and between waypoints at the resolution.
+  }
+
+  // The samples of step step_: every waypoint, and between waypoints at the resolution.
+  // Polls options_.stop on the thread that called ValidatePlan() only (`poll`; a caller's
+  // clock need not be thread-safe) and `stopped` everywhere.
+  void CheckSamples(const PlanStep& step, bool poll, std::atomic<bool>* stopped) {
+    const int n = static_cast<int>(step.waypoints.size());
     for (int i = 0; i + 1 < n; ++i) {
       const PlanWaypoint& a = step.waypoints[i];
       const PlanWaypoint& b = step.waypoints[i + 1];
@@ -524,8 +642,9 @@ class Validator {
                                       std::ceil(joints / options_.joint_step)});
       const int m = static_cast<int>(std::min<double>(pieces, options_.max_samples_per_segment));
       for (int k = i == 0 ? 0 : 1; k <= m; ++k) {
-        if (options_.stop && options_.stop()) {
-          report_.interrupted = true;
+        if (stopped->load(std::memory_order_relaxed)) return;
+        if (poll && options_.stop && options_.stop()) {
+          stopped->store(true);
           return;
         }
         const double s = static_cast<double>(k) / m;
@@ -723,7 +842,8 @@ class Validator {
   std::vector<std::vector<Segment>> body_;
   PlanValidationReport report_;
   std::map<std::string, std::size_t> seen_;
-  std::map<int, HullVerdict> hulls_;  // StepHull() by step index
+  std::vector<HullVerdict> hulls_;  // by step index
+  std::vector<FailCall>* sink_ = nullptr;
   std::vector<double> severity_;
   int step_ = -1;
 };

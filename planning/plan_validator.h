@@ -64,6 +64,12 @@ struct PlanValidationOptions {
   /// returns at once with `interrupted` set and `passed` false (the failures found so far
   /// are kept). Lets a caller's time limit bound the check. Empty: never stops.
   std::function<bool()> stop;
+  /// Threads that check the steps (1 to 64): the hulls of the force-closure checks and the
+  /// samples of the steps are shared among them, each thread with geometry state of its
+  /// own. The report is the same for any number (the failures are replayed in the order of
+  /// the serial check), except which failures an interrupted check had found. `stop` is
+  /// polled only on the calling thread.
+  int threads = 1;
 
   /// @throws InputError naming `where` if a field is out of range.
   void Validate(const std::string& where = "validation") const;

@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Builds the planning tests with ThreadSanitizer (clang 14, every report fatal) and runs the
 # tests that plan with threads (DmpPlannerOptions::threads, planning/sample_pool.h): the
-# sample pool's own tests and the planner's with two and three threads. docs/errors.md,
+# sample pool's own tests, the planner's with two and three threads, and the plan
+# validator's with two and three (PlanValidationOptions::threads). docs/errors.md,
 # "Sanitizers".
 #
-#   scripts/tsan.sh [GTEST FILTER]        default: 'SamplePool*'
+#   scripts/tsan.sh [GTEST FILTER]        default: 'SamplePool*:ThreadedValidation*'
 #
 # Environment: BUILD_DIR (default build-tsan), JOBS (default 2), CC/CXX (default clang-14,
 # clang++-14), DEXPLAN_TEST_TIME_SCALE (default 8, as scripts/sanitize.sh).
@@ -13,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-tsan}
 jobs=${JOBS:-2}
-filter=${1:-SamplePool*}
+filter=${1:-SamplePool*:ThreadedValidation*}
 # Only the planning test binary (the threads live in the planner) at -O1 -g1, as the ASan
 # build; no benchmarks and no Python module.
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXPLAN_WERROR=ON \

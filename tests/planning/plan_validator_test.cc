@@ -2,6 +2,8 @@
 #include "planning/plan_validator.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "planning/collision.h"
 #include "planning/local_paths.h"
 #include "planning/plan.h"
+#include "planning/planner.h"
 #include "tests/planning/plan_test_utils.h"
 #include "tests/test_utils.h"
 
@@ -171,6 +174,74 @@ TEST_F(PlanValidatorTest, StopPredicateInterruptsTheCheck) {
   EXPECT_FALSE(cut.passed);
   EXPECT_TRUE(cut.failures.empty());
   EXPECT_EQ(cut.samples, 10);
+}
+
+// The threaded check (PlanValidationOptions::threads); scripts/tsan.sh runs these.
+class ThreadedValidationTest : public PlanValidatorTest {
+ protected:
+  static PlanValidationReport Validate(const Problem& problem, const Plan& plan, int threads) {
+    PlanValidationOptions options;
+    options.threads = threads;
+    return ValidatePlan(problem, plan, options);
+  }
+  static void ExpectSameReport(const PlanValidationReport& a, const PlanValidationReport& b) {
+    EXPECT_EQ(a.passed, b.passed);
+    EXPECT_EQ(a.interrupted, b.interrupted);
+    EXPECT_EQ(a.DescribeFailures(), b.DescribeFailures());
+    EXPECT_EQ(a.samples, b.samples);
+    EXPECT_EQ(a.collision_tests, b.collision_tests);
+    EXPECT_EQ(a.contact_checks, b.contact_checks);
+    EXPECT_EQ(a.fc_tests, b.fc_tests);
+    EXPECT_EQ(a.fc_implied, b.fc_implied);
+    EXPECT_EQ(a.min_eps_l1, b.min_eps_l1);
+  }
+};
+
+TEST_F(ThreadedValidationTest, TheReportDoesNotDependOnTheThreads) {
+  // The planner's plan of the sphere (more steps than the fixture's), as it is and with
+  // failures of several kinds in several steps.
+  Problem sphere = LoadProblem(test::SeedProblemFile("sphere_reorientation"));
+  const PlanResult result = MakePlanner("dmp", sphere, {}, 1)->Solve(Termination{});
+  ASSERT_TRUE(result.plan.has_value()) << result.message;
+  Plan broken = *result.plan;
+  ASSERT_GE(broken.steps.size(), 6u);
+  broken.steps[1].waypoints[1].q[0][1] = 3.0;                                // joint limits
+  broken.steps[2].waypoints.back().X_WO.translation().x() += 0.002;          // contact
+  broken.steps[4].contacts[1].reset();                                       // force closure
+  broken.steps[5].waypoints.front().q[2][0] += 0.05;                         // continuity
+  const PlanValidationReport serial = Validate(sphere, *result.plan, 1);
+  EXPECT_TRUE(serial.passed) << serial.DescribeFailures();
+  const PlanValidationReport broken_serial = Validate(sphere, broken, 1);
+  EXPECT_FALSE(broken_serial.passed);
+  for (const char* check : {"joint_limits", "contact", "force_closure", "continuity"}) {
+    EXPECT_TRUE(broken_serial.Has(check)) << check;
+  }
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    ExpectSameReport(Validate(sphere, *result.plan, threads), serial);
+    ExpectSameReport(Validate(sphere, broken, threads), broken_serial);
+    ExpectSameReport(Validate(problem(), plan(), threads), Validate(problem(), plan(), 1));
+  }
+}
+
+TEST_F(ThreadedValidationTest, StopIsPolledOnTheCallingThreadOnly) {
+  Problem sphere = LoadProblem(test::SeedProblemFile("sphere_reorientation"));
+  const PlanResult result = MakePlanner("dmp", sphere, {}, 1)->Solve(Termination{});
+  ASSERT_TRUE(result.plan.has_value()) << result.message;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> polls{0}, elsewhere{0};
+  PlanValidationOptions options;
+  options.threads = 2;
+  options.stop = [&] {
+    if (std::this_thread::get_id() != caller) ++elsewhere;
+    return ++polls > 10;
+  };
+  const PlanValidationReport cut = ValidatePlan(sphere, *result.plan, options);
+  EXPECT_TRUE(cut.interrupted);
+  EXPECT_FALSE(cut.passed);
+  EXPECT_EQ(elsewhere.load(), 0);
+  EXPECT_EQ(polls.load(), 11);  // the first true ends it
+  EXPECT_LT(cut.samples, Validate(sphere, *result.plan, 1).samples);
 }
 
 TEST_F(PlanValidatorTest, WaypointOffItsContactIsLocated) {
@@ -563,6 +634,11 @@ TEST(PlanValidationOptionsTest, RejectsNonsense) {
   options = {};
   options.waypoint_contact_tolerance = std::nan("");
   EXPECT_THROW(options.Validate(), InputError);
+  for (int threads : {0, 65}) {
+    options = {};
+    options.threads = threads;
+    EXPECT_THROW(options.Validate(), InputError);
+  }
 }
 
 }  // namespace
