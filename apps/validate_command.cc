@@ -28,7 +28,11 @@ void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
   auto problem_file = std::make_shared<std::string>();
   cmd->add_option("plan", *plan_file, "Plan JSON file (docs/plan-format.md)")->required();
   cmd->add_option("--problem", *problem_file, "Problem YAML file the plan solves")->required();
-  cmd->callback([plan_file, problem_file, &out, &err] {
+  auto threads = std::make_shared<int>(1);
+  cmd->add_option("--threads", *threads,
+                  "Threads that share the check, 1 to 64 (the result does not depend on it)")
+      ->check(CLI::Range(1, 64));
+  cmd->callback([plan_file, problem_file, threads, &out, &err] {
     const Problem problem = LoadProblem(*problem_file);
     const Plan plan = LoadPlan(*plan_file, problem.hand);
     if (!plan.problem.empty() && plan.problem != problem.name) {
@@ -45,7 +49,8 @@ void AddValidateCommand(CLI::App* app, std::ostream& out, std::ostream& err) {
                            fmt::join(differences, "; "));
       }
     }
-    const PlanValidationOptions options;
+    PlanValidationOptions options;
+    options.threads = *threads;
     const PlanValidationReport report = ValidatePlan(problem, plan, options);
     constexpr double kRadToDeg = 180.0 / std::numbers::pi;
     out << fmt::format(

@@ -108,6 +108,20 @@ TEST_F(ValidateCommandTest, ValidPlanExitsZeroWithASummary) {
   EXPECT_THAT(r.out, HasSubstr("result    PASSED"));
 }
 
+TEST_F(ValidateCommandTest, ThreadsGiveTheSameReport) {
+  const CliResult one = RunCli({"validate", plan_file_, "--problem", kSphere});
+  const CliResult two = RunCli({"validate", plan_file_, "--problem", kSphere, "--threads", "2"});
+  EXPECT_EQ(one.code, kExitFailure);
+  EXPECT_EQ(two.code, one.code);
+  EXPECT_EQ(two.out, one.out);
+  EXPECT_EQ(two.err, one.err);
+  for (const char* bad : {"0", "65"}) {
+    const CliResult r = RunCli({"validate", plan_file_, "--problem", kSphere, "--threads", bad});
+    EXPECT_EQ(r.code, kExitBadInput) << bad;
+    EXPECT_THAT(r.err, HasSubstr("--threads")) << bad;
+  }
+}
+
 TEST_F(ValidateCommandTest, PlanThatDoesNotReachTheGoalExitsOne) {
   // The sphere problem's goal is the ball turned over: this plan does not get there.
   const CliResult r = RunCli({"validate", plan_file_, "--problem", kSphere});
