@@ -5,15 +5,15 @@
 #include "planning/plan_validator.h"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 #include <atomic>
+#include <cmath>
 #include <exception>
+#include <limits>
 #include <map>
 #include <memory>
-#include <thread>
 #include <numbers>
 #include <optional>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -247,8 +247,8 @@ class Validator {
   // Records a failure unless the same (step, check, subject) failed already in this step;
   // then it counts, and keeps the worse of the two (larger `severity`: how far a limit,
   // contact or clearance is violated) as the reported one.
-  // While sink_ is set, the failure is recorded there, to be replayed in the serial order
-  // (Replay()).
+  // While sink_ is set, the failure is recorded there instead; Run() replays the records in
+  // the serial check's order.
   void Fail(int step, const std::string& check, const std::string& subject,
             const std::string& message, int waypoint = -1, int segment = -1, double s = 0.0,
             double severity = 0.0) {
