@@ -67,7 +67,7 @@ struct CollisionWorld::Impl {
     // The object only: its mesh with OBBRSS bounding volumes, for distance queries (FCL's
     // mesh distance needs RSS); `object` holds the mesh with OBBs for collision queries.
     // Built on the first distance query (EnsureObjectDistance): the planner never asks for
-    // a distance, and the build cost about 6 % of a sphere query.
+    // a distance, and every query would pay for the build.
     std::unique_ptr<fcl::CollisionObjectd> object_distance;
   };
   struct Pair {

@@ -345,25 +345,27 @@ bool LocalPlanner::FingertipLine(ManipulationConfiguration* config, int finger,
   return true;
 }
 
-std::optional<FingerJointVector> LocalPlanner::DetourVia(const ManipulationConfiguration& held,
-                                                        int finger, const FingerJointVector& q_a,
-                                                        const FingerJointVector& q_b,
-                                                        double beyond) {
+std::vector<FingerJointVector> LocalPlanner::DetourVias(const ManipulationConfiguration& held,
+                                                       int finger, const FingerJointVector& q_a,
+                                                       const FingerJointVector& q_b) {
   const HandModel& hand = checker_->hand();
   const Eigen::Vector3d c = held.X_WO * checker_->object().reference_point();
   const Eigen::Vector3d p_a = FingertipPosition(hand, finger, q_a);
   const Eigen::Vector3d p_b = FingertipPosition(hand, finger, q_b);
   const Eigen::Vector3d out = 0.5 * (p_a + p_b) - c;
-  if (out.norm() < 1e-9) return std::nullopt;
-  const double radius = std::max((p_a - c).norm(), (p_b - c).norm()) + beyond;
-  ManipulationConfiguration moving = held;
-  moving.q[finger] = 0.5 * (q_a + q_b);
-  if (!checker_->SolveFingertip(&moving, finger, c + radius * out.normalized(),
-                                IkEffort::kSingleDescent)
-           .valid()) {
-    return std::nullopt;
+  std::vector<FingerJointVector> vias;
+  if (out.norm() < 1e-9) return vias;
+  const double radius = std::max((p_a - c).norm(), (p_b - c).norm());
+  for (double beyond : {0.0, options_.lift_height}) {
+    ManipulationConfiguration moving = held;
+    moving.q[finger] = 0.5 * (q_a + q_b);
+    if (checker_->SolveFingertip(&moving, finger, c + (radius + beyond) * out.normalized(),
+                                 IkEffort::kSingleDescent)
+            .valid()) {
+      vias.push_back(moving.q[finger]);
+    }
   }
-  return moving.q[finger];
+  return vias;
 }
 
 RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int finger,
@@ -486,14 +488,8 @@ RegraspResult LocalPlanner::PlanRegrasp(const ManipulationConfiguration& a, int 
   // straight joint-space segment mostly fails where the fingertip would cut through the
   // object on its way round it; before RRT-Connect, the motion tries a detour through the
   // fingertip above the midpoint of the two lifted fingertips, pushed out from the object's
-  // reference point to the farther one's distance, then lift_height beyond (DetourVia).
-  std::vector<FingerJointVector> vias;
-  for (double beyond : {0.0, options_.lift_height}) {
-    if (std::optional<FingerJointVector> via =
-            DetourVia(held, finger, lift.back(), land.front(), beyond)) {
-      vias.push_back(std::move(*via));
-    }
-  }
+  // reference point to the farther one's distance, then lift_height beyond (DetourVias).
+  const std::vector<FingerJointVector> vias = DetourVias(held, finger, lift.back(), land.front());
   checker_->PlaceInWorld(held);
   const FingerMotionResult motion =
       PlanFingerMotion(checker_->hand(), finger, lift.back(), land.front(),

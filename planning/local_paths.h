@@ -166,11 +166,12 @@ class LocalPlanner {
 
   // Joints of free finger `finger` (the other fingers as in `held`) whose fingertip lies
   // above the midpoint of the fingertips at q_a and q_b: that midpoint pushed out from the
-  // object's reference point to the farther fingertip's distance from it plus `beyond` (m).
-  // One IK descent from the joints' midpoint; nullopt if it does not reach.
-  std::optional<FingerJointVector> DetourVia(const ManipulationConfiguration& held, int finger,
-                                             const FingerJointVector& q_a,
-                                             const FingerJointVector& q_b, double beyond);
+  // object's reference point to the farther fingertip's distance from it, then to
+  // lift_height beyond. One IK descent each from the joints' midpoint; those that do not
+  // reach are left out.
+  std::vector<FingerJointVector> DetourVias(const ManipulationConfiguration& held, int finger,
+                                            const FingerJointVector& q_a,
+                                            const FingerJointVector& q_b);
 
   // Bitwise equality of pose, joints and contacts.
   static bool Identical(const ManipulationConfiguration& a, const ManipulationConfiguration& b);

@@ -476,8 +476,8 @@ class Validator {
   // the largest ball about the origin inside the smaller hull lies inside the larger, so
   // eps_L1(C) >= eps_L1(S). When that regrasp's grasp passes, the transfer's passes too,
   // and its eps_L1 cannot lower the plan's smallest (min_eps_l1 takes the regrasp's): its
-  // hull is not computed. qhull was two thirds of the validator's time, and a transfer's
-  // hull (n contacts) costs more than a regrasp's (n - 1). Needs the regrasps' hulls.
+  // hull, the larger of the two (n contacts against n - 1), is not computed. Needs the
+  // regrasps' hulls.
   int ImpliedBy(int k) const {
     for (int j : {k - 1, k + 1}) {
       if (j < 0 || j >= static_cast<int>(plan_.steps.size())) continue;
