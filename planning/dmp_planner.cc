@@ -47,6 +47,9 @@ constexpr double kGoalSampleFraction = 0.1;
 // k) (SamplePool): apart from the query's own stream, RandomGenerator(seed), and the regrasp
 // seeds, DeriveSeed(seed, i).
 constexpr std::uint64_t kSampleStreams = 0x73616d706c657321;  // "samples!"
+// The decomposition's draws of contacts off an edge (DmpPlannerOptions::unblock_draws) come
+// from the streams DeriveSeed(DeriveSeed(seed ^ kUnblockStreams, 0), n).
+constexpr std::uint64_t kUnblockStreams = 0x756e626c6f636b21;  // "unblock!"
 
 // With threads, the samples drawn ahead of the graph: this many per thread.
 constexpr int kSampleLookahead = 32;
@@ -94,6 +97,7 @@ struct Query {
     local.SetStop([this] { return TimeUp(); });
     projector.SetStop([this] { return TimeUp(); });
     sampler.SetStop([this] { return TimeUp(); });
+    decomposer.set_unblock_draws(o.unblock_draws, DeriveSeed(seed ^ kUnblockStreams, 0));
   }
 
   const Problem& problem;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "core/random.h"
 #include "planning/node_sampler.h"
 
 namespace dexplan {
@@ -158,6 +159,20 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         k = stop;
         progressed = true;
       }
+      if (!progressed && blocked_alone && unblock_draws_ > 0 &&
+          !sequencer_->Releasable(at, blocking)) {
+        // No relocation to the edge's contacts lets the blocking finger go (futile() skipped
+        // them all): another finger moves off the edge to where it can (docs/planning.md).
+        ManipulationConfiguration relocated = at;
+        std::vector<PlanStep> relocation;
+        if (RelocateToUnblock(at, blocking, &relocated, &relocation)) {
+          steps->insert(steps->end(), motions.begin(), motions.end());
+          steps->insert(steps->end(), relocation.begin(), relocation.end());
+          *current = std::move(relocated);
+          k = stop;
+          progressed = true;
+        }
+      }
       if (stop == k || sequencer_->TimeUp()) break;
     }
     if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
@@ -170,6 +185,40 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
     if (stalls > current->num_fingers()) return false;
   }
   return true;
+}
+
+bool EdgeDecomposer::RelocateToUnblock(const ManipulationConfiguration& at, int blocking,
+                                       ManipulationConfiguration* relocated,
+                                       std::vector<PlanStep>* steps) {
+  RandomGenerator rng(DeriveSeed(unblock_seed_, unblock_calls_++));
+  const HandModel& hand = sequencer_->hand();
+  const ObjectModel& object = sequencer_->object();
+  const Eigen::Isometry3d X_OW = at.X_WO.inverse();
+  for (int g = 0; g < at.num_fingers(); ++g) {
+    if (g == blocking || !at.contacts[g]) continue;
+    const FingerJointVector lower = hand.LowerLimits(g);
+    const FingerJointVector upper = hand.UpperLimits(g);
+    for (int draw = 0; draw < unblock_draws_; ++draw) {
+      if (sequencer_->TimeUp()) return false;
+      FingerJointVector q = lower;
+      for (int j = 0; j < q.size(); ++j) q[j] = rng.Uniform(lower[j], upper[j]);
+      const Eigen::Vector3d p_OT = X_OW * FingertipPosition(hand, g, q);
+      const SurfacePoint point = InsetIntoFace(object, object.FindClosestPoint(p_OT).point);
+      if ((p_OT - point.p_OS).dot(point.n_O) <= 0.0) continue;
+      ManipulationConfiguration target = at;
+      target.contacts[g] = point;
+      if (!sequencer_->Releasable(target, blocking)) continue;
+      ManipulationConfiguration moved = at;
+      std::vector<PlanStep> regrasp;
+      int moves = 0;
+      sequencer_->Relocate(&moved, target, g, 1, &regrasp, &moves);
+      if (moves == 0) continue;
+      *relocated = std::move(moved);
+      steps->insert(steps->end(), regrasp.begin(), regrasp.end());
+      return true;
+    }
+  }
+  return false;
 }
 
 bool Splice(std::vector<PlanStep> sequence, const ManipulationConfiguration& from,

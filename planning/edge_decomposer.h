@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -39,6 +40,28 @@ class EdgeDecomposer {
   /// pose is a goal. Off by default.
   void set_goal_contacts_free(bool free) { goal_contacts_free_ = free; }
 
+  /// Lazy method: where the finger that blocks a transfer failed on its own and cannot let
+  /// go, up to `draws` contacts per other finger are drawn off the edge for one that would
+  /// let it (RelocateToUnblock); 0 turns this off (the default). `seed` seeds the draws: the
+  /// n-th such stop of the query draws from DeriveSeed(seed, n).
+  void set_unblock_draws(int draws, std::uint64_t seed) {
+    unblock_draws_ = draws;
+    unblock_seed_ = seed;
+  }
+
+  /// Moves one finger other than `blocking`, which cannot let go at `at`, to a contact off
+  /// the edge at which `blocking` can let go (the lazy method's last resort at a stop; see
+  /// set_unblock_draws). For each grasping finger g != blocking in ascending order, up to
+  /// `draws` draws of joints uniform within g's limits, each giving the surface point nearest
+  /// g's fingertip (InsetIntoFace; kept only if it faces the fingertip and `blocking` is
+  /// releasable with g there); the first whose regrasp MotionSequencer::Relocate plans is
+  /// taken. Each call draws from the next stream of the seed.
+  /// @param[out] relocated the configuration after the regrasp (on success).
+  /// @param[out] steps the regrasp is appended (on success).
+  /// @return false if no draw gave a contact g's regrasp reaches, or draws is 0.
+  bool RelocateToUnblock(const ManipulationConfiguration& at, int blocking,
+                         ManipulationConfiguration* relocated, std::vector<PlanStep>* steps);
+
   /// Forgets the cached decomposition of the last path (its edge ids): for a new roadmap.
   void Reset() {
     prefix_.clear();
@@ -64,6 +87,10 @@ class EdgeDecomposer {
   double min_fraction_;
   bool lookahead_;
   bool goal_contacts_free_ = false;
+  int unblock_draws_ = 0;
+  std::uint64_t unblock_seed_ = 0;
+  // RelocateToUnblock() calls made: the stream of the next one.
+  std::uint64_t unblock_calls_ = 0;
   // The lazy decomposition of the last path, edge by edge from the start, as far as it got:
   // after path edge k the plan had prefix_[k].steps_end steps of prefix_steps_ and reached
   // node prefix_[k].node in configuration prefix_[k].end.

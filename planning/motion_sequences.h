@@ -43,6 +43,8 @@ class MotionSequencer {
   bool TimeUp() const { return time_up_(); }
   /// The object the motions are planned for.
   const ObjectModel& object() const { return local_->checker().object(); }
+  /// The hand the motions are planned for.
+  const HandModel& hand() const { return local_->checker().hand(); }
 
   /// LocalPlanner::CheckTransfer.
   LocalPathResult CheckTransfer(const ManipulationConfiguration& a,

@@ -40,6 +40,7 @@ const OptionTable<DmpPlannerOptions>& DmpPlannerOptionsTable() {
           .Number("min_decomposition_fraction", &O::min_decomposition_fraction,
                   Positive("a positive number"))
           .Flag("lookahead_relocation", &O::lookahead_relocation)
+          .Integer("unblock_draws", &O::unblock_draws, AtLeast(0, ">= 0"))
           .Flag("shortcut_paths", &O::shortcut_paths)
           .Integer("bridge_attempts", &O::bridge_attempts, AtLeast(0, ">= 0"))
           .Integer("smoothing_attempts", &O::smoothing_attempts, AtLeast(0, ">= 0"))

@@ -99,6 +99,92 @@ TEST(EdgeDecomposerTest, AStoredSequenceRunsForwardsAndBackwards) {
   EXPECT_TRUE(report.passed) << report.DescribeFailures();
 }
 
+// RelocateToUnblock's facts for a valid grasp `start` in which `blocking` cannot let go.
+void ExpectUnblocked(QueryFixture* q, Roadmap* roadmap, const ManipulationConfiguration& start,
+                 int blocking) {
+  EdgeDecomposer off(roadmap, &q->sequencer, DecompositionMethod::kLazy, 1.0 / 64.0, true);
+  ManipulationConfiguration unchanged = start;
+  std::vector<PlanStep> none;
+  EXPECT_FALSE(off.RelocateToUnblock(start, blocking, &unchanged, &none));
+  EXPECT_TRUE(none.empty());
+
+  std::vector<std::vector<PlanStep>> moves;
+  for (int copy = 0; copy < 2; ++copy) {
+    EdgeDecomposer decomposer(roadmap, &q->sequencer, DecompositionMethod::kLazy,
+                              1.0 / 64.0, true);
+    decomposer.set_unblock_draws(40, 77);
+    ManipulationConfiguration relocated = start;
+    std::vector<PlanStep> steps;
+    ASSERT_TRUE(decomposer.RelocateToUnblock(start, blocking, &relocated, &steps))
+        << "finger " << blocking;
+    ASSERT_EQ(steps.size(), 1u);
+    EXPECT_EQ(steps[0].type, PlanStep::Type::kRegrasp);
+    EXPECT_NE(steps[0].finger, blocking);
+    // Only the moved finger's contact changed, and now the blocking finger can let go.
+    for (int f = 0; f < start.num_fingers(); ++f) {
+      if (f == steps[0].finger) continue;
+      EXPECT_TRUE(relocated.contacts[f]->p_OS.isApprox(start.contacts[f]->p_OS, 0.0));
+    }
+    EXPECT_FALSE(relocated.contacts[steps[0].finger]->p_OS.isApprox(
+        start.contacts[steps[0].finger]->p_OS, 1e-6));
+    EXPECT_TRUE(q->sequencer.Releasable(relocated, blocking));
+    EXPECT_TRUE(SameContacts(EndOf(steps.back()), relocated));
+    Problem problem = q->EndingAt(relocated);
+    problem.X_WO_start = start.X_WO;
+    problem.start_grasp.contacts.clear();
+    for (int f = 0; f < start.num_fingers(); ++f) {
+      problem.start_grasp.contacts.push_back({f, *start.contacts[f]});
+    }
+    const PlanValidationReport report = ValidatePlan(problem, Plan{"t", "dmp", 1, steps, {}});
+    EXPECT_TRUE(report.passed) << report.DescribeFailures();
+    moves.push_back(std::move(steps));
+  }
+  ASSERT_EQ(moves[0].size(), moves[1].size());
+  EXPECT_EQ(moves[0][0].finger, moves[1][0].finger);
+  EXPECT_TRUE(moves[0][0].waypoints.back().q[moves[0][0].finger].isApprox(
+      moves[1][0].waypoints.back().q[moves[1][0].finger], 0.0));
+}
+
+// Where a finger cannot let go (the others are not force closure without it),
+// RelocateToUnblock moves another finger, in one valid regrasp, to a contact at which it can;
+// a decomposer of the same seed makes the same move, and with no draws none is made.
+TEST(EdgeDecomposerTest, AnotherFingerMovesSoThatTheBlockingOneCanLetGo) {
+  for (const char* name : {"sphere_reorientation"}) {
+    SCOPED_TRACE(name);
+    QueryFixture q(name);
+    Roadmap roadmap(NodeMetric{}, 0.01);
+    // Valid grasps near the start (one contact moved towards a neighbouring face or side,
+    // by radial ray casts) in which some finger cannot let go.
+    int tried = 0;
+    std::vector<Eigen::Vector3d> directions;
+    for (int axis = 0; axis < 2; ++axis) {
+      for (double sign : {1.0, -1.0}) {
+        for (double off : {0.0, 0.4, -0.4}) {
+          Eigen::Vector3d d(0.0, 0.0, -0.3);
+          d[axis] = sign;
+          d[1 - axis] = off;
+          directions.push_back(d);
+        }
+      }
+    }
+    for (const Eigen::Vector3d& direction : directions) {
+      for (int g = 0; g < q.start.num_fingers(); ++g) {
+        ManipulationConfiguration c = q.WithContact(q.start, g, direction);
+        if (!q.checker.Check(&c).valid()) continue;
+        for (int blocking = 0; blocking < c.num_fingers(); ++blocking) {
+          if (!q.sequencer.Releasable(c, blocking) && tried < 3) {
+            ++tried;
+            SCOPED_TRACE("finger " + std::to_string(g) + " moved, finger " +
+                         std::to_string(blocking) + " blocking");
+            ExpectUnblocked(&q, &roadmap, c, blocking);
+          }
+        }
+      }
+    }
+    EXPECT_GE(tried, 1) << "no grasp tried has a finger that cannot let go";
+  }
+}
+
 TEST(SpliceTest, JoinsOnlyWhereThePlanIs) {
   QueryFixture q("sphere_reorientation");
   ManipulationConfiguration b = q.start;
