@@ -120,15 +120,37 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
     }
     // Stops to relocate at: the furthest pose reached, then halfway back, and so on; with no
     // transfer possible, the current pose.
+    // A second pass, only if the first made no relocation anywhere and the blocking finger
+    // failed alone, moves another finger off the edge where the blocking one cannot let go
+    // (RelocateToUnblock): a last resort, since each such move is a regrasp the edge's own
+    // contacts would not need.
     bool progressed = false;
+    const LocalPathResult furthest_transfer = transfer;
+    for (int pass = 0; pass < 2 && !progressed; ++pass) {
+    if (pass == 1 && !(blocked_alone && unblock_draws_ > 0)) break;
     for (int stop = furthest; !progressed; stop = k + (stop - k) / 2) {
       ManipulationConfiguration at = *current;
       std::vector<PlanStep> motions;
       if (stop > k) {
-        if (stop != furthest) transfer = sequencer_->CheckTransfer(*current, configs[stop].X_WO);
+        transfer = stop == furthest ? furthest_transfer
+                                    : sequencer_->CheckTransfer(*current, configs[stop].X_WO);
         if (!transfer.valid) continue;
         motions.push_back(TransferStep(transfer));
         at = transfer.configurations.back();
+      }
+      if (pass == 1) {
+        ManipulationConfiguration relocated = at;
+        std::vector<PlanStep> relocation;
+        if (!sequencer_->Releasable(at, blocking) &&
+            RelocateToUnblock(at, blocking, &relocated, &relocation)) {
+          steps->insert(steps->end(), motions.begin(), motions.end());
+          steps->insert(steps->end(), relocation.begin(), relocation.end());
+          *current = std::move(relocated);
+          k = stop;
+          progressed = true;
+        }
+        if (stop == k || sequencer_->TimeUp()) break;
+        continue;
       }
       for (int target : RelocationTargets(stop, n)) {
         if (progressed) break;
@@ -159,21 +181,8 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
         k = stop;
         progressed = true;
       }
-      if (!progressed && blocked_alone && unblock_draws_ > 0 &&
-          !sequencer_->Releasable(at, blocking)) {
-        // No relocation to the edge's contacts lets the blocking finger go (futile() skipped
-        // them all): another finger moves off the edge to where it can (docs/planning.md).
-        ManipulationConfiguration relocated = at;
-        std::vector<PlanStep> relocation;
-        if (RelocateToUnblock(at, blocking, &relocated, &relocation)) {
-          steps->insert(steps->end(), motions.begin(), motions.end());
-          steps->insert(steps->end(), relocation.begin(), relocation.end());
-          *current = std::move(relocated);
-          k = stop;
-          progressed = true;
-        }
-      }
       if (stop == k || sequencer_->TimeUp()) break;
+    }
     }
     if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
     if (k == k_before) {
