@@ -196,6 +196,13 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
   return true;
 }
 
+namespace {
+
+// RelocateToUnblock: the regrasps planned per finger, for the first candidates drawn.
+constexpr int kUnblockRegraspsPerFinger = 2;
+
+}  // namespace
+
 bool EdgeDecomposer::RelocateToUnblock(const ManipulationConfiguration& at, int blocking,
                                        ManipulationConfiguration* relocated,
                                        std::vector<PlanStep>* steps) {
@@ -207,6 +214,7 @@ bool EdgeDecomposer::RelocateToUnblock(const ManipulationConfiguration& at, int 
     if (g == blocking || !at.contacts[g]) continue;
     const FingerJointVector lower = hand.LowerLimits(g);
     const FingerJointVector upper = hand.UpperLimits(g);
+    int regrasps_tried = 0;
     for (int draw = 0; draw < unblock_draws_; ++draw) {
       if (sequencer_->TimeUp()) return false;
       FingerJointVector q = lower;
@@ -221,7 +229,11 @@ bool EdgeDecomposer::RelocateToUnblock(const ManipulationConfiguration& at, int 
       std::vector<PlanStep> regrasp;
       int moves = 0;
       sequencer_->Relocate(&moved, target, g, 1, &regrasp, &moves);
-      if (moves == 0) continue;
+      if (moves == 0) {
+        // The draws are cheap, the regrasps planned for them are not.
+        if (++regrasps_tried == kUnblockRegraspsPerFinger) break;
+        continue;
+      }
       *relocated = std::move(moved);
       steps->insert(steps->end(), regrasp.begin(), regrasp.end());
       return true;

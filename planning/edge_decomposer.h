@@ -54,8 +54,9 @@ class EdgeDecomposer {
   /// set_unblock_draws). For each grasping finger g != blocking in ascending order, up to
   /// `draws` draws of joints uniform within g's limits, each giving the surface point nearest
   /// g's fingertip (InsetIntoFace; kept only if it faces the fingertip and `blocking` is
-  /// releasable with g there); the first whose regrasp MotionSequencer::Relocate plans is
-  /// taken. Each call draws from the next stream of the seed.
+  /// releasable with g there); the regrasp (MotionSequencer::Relocate) is planned for at
+  /// most two such candidates per finger, and the first planned is taken. Each call draws
+  /// from the next stream of the seed.
   /// @param[out] relocated the configuration after the regrasp (on success).
   /// @param[out] steps the regrasp is appended (on success).
   /// @return false if no draw gave a contact g's regrasp reaches, or draws is 0.

@@ -95,11 +95,13 @@ struct DmpPlannerOptions {
   /// so on), so that it keeps that contact for as much of the edge as it can; false
   /// relocates it to the edge's contact where the transfer stopped, or a little further on.
   bool lookahead_relocation = true;
-  /// kLazy decomposition: where the finger that blocks a transfer failed on its own (its
-  /// reach, limits or approach side) and cannot let go (the other fingers are not force
-  /// closure without it), up to this many random contacts per other finger, drawn where
-  /// that finger's fingertip reaches, are tried for one at which the blocking finger can let
-  /// go; the first that finger's regrasp reaches is taken (docs/planning.md). 0 turns it off.
+  /// kLazy decomposition, as a last resort where no relocation to the edge's contacts
+  /// worked: where the finger that blocks a transfer failed on its own (its reach, limits or
+  /// approach side) and cannot let go (the other fingers are not force closure without
+  /// it), up to this many random contacts per other finger, drawn where that finger's
+  /// fingertip reaches, are candidates for one at which the blocking finger can let go; the
+  /// first whose regrasp is planned (at most two tried per finger) is made
+  /// (docs/planning.md). 0 turns it off.
   int unblock_draws = 40;
   /// Before a path found by A* is decomposed, try GS_n linear paths between nodes of it that
   /// are not neighbours along it (from each node to the furthest one first) and add the
