@@ -7,8 +7,8 @@
 # per run. Usage:
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1
 #   dexplan bench configs/benchmarks/allegro.yaml --out allegro --jobs 1 --only '*.dmp'
-# Figures: docs/BENCHMARKS.md ("one IK descent per projection step" for today's defaults and
-# the cube about z, "the default node sampler" for the seed's sampler).
+# Figures: docs/BENCHMARKS.md (the first section, "Current figures", for today's defaults and
+# the cube about z; "the default node sampler" for the seed's sampler).
 # A first look with the seed's sampler (`dexplan plan`, seeds 1-5, 60 s, dexplan at 4665128,
 # on a 2-core machine busy compiling): the can 5/5 (0.2-0.9 s, 4 regrasps, every plan valid), the other four
 # tasks 0/5: their graphs never grew past the start, the goal and (ball about x) two more
