@@ -4,7 +4,7 @@
 # sampler, 60 s per run. Usage:
 #   dexplan bench configs/benchmarks/shadow.yaml --out shadow --jobs 1
 # (150 runs of at most 60 s: up to 150 min with one job; `--only shadow_ball.dmp` for the
-# defaults alone). Figures: docs/BENCHMARKS.md ("one IK descent per projection step").
+# defaults alone). Figures: docs/BENCHMARKS.md (the first section).
 # A first look (`dexplan plan`, seeds 1-5, 60 s, on a 2-core machine busy compiling):
 # 0/5 with the default sampler (dexplan at 3dcb0aa: graphs of 2-10 nodes and 0-5 edges in
 # 790-1080 samples, most samples failing before the force-closure test) and 0/5 with

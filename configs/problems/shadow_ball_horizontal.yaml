@@ -49,9 +49,8 @@
 # Planning: with the seed paper's node sampler (contact_sampling: facing_bases,
 # node_projection: free_pose), and with reachable contacts and the free-pose projection, no
 # plan in 60 s for seeds 1-5; with the ball turned by pi/4 instead of pi, the same grasps
-# plan in under a second. With today's defaults (reachable contacts, fixed-pose projection,
-# one IK descent per projection step) 50 of 50 seeds plan in 60 s, 7.5 s on the mean
-# (docs/BENCHMARKS.md, "one IK descent per projection step").
+# plan in under a second. With today's defaults (reachable contacts, fixed-pose projection)
+# 50 of 50 seeds plan in 60 s (the times: docs/BENCHMARKS.md, the first section).
 name: shadow_ball_horizontal
 description: Turn a 7 cm ball by pi about a horizontal axis (along the palm) with the Shadow-like hand.
 hand: ../hands/shadow_like.yaml
