@@ -119,30 +119,61 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
       break;
     }
     // Stops to relocate at: the furthest pose reached, then halfway back, and so on; with no
-    // transfer possible, the current pose.
-    // A second pass, only if the first made no relocation anywhere and the blocking finger
-    // failed alone, moves another finger off the edge where the blocking one cannot let go
-    // (RelocateToUnblock): a last resort, since each such move is a regrasp the edge's own
-    // contacts would not need.
+    // transfer possible, the current pose. A second pass, only if the first made no
+    // relocation anywhere and the blocking finger failed alone, moves another finger off the
+    // edge where the blocking one cannot let go (RelocateToUnblock): a last resort, since
+    // each such move is a regrasp the edge's own contacts would not need.
     bool progressed = false;
     const LocalPathResult furthest_transfer = transfer;
-    for (int pass = 0; pass < 2 && !progressed; ++pass) {
-    if (pass == 1 && !(blocked_alone && unblock_draws_ > 0)) break;
-    for (int stop = furthest; !progressed; stop = k + (stop - k) / 2) {
-      ManipulationConfiguration at = *current;
-      std::vector<PlanStep> motions;
-      if (stop > k) {
-        transfer = stop == furthest ? furthest_transfer
-                                    : sequencer_->CheckTransfer(*current, configs[stop].X_WO);
-        if (!transfer.valid) continue;
-        motions.push_back(TransferStep(transfer));
-        at = transfer.configurations.back();
-      }
-      if (pass == 1) {
-        ManipulationConfiguration relocated = at;
+    const int passes = blocked_alone && unblock_draws_ > 0 ? 2 : 1;
+    for (int pass = 0; pass < passes && !progressed; ++pass) {
+      for (int stop = furthest; !progressed; stop = k + (stop - k) / 2) {
+        ManipulationConfiguration at = *current;
+        std::vector<PlanStep> motions;
+        if (stop > k) {
+          transfer = stop == furthest ? furthest_transfer
+                                      : sequencer_->CheckTransfer(*current, configs[stop].X_WO);
+          if (!transfer.valid) continue;
+          motions.push_back(TransferStep(transfer));
+          at = transfer.configurations.back();
+        }
         std::vector<PlanStep> relocation;
-        if (!sequencer_->Releasable(at, blocking) &&
-            RelocateToUnblock(at, blocking, &relocated, &relocation)) {
+        ManipulationConfiguration relocated = at;
+        bool moved = false;
+        if (pass == 1) {
+          moved = !sequencer_->Releasable(at, blocking) &&
+                  RelocateToUnblock(at, blocking, &relocated, &relocation);
+        } else {
+          for (int target : RelocationTargets(stop, n)) {
+            const ManipulationConfiguration to =
+                WithUnambiguousContacts(sequencer_->object(), configs[target]);
+            // Moves not worth planning: one that returns to a grasp already had at this
+            // pose, and, where the blocking finger failed alone, another finger's move after
+            // which the blocking finger still could not let go.
+            auto futile = [&](const ManipulationConfiguration& before, int f) {
+              ManipulationConfiguration after = before;
+              after.contacts[f] = to.contacts[f];
+              if (blocked_alone && f != blocking && !sequencer_->Releasable(after, blocking)) {
+                return true;
+              }
+              if (stop != k) return false;
+              return std::any_of(seen.begin(), seen.end(),
+                                 [&](const ManipulationConfiguration& had) {
+                                   return SameContacts(had, after);
+                                 });
+            };
+            int moves = 0;
+            std::vector<PlanStep> tried;
+            ManipulationConfiguration reached = at;
+            sequencer_->Relocate(&reached, to, blocking, 1, &tried, &moves, futile);
+            if (moves == 0) continue;
+            relocation = std::move(tried);
+            relocated = std::move(reached);
+            moved = true;
+            break;
+          }
+        }
+        if (moved) {
           steps->insert(steps->end(), motions.begin(), motions.end());
           steps->insert(steps->end(), relocation.begin(), relocation.end());
           *current = std::move(relocated);
@@ -150,39 +181,7 @@ bool EdgeDecomposer::DecomposeLazily(const std::vector<ManipulationConfiguration
           progressed = true;
         }
         if (stop == k || sequencer_->TimeUp()) break;
-        continue;
       }
-      for (int target : RelocationTargets(stop, n)) {
-        if (progressed) break;
-        int moves = 0;
-        std::vector<PlanStep> relocation;
-        ManipulationConfiguration relocated = at;
-        const ManipulationConfiguration to =
-            WithUnambiguousContacts(sequencer_->object(), configs[target]);
-        // Moves not worth planning: one that returns to a grasp already had at this pose,
-        // and, where the blocking finger failed alone, another finger's move after which
-        // the blocking finger still could not let go.
-        auto futile = [&](const ManipulationConfiguration& before, int f) {
-          ManipulationConfiguration after = before;
-          after.contacts[f] = to.contacts[f];
-          if (blocked_alone && f != blocking && !sequencer_->Releasable(after, blocking)) {
-            return true;
-          }
-          if (stop != k) return false;
-          return std::any_of(seen.begin(), seen.end(), [&](const ManipulationConfiguration& had) {
-            return SameContacts(had, after);
-          });
-        };
-        sequencer_->Relocate(&relocated, to, blocking, 1, &relocation, &moves, futile);
-        if (moves == 0) continue;
-        steps->insert(steps->end(), motions.begin(), motions.end());
-        steps->insert(steps->end(), relocation.begin(), relocation.end());
-        *current = relocated;
-        k = stop;
-        progressed = true;
-      }
-      if (stop == k || sequencer_->TimeUp()) break;
-    }
     }
     if (!progressed) return false;  // stuck: no relocation anywhere along the transfer
     if (k == k_before) {
@@ -209,17 +208,13 @@ bool EdgeDecomposer::RelocateToUnblock(const ManipulationConfiguration& at, int 
   RandomGenerator rng(DeriveSeed(unblock_seed_, unblock_calls_++));
   const HandModel& hand = sequencer_->hand();
   const ObjectModel& object = sequencer_->object();
-  const Eigen::Isometry3d X_OW = at.X_WO.inverse();
+  FingerJointVector q;
   for (int g = 0; g < at.num_fingers(); ++g) {
     if (g == blocking || !at.contacts[g]) continue;
-    const FingerJointVector lower = hand.LowerLimits(g);
-    const FingerJointVector upper = hand.UpperLimits(g);
     int regrasps_tried = 0;
     for (int draw = 0; draw < unblock_draws_; ++draw) {
       if (sequencer_->TimeUp()) return false;
-      FingerJointVector q = lower;
-      for (int j = 0; j < q.size(); ++j) q[j] = rng.Uniform(lower[j], upper[j]);
-      const Eigen::Vector3d p_OT = X_OW * FingertipPosition(hand, g, q);
+      const Eigen::Vector3d p_OT = DrawFingertip(hand, g, at.X_WO, &rng, &q);
       const SurfacePoint point = InsetIntoFace(object, object.FindClosestPoint(p_OT).point);
       if ((p_OT - point.p_OS).dot(point.n_O) <= 0.0) continue;
       ManipulationConfiguration target = at;

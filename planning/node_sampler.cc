@@ -35,6 +35,15 @@ Eigen::Matrix3d InformedRotation(const Eigen::Matrix3d& R_start, const Eigen::Ma
   return R;
 }
 
+Eigen::Vector3d DrawFingertip(const HandModel& hand, int finger, const Eigen::Isometry3d& X_WO,
+                              RandomGenerator* rng, FingerJointVector* q) {
+  const FingerJointVector lower = hand.LowerLimits(finger);
+  const FingerJointVector upper = hand.UpperLimits(finger);
+  q->resize(lower.size());
+  for (int k = 0; k < q->size(); ++k) (*q)[k] = rng->Uniform(lower[k], upper[k]);
+  return X_WO.inverse() * FingertipPosition(hand, finger, *q);
+}
+
 GsNodeSampler::GsNodeSampler(const Problem& problem, const NodeSamplerOptions& options,
                              GsProjector* projector, ValidityChecker* checker)
     : problem_(problem), options_(options), projector_(projector), checker_(checker) {}
@@ -45,12 +54,9 @@ std::optional<SurfacePoint> GsNodeSampler::SampleContact(int f, const Eigen::Iso
   const HandModel& hand = problem_.hand;
   const ObjectModel& object = problem_.object;
   if (options_.contact_sampling == ContactSampling::kReachable) {
-    const FingerJointVector lower = hand.LowerLimits(f), upper = hand.UpperLimits(f);
-    const Eigen::Isometry3d X_OW = X_WO.inverse();
-    FingerJointVector q(lower.size());
+    FingerJointVector q;
     for (int attempt = 0; attempt < 200; ++attempt) {
-      for (int k = 0; k < q.size(); ++k) q[k] = rng->Uniform(lower[k], upper[k]);
-      const Eigen::Vector3d p_OT = X_OW * FingertipPosition(hand, f, q);
+      const Eigen::Vector3d p_OT = DrawFingertip(hand, f, X_WO, rng, &q);
       std::optional<SurfacePoint> point;
       if (object.is_star_shaped()) {
         point = object.RadialRayCast(p_OT - object.reference_point());

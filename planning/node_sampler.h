@@ -117,6 +117,13 @@ inline constexpr int kGoalProjectionSteps = 6;
 /// How far (m) ProjectAtPose keeps a contact from the edges of its face: 0.1 mm.
 inline constexpr double kFaceInset = 1e-4;
 
+/// A fingertip position of finger `finger` drawn where it reaches: joints uniform within its
+/// limits (one Uniform draw per joint, in order), written to `*q`, and the fingertip there,
+/// in the object frame of pose `X_WO`. The reachable contact sampler and the lazy
+/// decomposition's unblocking draws start from it.
+Eigen::Vector3d DrawFingertip(const HandModel& hand, int finger, const Eigen::Isometry3d& X_WO,
+                              RandomGenerator* rng, FingerJointVector* q);
+
 /// `point` moved towards its face's centroid until it lies kFaceInset from every edge of
 /// the face (at most to the centroid; unchanged if it already does). The surface point
 /// closest to an outside point lies on an edge or a vertex whenever the outside point is in
